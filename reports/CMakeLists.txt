@@ -1,0 +1,2 @@
+# reports/: a Python package (matplotlib) that reads result files only.
+# (Filled by the method and reports issues.)

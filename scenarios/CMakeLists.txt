@@ -1,0 +1,18 @@
+# scenarios/: YAML loading and validation, Monte-Carlo sampling, batch runner, and the CLI.
+file(GLOB ISIM_SCENARIOS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(isim_scenarios ${ISIM_SCENARIOS_SOURCES})
+target_include_directories(isim_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(isim_scenarios PUBLIC isim_sim isim_control yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(isim_scenarios PUBLIC
+  ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The CLI: every src/cli/cmd_*.cpp registers one subcommand.
+file(GLOB ISIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(interceptsim ${ISIM_CLI_SOURCES})
+target_link_libraries(interceptsim PRIVATE isim_scenarios CLI11::CLI11)
+# Libraries the CLI subcommands call into (render/, policy/) are linked when they exist.
+foreach(lib isim_render isim_method isim_nn)
+  if(TARGET ${lib})
+    target_link_libraries(interceptsim PRIVATE ${lib})
+  endif()
+endforeach()

@@ -1,0 +1,116 @@
+// A scenario file: vehicle, controller overrides, loop rates, integrator, environment, initial
+// state and what commands the vehicle. Loaded with full validation (file, line, key named in
+// every error) and written back "resolved" with every default, so a run can be replayed.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "isim/control/px4_params.hpp"
+#include "isim/sim/runner.hpp"
+#include "isim/sim/vehicle.hpp"
+
+namespace isim::scenarios {
+
+// A vehicle file: physical parameters plus the PX4 parameters of its flight controller.
+struct VehicleFile {
+  std::string name = "paper_quad";
+  sim::VehicleParams params;
+  control::Px4Params px4;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name);
+    params.Serialize(a);
+    a->Visit("px4", &px4);
+  }
+};
+
+struct InitialState {
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d(0, 0, -10);
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d attitude_rpy_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d body_rates_degps = Eigen::Vector3d::Zero();
+  // Rotors start at the hover command (true) or stopped (false).
+  bool rotors_at_hover = true;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("position_ned_m", &position_ned_m);
+    a->Visit("velocity_ned_mps", &velocity_ned_mps);
+    a->Visit("attitude_rpy_deg", &attitude_rpy_deg, Bounds::Closed(-180, 180));
+    a->Visit("body_rates_degps", &body_rates_degps);
+    a->Visit("rotors_at_hover", &rotors_at_hover);
+  }
+};
+
+// One step of a scripted command: from t_s on, the given values hold. A NaN (.nan) or an
+// omitted value keeps the previous step's value.
+struct CommandStep {
+  double t_s = 0.0;
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double yaw_rate_degps = std::numeric_limits<double>::quiet_NaN();
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("t_s", &t_s, Bounds::NonNegative());
+    a->Visit("velocity_ned_mps", &velocity_ned_mps, Bounds::AnyOrNaN());
+    a->Visit("yaw_rate_degps", &yaw_rate_degps, Bounds::AnyOrNaN());
+  }
+};
+
+struct WindConfig {
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();  // constant air velocity
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("velocity_ned_mps", &velocity_ned_mps);
+  }
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  std::string description;
+  std::string source_path;      // the file it was loaded from (not serialised)
+  std::string vehicle_source;   // the vehicle file it named, or "inline"
+  VehicleFile vehicle;          // with the scenario's controller overrides applied
+  double duration_s = 20.0;
+  sim::LoopRates rates;
+  sim::IntegratorConfig integrator;
+  WindConfig wind;
+  sim::GroundConfig ground;
+  InitialState initial;
+  std::vector<CommandStep> commands;
+
+  // Everything but vehicle/controller, which LoadScenario handles itself.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name);
+    a->Visit("description", &description);
+    a->Ignore("vehicle");
+    a->Ignore("controller");
+    a->Visit("duration_s", &duration_s, Bounds{0.0, 1e6, true, false});
+    a->Visit("rates", &rates);
+    a->Visit("integrator", &integrator);
+    a->Visit("wind", &wind);
+    a->Visit("ground", &ground);
+    a->Visit("initial", &initial);
+    a->Visit("commands", &commands);
+  }
+
+  sim::RunConfig MakeRunConfig() const;
+  sim::PlantState MakeInitialState() const;
+};
+
+// Loads and validates a scenario; `vehicle:` may name a file (relative to the scenario's
+// folder, then to the source tree's scenarios/) or hold the vehicle inline. Throws InputError.
+Scenario LoadScenario(const std::string& path);
+
+// The scenario with every default written out and the vehicle inline; LoadScenario reads it
+// back to the same Scenario.
+std::string ResolvedScenarioYaml(const Scenario& s);
+
+}  // namespace isim::scenarios

@@ -1,0 +1,78 @@
+// interceptsim bench [--json]: closed-loop throughput of the simulator (one thread, no camera).
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "command_registry.hpp"
+#include "isim/scenarios/fly.hpp"
+
+namespace {
+
+struct BenchOptions {
+  bool json = false;
+  std::string scenario = std::string(ISIM_SOURCE_DIR) + "/scenarios/velocity_step.yaml";
+  int repeats = 3;
+};
+
+struct Measure {
+  double sim_s = 0, wall_s = 0;
+  long long rate_ticks = 0, rhs = 0, steps = 0;
+};
+
+// Flies the scenario `repeats` times with one integrator; keeps the fastest wall time.
+Measure Run(isim::scenarios::Scenario s, const std::string& integrator, int repeats) {
+  s.integrator.type = integrator;
+  Measure best;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const isim::sim::RunResult r = isim::scenarios::FlyScenario(s, nullptr);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (i == 0 || wall < best.wall_s) best = {r.t_end_s, wall, r.rate_ticks, r.rhs_evaluations, r.integrator_steps};
+  }
+  return best;
+}
+
+isim::cli::Registrar reg{
+    "bench", "Benchmark the closed loop (simulated seconds per wall second, one thread)",
+    [](CLI::App* app) {
+      auto o = std::make_shared<BenchOptions>();
+      app->add_flag("--json", o->json, "Print one JSON object");
+      app->add_option("--scenario", o->scenario, "Scenario to fly")->capture_default_str();
+      app->add_option("--repeats", o->repeats, "Repetitions; the fastest counts")->capture_default_str()
+          ->check(CLI::Range(1, 100));
+      return [o]() -> int {
+        const isim::scenarios::Scenario s = isim::scenarios::LoadScenario(o->scenario);
+        nlohmann::json j;
+        j["scenario"] = s.name;
+        for (const std::string integ : {"cvode", "rk4"}) {
+          const Measure m = Run(s, integ, o->repeats);
+          const double rtf = m.sim_s / m.wall_s;
+          j["realtime_factor_" + integ] = rtf;
+          j["steps_per_second_" + integ] = m.rate_ticks / m.wall_s;
+          j["rhs_per_second_" + integ] = m.rhs / m.wall_s;
+          j["integrator_steps_" + integ] = m.steps;
+          if (integ == s.integrator.type) {
+            j["realtime_factor"] = rtf;
+            j["steps_per_second"] = m.rate_ticks / m.wall_s;
+            j["integrator"] = integ;
+          }
+        }
+        j["simulated_s"] = s.duration_s;
+        if (o->json) {
+          std::cout << j.dump(2) << "\n";
+        } else {
+          std::cout << "closed loop, " << s.name << ", " << j["simulated_s"] << " s simulated:\n";
+          for (const char* integ : {"cvode", "rk4"})
+            std::cout << "  " << integ << ": realtime factor "
+                      << j[std::string("realtime_factor_") + integ].get<double>() << ", "
+                      << j[std::string("steps_per_second_") + integ].get<double>()
+                      << " control steps/s\n";
+        }
+        return 0;
+      };
+    }};
+
+}  // namespace

@@ -1,0 +1,175 @@
+#include "isim/scenarios/yaml_archive.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+
+namespace isim::scenarios {
+
+std::string Where(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  if (m.line < 0) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+namespace detail {
+std::string Describe(const Bounds& b) {
+  auto num = [](double v) {
+    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
+  return std::string(b.lo_open ? "(" : "[") + num(b.lo) + ", " + num(b.hi) + (b.hi_open ? ")" : "]");
+}
+}  // namespace detail
+
+namespace {
+// Scalars as YAML wrote them; yaml-cpp accepts e.g. "1.5" for an int, so parse strictly here.
+std::string ScalarText(const YamlReader& r, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) r.Fail(n, key, "expected a scalar");
+  return n.Scalar();
+}
+}  // namespace
+
+double YamlReader::ReadDouble(const YAML::Node& n, const std::string& key, const Bounds& b) const {
+  const std::string s = ScalarText(*this, n, key);
+  double v = 0;
+  if (s == ".nan" || s == ".NaN" || s == "nan") {
+    v = std::numeric_limits<double>::quiet_NaN();
+  } else if (s == ".inf" || s == "inf" || s == "+.inf") {
+    v = std::numeric_limits<double>::infinity();
+  } else if (s == "-.inf" || s == "-inf") {
+    v = -std::numeric_limits<double>::infinity();
+  } else {
+    char* end = nullptr;
+    errno = 0;
+    v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
+      Fail(n, key, "expected a number, got '" + s + "'");
+  }
+  if (!b.Contains(v))
+    Fail(n, key, "value " + s + " is out of range " + detail::Describe(b));
+  return v;
+}
+
+long long YamlReader::ReadInteger(const YAML::Node& n, const std::string& key, const Bounds& b) const {
+  const std::string s = ScalarText(*this, n, key);
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
+    Fail(n, key, "expected an integer, got '" + s + "'");
+  if (!b.Contains(static_cast<double>(v)))
+    Fail(n, key, "value " + s + " is out of range " + detail::Describe(b));
+  return v;
+}
+
+void YamlReader::Read(const YAML::Node& n, const std::string& key, unsigned long long* v,
+                      const Bounds& b) const {
+  const std::string s = ScalarText(*this, n, key);
+  if (!s.empty() && s[0] == '-') Fail(n, key, "expected a non-negative integer, got '" + s + "'");
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtoull(s.c_str(), &end, 10);
+  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
+    Fail(n, key, "expected a non-negative integer, got '" + s + "'");
+  if (!b.Contains(static_cast<double>(*v)))
+    Fail(n, key, "value " + s + " is out of range " + detail::Describe(b));
+}
+
+void YamlReader::Read(const YAML::Node& n, const std::string& key, bool* v, const Bounds&) const {
+  const std::string s = ScalarText(*this, n, key);
+  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") {
+    *v = true;
+  } else if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") {
+    *v = false;
+  } else {
+    Fail(n, key, "expected true or false, got '" + s + "'");
+  }
+}
+
+void YamlReader::Read(const YAML::Node& n, const std::string& key, std::string* v,
+                      const Bounds&) const {
+  *v = ScalarText(*this, n, key);
+}
+
+void YamlReader::Read(const YAML::Node& n, const std::string& key, Eigen::Vector3d* v,
+                      const Bounds& b) const {
+  if (!n.IsSequence() || n.size() != 3) Fail(n, key, "expected a sequence of 3 numbers");
+  for (int i = 0; i < 3; ++i) (*v)[i] = ReadDouble(n[i], key + "[" + std::to_string(i) + "]", b);
+}
+
+void YamlReader::VisitChoice(const char* name, std::string* value,
+                             const std::vector<std::string>& choices) {
+  seen_.insert(name);
+  if (!node_ || !node_.IsMap()) return;
+  YAML::Node child = node_[name];
+  if (!child) return;
+  std::string s;
+  Read(child, Key(name), &s, Bounds::Any());
+  for (const auto& c : choices)
+    if (c == s) {
+      *value = s;
+      return;
+    }
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  Fail(child, Key(name), "'" + s + "' is not one of: " + list);
+}
+
+void YamlReader::CheckNoUnknownKeys() const {
+  if (!node_ || !node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.Scalar();
+    if (!seen_.count(k)) {
+      std::string known;
+      for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
+      Fail(kv.first, Key(k.c_str()), "unknown key (known keys here: " + known + ")");
+    }
+  }
+}
+
+YAML::Node YamlWriter::Write(double v) {
+  if (std::isnan(v)) return YAML::Node(".nan");
+  if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
+  // Shortest text that reads back to the same double.
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  YAML::Node n;
+  n = std::string(buf, res.ptr);
+  return n;
+}
+
+YAML::Node YamlWriter::Write(const Eigen::Vector3d& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (int i = 0; i < 3; ++i) n.push_back(Write(v[i]));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+YAML::Node LoadYamlNode(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path + ": file not found");
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot read file");
+  }
+}
+
+std::string EmitYaml(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << node;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace isim::scenarios

@@ -1,0 +1,101 @@
+// The interceptsim CLI end to end: exit codes, messages, nothing written on bad input,
+// bit-identical outputs on repeated runs.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = ISIM_CLI;
+const std::string kData = ISIM_TEST_DATA;
+const std::string kShipped = std::string(ISIM_SOURCE_DIR) + "/scenarios/";
+
+struct Outcome {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Outcome RunCli(const std::string& args) {
+  const std::string cmd = kCli + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string FreshDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/isim_cli_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(Cli, BadScenariosExitTwoAndWriteNothing) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"bad_syntax.yaml", "YAML syntax error"},
+      {"unknown_key.yaml", "'initial.velocty_ned_mps': unknown key"},
+      {"wrong_type.yaml", "'duration_s': expected a number"},
+      {"negative_mass.yaml", "'vehicle.mass_kg': value -1.1 is out of range"},
+      {"missing_vehicle.yaml", "file not found"},
+      {"does_not_exist.yaml", "does_not_exist.yaml: file not found"},
+  };
+  for (const auto& [file, message] : cases) {
+    const std::string out = FreshDir(std::string("bad_") + file);
+    const Outcome r = RunCli("fly " + kData + "/" + file + " --out " + out);
+    EXPECT_EQ(r.code, 2) << file << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << file << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << file << ": output written despite bad input";
+  }
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(RunCli("fly").code, 2);
+  EXPECT_EQ(RunCli("no-such-command").code, 2);
+  EXPECT_EQ(RunCli("--help").code, 0);
+}
+
+TEST(Cli, FlyWritesTrajectoryAndResolvedScenario) {
+  const std::string out = FreshDir("fly");
+  const Outcome r = RunCli("fly " + kShipped + "velocity_step.yaml --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string csv = Slurp(out + "/trajectory.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* col : {"t_s", "p_n_m", "p_e_m", "p_d_m", "v_n_mps", "v_e_mps", "v_d_mps",
+                          "roll_rad", "pitch_rad", "yaw_rad", "vsp_n_mps", "vsp_e_mps",
+                          "vsp_d_mps", "u0", "u1", "u2", "u3"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  // 24 s at 100 Hz, both ends included, plus the header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2402);
+  const std::string resolved = Slurp(out + "/scenario.resolved.yaml");
+  EXPECT_NE(resolved.find("MPC_TILTMAX_AIR"), std::string::npos);
+  EXPECT_NE(resolved.find("mass_kg: 1.1"), std::string::npos);
+  // The resolved scenario flies again to the same trajectory.
+  const std::string out2 = FreshDir("fly_resolved");
+  ASSERT_EQ(RunCli("fly " + out + "/scenario.resolved.yaml --out " + out2).code, 0);
+  EXPECT_EQ(Slurp(out2 + "/trajectory.csv"), csv);
+}
+
+TEST(Cli, SameScenarioGivesBitIdenticalTrajectory) {
+  const std::string a = FreshDir("det_a"), b = FreshDir("det_b");
+  ASSERT_EQ(RunCli("fly " + kShipped + "velocity_step.yaml --out " + a).code, 0);
+  ASSERT_EQ(RunCli("fly " + kShipped + "velocity_step.yaml --out " + b).code, 0);
+  const std::string ca = Slurp(a + "/trajectory.csv");
+  EXPECT_GT(ca.size(), 10000u);
+  EXPECT_EQ(ca, Slurp(b + "/trajectory.csv"));
+}
+
+}  // namespace
