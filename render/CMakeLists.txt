@@ -1,2 +1,36 @@
-# render/: camera model, strapdown->gimbal conversion, renderers, detector, oracle sensor.
-# (Filled by the camera issue.)
+# render/: camera model, strapdown->gimbal conversion, image Jacobian, off-screen renderers
+# (OSMesa, EGL, null), red-balloon detector, oracle sensor, the camera sensor in the loop and the
+# render benchmark. OSMesa and EGL are optional at build time: a missing one is left out and
+# asking for it at run time throws a message naming the package to install.
+add_library(isim_render
+  src/camera.cpp
+  src/gimbal.cpp
+  src/scene.cpp
+  src/renderer.cpp
+  src/detector.cpp
+  src/oracle.cpp
+  src/sensor.cpp
+  src/bench.cpp)
+target_include_directories(isim_render
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(isim_render PUBLIC isim_sim Eigen3::Eigen ${OpenCV_LIBS})
+
+# The GL drawing code loads its entry points through the back-end, so nothing links libGL.
+set(ISIM_RENDER_BACKENDS "null")
+if(TARGET PkgConfig::OSMESA)
+  target_sources(isim_render PRIVATE src/backend_osmesa.cpp)
+  target_link_libraries(isim_render PRIVATE PkgConfig::OSMESA)
+  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_OSMESA=1)
+  list(APPEND ISIM_RENDER_BACKENDS "osmesa")
+endif()
+if(TARGET PkgConfig::EGL)
+  target_sources(isim_render PRIVATE src/backend_egl.cpp)
+  target_link_libraries(isim_render PRIVATE PkgConfig::EGL)
+  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_EGL=1)
+  list(APPEND ISIM_RENDER_BACKENDS "egl")
+endif()
+if(TARGET PkgConfig::OSMESA OR TARGET PkgConfig::EGL)
+  target_sources(isim_render PRIVATE src/gl_scene.cpp)
+endif()
+message(STATUS "isim_render back-ends: ${ISIM_RENDER_BACKENDS}")

@@ -40,6 +40,16 @@ void ValidateScenario(const Scenario& s, const YAML::Node& root) {
   if (px4.MPC_THR_HOVER <= px4.MPC_THR_MIN || px4.MPC_THR_HOVER >= px4.MPC_THR_MAX)
     throw InputError(s.source_path +
                      ": key 'px4.MPC_THR_HOVER': must lie between MPC_THR_MIN and MPC_THR_MAX");
+  try {
+    render::ValidateCameraConfig(s.camera);
+    render::ValidateSceneConfig(s.scene);
+  } catch (const InputError& e) {
+    throw InputError(s.source_path + ": " + e.what());
+  }
+  const double cam_rate = s.camera.rate_hz;
+  if (std::abs(cam_rate - std::round(cam_rate)) > 1e-9)
+    throw InputError(s.source_path + ": key 'camera.rate_hz': must be a whole number of hertz "
+                     "(loop ticks are integers of a base rate)");
   const double hover = s.vehicle.params.HoverCommand();
   if (hover >= 1.0)
     throw InputError(s.source_path + ": key 'vehicle': the rotors cannot lift this vehicle (hover "

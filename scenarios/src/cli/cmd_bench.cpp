@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.hpp"
+#include "isim/render/bench.hpp"
 #include "isim/scenarios/fly.hpp"
 
 namespace {
@@ -15,6 +16,8 @@ struct BenchOptions {
   bool json = false;
   std::string scenario = std::string(ISIM_SOURCE_DIR) + "/scenarios/velocity_step.yaml";
   int repeats = 3;
+  bool no_render = false;
+  int frames = 300;
 };
 
 struct Measure {
@@ -43,6 +46,10 @@ isim::cli::Registrar reg{
       app->add_option("--scenario", o->scenario, "Scenario to fly")->capture_default_str();
       app->add_option("--repeats", o->repeats, "Repetitions; the fastest counts")->capture_default_str()
           ->check(CLI::Range(1, 100));
+      app->add_flag("--no-render", o->no_render, "Skip the rendering and detection figures");
+      app->add_option("--frames", o->frames, "Timed frames per rendering figure")
+          ->capture_default_str()
+          ->check(CLI::Range(10, 100000));
       return [o]() -> int {
         const isim::scenarios::Scenario s = isim::scenarios::LoadScenario(o->scenario);
         nlohmann::json j;
@@ -61,6 +68,16 @@ isim::cli::Registrar reg{
           }
         }
         j["simulated_s"] = s.duration_s;
+        // Rendering + detection per GL back-end (keys suffixed _osmesa / _egl; unsuffixed =
+        // the back-end "auto" picks).
+        if (!o->no_render) {
+          isim::render::RenderBenchmarkOptions ro;
+          ro.frames = o->frames;
+          const auto rb = isim::render::RunRenderBenchmark(ro);
+          for (const auto& [key, value] : isim::render::BenchmarkFigures(rb)) j[key] = value;
+          for (const auto& b : rb.backends) j["gl_renderer_" + b.backend] = b.description;
+          j["lp_num_threads"] = rb.lp_num_threads;
+        }
         if (o->json) {
           std::cout << j.dump(2) << "\n";
         } else {
@@ -70,6 +87,9 @@ isim::cli::Registrar reg{
                       << j[std::string("realtime_factor_") + integ].get<double>() << ", "
                       << j[std::string("steps_per_second_") + integ].get<double>()
                       << " control steps/s\n";
+          for (const char* key : {"render_fps_640x480", "render_fps_1280x720", "detect_fps_1280x720",
+                                  "render_detect_fps_1280x720"})
+            if (j.contains(key)) std::cout << "  " << key << ": " << j[key].get<double>() << "\n";
         }
         return 0;
       };

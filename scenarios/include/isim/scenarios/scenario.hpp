@@ -10,6 +10,9 @@
 #include <Eigen/Core>
 
 #include "isim/control/px4_params.hpp"
+#include "isim/render/camera.hpp"
+#include "isim/render/scene.hpp"
+#include "isim/render/sensor.hpp"
 #include "isim/sim/runner.hpp"
 #include "isim/sim/vehicle.hpp"
 
@@ -71,6 +74,20 @@ struct WindConfig {
   }
 };
 
+// The interception target (a balloon); static for now.
+struct TargetConfig {
+  bool present = false;
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d(40, 0, -20);  // balloon centre
+  double radius_m = 0.15;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("present", &present);
+    a->Visit("position_ned_m", &position_ned_m);
+    a->Visit("radius_m", &radius_m, Bounds::Positive());
+  }
+};
+
 struct Scenario {
   std::string name = "unnamed";
   std::string description;
@@ -84,6 +101,10 @@ struct Scenario {
   sim::GroundConfig ground;
   InitialState initial;
   std::vector<CommandStep> commands;
+  TargetConfig target;
+  render::CameraConfig camera;   // the strapdown camera (mount, intrinsics, rate, latency)
+  render::SensorConfig sensor;   // oracle or rendered + detector; gimbal conversion mode
+  render::SceneConfig scene;     // what the renderer draws besides the target
 
   // Everything but vehicle/controller, which LoadScenario handles itself.
   template <class Archive>
@@ -99,6 +120,10 @@ struct Scenario {
     a->Visit("ground", &ground);
     a->Visit("initial", &initial);
     a->Visit("commands", &commands);
+    a->Visit("target", &target);
+    a->Visit("camera", &camera);
+    a->Visit("sensor", &sensor);
+    a->Visit("scene", &scene);
   }
 
   sim::RunConfig MakeRunConfig() const;

@@ -1,0 +1,38 @@
+// Rendering and detection throughput, for `interceptsim bench --json`.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace isim::render {
+
+struct RenderBenchmarkOptions {
+  int frames = 300;                   // timed frames per figure
+  int warmup_frames = 20;             // untimed frames first (shader compilation, caches)
+  std::vector<std::string> backends;  // empty: every GL back-end that initialises here
+};
+
+struct BackendBenchmark {
+  std::string backend;                    // "osmesa", "egl"
+  std::string description;                // GL_RENDERER / GL_VERSION
+  double render_fps_640x480 = 0.0;        // frames/s, rendered and read back into a cv::Mat
+  double render_fps_1280x720 = 0.0;
+  double detect_fps_1280x720 = 0.0;       // detector alone on rendered 1280x720 frames
+  double render_detect_fps_1280x720 = 0.0;// render + detect, one after the other
+};
+
+struct RenderBenchmarkResult {
+  std::vector<BackendBenchmark> backends;
+  std::string lp_num_threads;  // value of LP_NUM_THREADS ("" = llvmpipe default: all cores)
+};
+
+// Renders a scripted approach to the balloon over the default scene (f = width/2, 90° HFOV).
+// Throws std::runtime_error if a requested back-end cannot be created.
+RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options);
+
+// Flat key → value list for JSON: "<figure>_<backend>" for every back-end, plus "<figure>"
+// without suffix for the first one (the "auto" choice).
+std::vector<std::pair<std::string, double>> BenchmarkFigures(const RenderBenchmarkResult& result);
+
+}  // namespace isim::render

@@ -1,0 +1,84 @@
+// Red-balloon detector on BGR 8-bit frames, and the Detection type the oracle also produces.
+//
+// Pipeline: HSV segmentation of red (hue near both ends of the circle, enough saturation and
+// value) → morphological closing (fills the highlight and edge gaps) → external contours → each
+// blob filled (holes closed) and measured by its pixel moments → the best blob by
+// area x roundness → bounding box, sub-pixel centre, area, confidence.
+// The HSV test is fused into one pass over the BGR image (same maths as cv::cvtColor to HSV
+// followed by cv::inRange, without materialising the HSV image; ReferenceRedMask() is that
+// OpenCV path, kept for the cross-check test), and only regions holding red pixels are
+// processed further, which keeps the detector well under a millisecond at 1280x720.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "isim/render/camera.hpp"
+#include "isim/sim/serialize.hpp"
+
+namespace isim::render {
+
+// One target measurement in the STRAPDOWN image, pixels.
+struct Detection {
+  bool detected = false;
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // sub-pixel (u, v)
+  // Bounding box edges (u_min, v_min, u_max, v_max) in continuous pixel coordinates: a blob
+  // covering pixel columns i..j has u_min = i - 0.5, u_max = j + 0.5.
+  Eigen::Vector4d bbox_px = Eigen::Vector4d::Zero();
+  double area_px2 = 0.0;    // pixels²
+  double confidence = 0.0;  // 0..1
+};
+
+struct DetectorConfig {
+  double hue_max_deg = 10.0;    // accept hue in [0, hue_max_deg] ...
+  double hue_min_deg = 345.0;   // ... or in [hue_min_deg, 360), degrees
+  double sat_min = 0.45;        // HSV saturation threshold, 0..1
+  double val_min = 0.18;        // HSV value threshold, 0..1
+  int close_kernel_px = 3;      // closing kernel size (odd; 1 = off)
+  int open_kernel_px = 1;       // opening kernel size (odd; 1 = off: erodes far balloons)
+  double min_area_px2 = 3.0;    // smaller blobs are noise
+  double min_axis_ratio = 0.35; // minor/major axis of the blob's moment ellipse
+  double min_fill = 0.55;       // blob area / area of its moment ellipse
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("hue_max_deg", &hue_max_deg, Bounds::Closed(0.0, 60.0));
+    a->Visit("hue_min_deg", &hue_min_deg, Bounds::Closed(300.0, 360.0));
+    a->Visit("sat_min", &sat_min, Bounds::Closed(0.0, 1.0));
+    a->Visit("val_min", &val_min, Bounds::Closed(0.0, 1.0));
+    a->Visit("close_kernel_px", &close_kernel_px, Bounds::Closed(1, 31));
+    a->Visit("open_kernel_px", &open_kernel_px, Bounds::Closed(1, 31));
+    a->Visit("min_area_px2", &min_area_px2, Bounds::NonNegative());
+    a->Visit("min_axis_ratio", &min_axis_ratio, Bounds::Closed(0.0, 1.0));
+    a->Visit("min_fill", &min_fill, Bounds::Closed(0.0, 1.0));
+  }
+};
+
+// Throws InputError for even kernel sizes.
+void ValidateDetectorConfig(const DetectorConfig& config);
+
+// Red mask (255 where red) with the fused HSV test.
+cv::Mat RedMask(const cv::Mat& bgr, const DetectorConfig& config);
+// The same with cv::cvtColor(COLOR_BGR2HSV) on float pixels + cv::inRange (reference for tests).
+cv::Mat ReferenceRedMask(const cv::Mat& bgr, const DetectorConfig& config);
+
+// Holds scratch buffers between frames; one instance per thread.
+class RedBalloonDetector {
+ public:
+  explicit RedBalloonDetector(DetectorConfig config = {});
+  // bgr: CV_8UC3. Returns detected = false when no blob passes the tests.
+  Detection Detect(const cv::Mat& bgr);
+  const DetectorConfig& config() const { return config_; }
+
+ private:
+  DetectorConfig config_;
+  cv::Mat mask_;
+  std::vector<unsigned char> tiles_;
+};
+
+// Draws the detection (box, centre) and a crosshair at the principal point onto *bgr.
+void DrawDetectionOverlay(cv::Mat* bgr, const Detection& detection, const Intrinsics& K);
+
+}  // namespace isim::render

@@ -1,0 +1,121 @@
+// What the renderer draws: a static scene description (from the scenario) and the moving part.
+// Colours are display RGB in [0, 1] (written to the image as they are); positions NED metres.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "isim/sim/serialize.hpp"
+
+namespace isim::render {
+
+struct GroundConfig {
+  double ground_down_m = 0.0;     // NED down coordinate of the ground plane, m
+  double grid_spacing_m = 10.0;   // spacing of the painted grid lines, m
+  double line_width_m = 0.12;     // width of a grid line, m
+  double stripe_width_m = 5.0;    // width of the mown stripes (period 2x), m
+  Eigen::Vector3d grass_rgb = Eigen::Vector3d(0.24, 0.46, 0.16);
+  Eigen::Vector3d grass_alt_rgb = Eigen::Vector3d(0.30, 0.54, 0.20);  // alternate stripes
+  Eigen::Vector3d line_rgb = Eigen::Vector3d(0.85, 0.87, 0.80);
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("ground_down_m", &ground_down_m, Bounds::Closed(-1e4, 1e4));
+    a->Visit("grid_spacing_m", &grid_spacing_m, Bounds::Closed(0.5, 1000.0));
+    a->Visit("line_width_m", &line_width_m, Bounds::Closed(0.0, 10.0));
+    a->Visit("stripe_width_m", &stripe_width_m, Bounds::Closed(0.25, 1000.0));
+    a->Visit("grass_rgb", &grass_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("grass_alt_rgb", &grass_alt_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("line_rgb", &line_rgb, Bounds::Closed(0.0, 1.0));
+  }
+};
+
+struct SkyConfig {
+  Eigen::Vector3d zenith_rgb = Eigen::Vector3d(0.25, 0.45, 0.80);
+  Eigen::Vector3d horizon_rgb = Eigen::Vector3d(0.75, 0.84, 0.92);
+  double fog_start_m = 250.0;     // ground/objects fade to the horizon colour from here, m
+  double fog_end_m = 1500.0;      // fully faded, m
+  double sun_elevation_deg = 50.0;
+  double sun_azimuth_deg = 135.0; // from north towards east, degrees
+  double ambient = 0.45;          // ambient light fraction, 0..1
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("zenith_rgb", &zenith_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("horizon_rgb", &horizon_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("fog_start_m", &fog_start_m, Bounds::Positive());
+    a->Visit("fog_end_m", &fog_end_m, Bounds::Positive());
+    a->Visit("sun_elevation_deg", &sun_elevation_deg, Bounds::Closed(-90.0, 90.0));
+    a->Visit("sun_azimuth_deg", &sun_azimuth_deg, Bounds::Closed(-360.0, 360.0));
+    a->Visit("ambient", &ambient, Bounds::Closed(0.0, 1.0));
+  }
+};
+
+struct BalloonLook {
+  Eigen::Vector3d rgb = Eigen::Vector3d(0.86, 0.06, 0.05);
+  double specular = 0.25;         // strength of the white highlight, 0..1
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("specular", &specular, Bounds::Closed(0.0, 1.0));
+  }
+};
+
+// A static object that is not the target. kind "pole": a vertical cylinder of `radius_m` and
+// `height_m` in `rgb`; "tree": a trunk (radius_m, trunk_rgb) topped by a cone of
+// `canopy_radius_m` in `rgb` filling the upper 70 %; "sphere": a ball of radius_m in rgb whose
+// bottom is at height_m - 2 radius_m above the base.
+struct DistractorConfig {
+  std::string kind = "pole";
+  Eigen::Vector3d base_W_m = Eigen::Vector3d::Zero();  // foot point, NED, m
+  double height_m = 6.0;
+  double radius_m = 0.15;
+  double canopy_radius_m = 2.0;
+  Eigen::Vector3d rgb = Eigen::Vector3d(0.6, 0.6, 0.6);
+  Eigen::Vector3d trunk_rgb = Eigen::Vector3d(0.33, 0.27, 0.20);
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->VisitChoice("kind", &kind, {"pole", "tree", "sphere"});
+    a->Visit("base_W_m", &base_W_m);
+    a->Visit("height_m", &height_m, Bounds::Positive());
+    a->Visit("radius_m", &radius_m, Bounds::Positive());
+    a->Visit("canopy_radius_m", &canopy_radius_m, Bounds::Positive());
+    a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("trunk_rgb", &trunk_rgb, Bounds::Closed(0.0, 1.0));
+  }
+};
+
+// The default distractors: two trees, a grey pole, a blue pole, a blue ball and one
+// reddish-brown pole (hue ≈ 16°), all 35-90 m north of the origin.
+std::vector<DistractorConfig> DefaultDistractors();
+
+struct SceneConfig {
+  GroundConfig ground;
+  SkyConfig sky;
+  BalloonLook balloon;
+  std::vector<DistractorConfig> distractors = DefaultDistractors();
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("ground", &ground);
+    a->Visit("sky", &sky);
+    a->Visit("balloon", &balloon);
+    a->Visit("distractors", &distractors);
+  }
+};
+
+// Throws InputError for inconsistent values (fog_end <= fog_start, canopy taller than tree...).
+void ValidateSceneConfig(const SceneConfig& scene);
+
+// The moving part of a frame.
+struct SceneState {
+  bool target_present = true;
+  Eigen::Vector3d p_WT_W = Eigen::Vector3d::Zero();  // balloon centre, NED, m
+  double target_radius_m = 0.15;                     // m
+};
+
+}  // namespace isim::render

@@ -1,0 +1,147 @@
+// The camera sensor in the loop: capture at the camera rate, detect (rendered or oracle),
+// deliver after the latency, converted into virtual-gimbal image coordinates.
+//
+// Runner protocol (plain structs in, plain structs out; independent of the runner):
+//   each sim/policy tick at time t:
+//     sensor.RecordAttitude(t, q_WB);                 // optional; needed for time offsets
+//     while (sensor.NextCaptureTime() <= t + 1e-9)    // camera ticks
+//       sensor.Capture(world_sample_at(sensor.NextCaptureTime()), &rng);
+//     SensorOutput out = sensor.Latest(t);            // newest frame with available <= t
+// Capture() renders and detects at once (so the world state is the one at capture time);
+// the conversion into gimbal coordinates uses the attitude at capture + attitude_time_offset_s,
+// interpolated (slerp) from the attitudes seen so far, and is done when the frame becomes
+// available, so an offset up to the latency sees real later attitudes; a larger offset gets the
+// newest attitude known at that moment (it cannot see the future).
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <random>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "isim/render/camera.hpp"
+#include "isim/render/detector.hpp"
+#include "isim/render/gimbal.hpp"
+#include "isim/render/oracle.hpp"
+#include "isim/render/renderer.hpp"
+#include "isim/render/scene.hpp"
+#include "isim/sim/serialize.hpp"
+
+namespace isim::render {
+
+struct SensorConfig {
+  std::string source = "oracle";       // "oracle" (no GL) or "render" (renderer + detector)
+  std::string conversion = "paper";    // "paper" (Eqs. convert1-2) or "exact"
+  // The attitude used for the conversion is the one at capture time + this offset, s
+  // (image/attitude desynchronisation; e.g. = latency for "the newest attitude").
+  double attitude_time_offset_s = 0.0;
+  bool keep_frames = false;            // keep the last rendered frame (snapshot, video)
+  OracleConfig oracle;
+  DetectorConfig detector;
+  RenderConfig render;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->VisitChoice("source", &source, {"oracle", "render"});
+    a->VisitChoice("conversion", &conversion, {"paper", "exact"});
+    a->Visit("attitude_time_offset_s", &attitude_time_offset_s, Bounds::Closed(-1.0, 1.0));
+    a->Visit("keep_frames", &keep_frames);
+    a->Visit("oracle", &oracle);
+    a->Visit("detector", &detector);
+    a->Visit("render", &render);
+  }
+};
+
+// World state at one capture time.
+struct WorldSample {
+  double t_s = 0.0;                                  // capture time, s
+  Eigen::Vector3d p_WB_W = Eigen::Vector3d::Zero();  // vehicle position, NED, m
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  // body → NED
+  bool target_present = true;
+  Eigen::Vector3d p_WT_W = Eigen::Vector3d::Zero();  // target centre, NED, m
+  double target_radius_m = 0.15;                     // m
+};
+
+// What reaches the policy.
+struct SensorOutput {
+  bool has_frame = false;         // false until the first frame is available
+  bool detected = false;          // target found in that frame (and in front of the gimbal)
+  long frame_index = -1;          // 0-based count of captures
+  double capture_time_s = 0.0;    // s
+  double available_time_s = 0.0;  // capture + latency, s
+  double attitude_time_s = 0.0;   // time of the attitude used for the conversion, s
+  Eigen::Quaterniond q_WB_used = Eigen::Quaterniond::Identity();
+  CameraAngles strapdown_angles;  // φ_s, θ_s, ψ_s from q_WB_used and the mount
+  Detection strapdown;            // the raw detection, strapdown pixels
+  Eigen::Vector2d p_bar_s = Eigen::Vector2d::Zero();  // normalised strapdown coordinates
+  Eigen::Vector2d p_bar_g = Eigen::Vector2d::Zero();  // normalised GIMBAL coordinates (policy)
+  Eigen::Vector2d p_g_px = Eigen::Vector2d::Zero();   // f_oc * p_bar_g, pixels from centre
+  // Ground truth, for logging and truth-fed policies (not a measurement): depth c_z of the
+  // target in the gimbal frame at capture time, m, and its exact gimbal p̄.
+  double c_z_true_m = 0.0;
+  Eigen::Vector2d p_bar_g_true = Eigen::Vector2d::Zero();
+};
+
+class CameraSensor {
+ public:
+  // Throws InputError for bad configs; std::runtime_error if source = "render" and the
+  // renderer cannot be created.
+  CameraSensor(const CameraConfig& camera, const SensorConfig& sensor, const SceneConfig& scene);
+  // Same, with a renderer supplied by the caller (source "render" only; may be null for
+  // "oracle").
+  CameraSensor(const CameraConfig& camera, const SensorConfig& sensor, const SceneConfig& scene,
+               std::unique_ptr<Renderer> renderer);
+  ~CameraSensor();
+  CameraSensor(CameraSensor&&) noexcept;
+  CameraSensor& operator=(CameraSensor&&) noexcept;
+
+  // Time of the next camera tick: 0 before the first capture, then last capture + 1/rate.
+  double NextCaptureTime() const { return next_capture_time_s_; }
+  // Takes a frame of `sample` (its t_s is the capture time; must not decrease).
+  void Capture(const WorldSample& sample, std::mt19937_64* rng);
+  // Adds an attitude to the history used for the conversion (t must not decrease).
+  void RecordAttitude(double t_s, const Eigen::Quaterniond& q_WB);
+  // Newest frame available at t (capture + latency <= t); has_frame = false if none yet.
+  SensorOutput Latest(double t_s);
+
+  // The last rendered frame (empty unless keep_frames and source = "render").
+  const cv::Mat& last_frame() const { return last_frame_; }
+  const Intrinsics& intrinsics() const { return K_; }
+  // The renderer (null for the oracle source).
+  Renderer* renderer() const { return renderer_.get(); }
+
+ private:
+  struct Pending {
+    SensorOutput out;
+  };
+  Eigen::Quaterniond AttitudeAt(double t_s) const;
+  void Finish(SensorOutput* out) const;
+
+  CameraConfig camera_;
+  SensorConfig config_;
+  Intrinsics K_;
+  ConversionMode mode_ = ConversionMode::kPaper;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<RedBalloonDetector> detector_;
+  cv::Mat frame_;
+  cv::Mat last_frame_;
+  std::deque<std::pair<double, Eigen::Quaterniond>> attitudes_;
+  std::deque<Pending> pending_;
+  SensorOutput current_;
+  long frames_ = 0;
+  double last_capture_time_s_ = 0.0;
+  double next_capture_time_s_ = 0.0;
+};
+
+// Renders one frame of `sample`, detects, and draws the overlay: for `interceptsim snapshot`.
+// Uses a "render" pipeline whatever sensor.source says. Returns the annotated BGR image and
+// writes the detection to *detection if not null.
+cv::Mat RenderSnapshot(const CameraConfig& camera, const SensorConfig& sensor,
+                       const SceneConfig& scene, const WorldSample& sample,
+                       Detection* detection = nullptr);
+
+}  // namespace isim::render

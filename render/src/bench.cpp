@@ -1,0 +1,134 @@
+#include "isim/render/bench.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+
+#include "isim/render/camera.hpp"
+#include "isim/render/detector.hpp"
+#include "isim/render/renderer.hpp"
+
+namespace isim::render {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Frame i of a scripted approach: from 80 m out towards the balloon, with some sway.
+void ScriptedFrame(int i, const CameraConfig& camera, CameraPose* pose, SceneState* state) {
+  const double t = 0.02 * i;
+  const Eigen::Vector3d p_WB(-80.0 + 12.0 * std::fmod(t, 6.0), 2.0 * std::sin(0.7 * t),
+                             -10.0 - 0.5 * std::sin(0.3 * t));
+  const Eigen::Matrix3d R = RotationFromRpy(0.15 * std::sin(1.3 * t), -0.2 + 0.05 * std::sin(t),
+                                            0.1 * std::sin(0.5 * t));
+  *pose = StrapdownPose(camera, Eigen::Quaterniond(R), p_WB);
+  state->target_present = true;
+  state->p_WT_W = {0.0, 1.0, -11.0};
+  state->target_radius_m = 0.15;
+}
+
+CameraConfig BenchCamera(int w, int h) {
+  CameraConfig c;
+  c.width_px = w;
+  c.height_px = h;
+  c.focal_px = 0.5 * w;
+  return c;
+}
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+}  // namespace
+
+RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) {
+  RenderBenchmarkResult result;
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  result.lp_num_threads = lp ? lp : "";
+  const std::vector<std::string> backends =
+      options.backends.empty() ? AvailableGlBackends() : options.backends;
+  const SceneConfig scene;
+  const int n = std::max(1, options.frames);
+  for (const std::string& name : backends) {
+    BackendBenchmark b;
+    b.backend = name;
+    RenderConfig rc;
+    rc.backend = name;
+    CameraPose pose;
+    SceneState state;
+    cv::Mat frame;
+    // Render only, 640x480.
+    {
+      const CameraConfig cam = BenchCamera(640, 480);
+      auto r = CreateRenderer(rc, cam, scene);
+      b.description = r->description();
+      for (int i = 0; i < options.warmup_frames; ++i) {
+        ScriptedFrame(i, cam, &pose, &state);
+        r->Render(state, pose, &frame);
+      }
+      const auto t0 = Clock::now();
+      for (int i = 0; i < n; ++i) {
+        ScriptedFrame(i, cam, &pose, &state);
+        r->Render(state, pose, &frame);
+      }
+      b.render_fps_640x480 = n / Seconds(t0, Clock::now());
+    }
+    // 1280x720: render only; detect only (on stored frames); render + detect.
+    {
+      const CameraConfig cam = BenchCamera(1280, 720);
+      auto r = CreateRenderer(rc, cam, scene);
+      RedBalloonDetector detector;
+      for (int i = 0; i < options.warmup_frames; ++i) {
+        ScriptedFrame(i, cam, &pose, &state);
+        r->Render(state, pose, &frame);
+        detector.Detect(frame);
+      }
+      auto t0 = Clock::now();
+      for (int i = 0; i < n; ++i) {
+        ScriptedFrame(i, cam, &pose, &state);
+        r->Render(state, pose, &frame);
+      }
+      b.render_fps_1280x720 = n / Seconds(t0, Clock::now());
+
+      std::vector<cv::Mat> stored;
+      for (int i = 0; i < 16; ++i) {
+        ScriptedFrame(i * std::max(1, n / 16), cam, &pose, &state);
+        stored.push_back(r->Render(state, pose));
+      }
+      int hits = 0;
+      t0 = Clock::now();
+      for (int i = 0; i < n; ++i) hits += detector.Detect(stored[i % stored.size()]).detected;
+      b.detect_fps_1280x720 = n / Seconds(t0, Clock::now());
+      (void)hits;
+
+      t0 = Clock::now();
+      for (int i = 0; i < n; ++i) {
+        ScriptedFrame(i, cam, &pose, &state);
+        r->Render(state, pose, &frame);
+        hits += detector.Detect(frame).detected;
+      }
+      b.render_detect_fps_1280x720 = n / Seconds(t0, Clock::now());
+    }
+    result.backends.push_back(b);
+  }
+  return result;
+}
+
+std::vector<std::pair<std::string, double>> BenchmarkFigures(const RenderBenchmarkResult& result) {
+  std::vector<std::pair<std::string, double>> out;
+  for (std::size_t i = 0; i < result.backends.size(); ++i) {
+    const BackendBenchmark& b = result.backends[i];
+    const std::vector<std::pair<std::string, double>> figures = {
+        {"render_fps_640x480", b.render_fps_640x480},
+        {"render_fps_1280x720", b.render_fps_1280x720},
+        {"detect_fps_1280x720", b.detect_fps_1280x720},
+        {"render_detect_fps_1280x720", b.render_detect_fps_1280x720}};
+    for (const auto& [key, value] : figures) {
+      if (i == 0) out.emplace_back(key, value);
+      out.emplace_back(key + "_" + b.backend, value);
+    }
+  }
+  return out;
+}
+
+}  // namespace isim::render

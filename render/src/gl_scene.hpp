@@ -1,0 +1,53 @@
+// Private: the GL drawing code shared by the OSMesa and EGL back-ends. Everything here needs a
+// current OpenGL 3.3 core context whose entry points are in `api`.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "gl_api.hpp"
+#include "isim/render/camera.hpp"
+#include "isim/render/renderer.hpp"
+#include "isim/render/scene.hpp"
+
+namespace isim::render {
+
+class GlSceneDrawer {
+ public:
+  // Compiles the shaders, uploads the meshes and creates the framebuffer object.
+  // Throws std::runtime_error with the GL log on failure.
+  GlSceneDrawer(const gl::Api* api, const CameraConfig& camera, const SceneConfig& scene);
+  // The context must be current.
+  ~GlSceneDrawer();
+  GlSceneDrawer(const GlSceneDrawer&) = delete;
+  GlSceneDrawer& operator=(const GlSceneDrawer&) = delete;
+
+  void Draw(const SceneState& state, const CameraPose& pose, cv::Mat* bgr);
+  std::string Description() const;
+
+ private:
+  struct Object {
+    int first_vertex = 0;
+    int vertex_count = 0;
+    Eigen::Vector3d translation_W = Eigen::Vector3d::Zero();  // NED, m
+    Eigen::Vector3d scale = Eigen::Vector3d::Ones();          // per axis
+    Eigen::Vector3f rgb = Eigen::Vector3f::Ones();
+  };
+  unsigned BuildProgram(const char* vs, const char* fs, const char* name);
+  void CheckGl(const char* where) const;
+
+  const gl::Api* gl_;
+  CameraConfig camera_;
+  Intrinsics K_;
+  SceneConfig scene_;
+  std::vector<Object> objects_;
+  unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
+  unsigned vao_mesh_ = 0, vbo_mesh_ = 0, vao_empty_ = 0;
+  unsigned prog_background_ = 0, prog_mesh_ = 0, prog_balloon_ = 0;
+};
+
+}  // namespace isim::render

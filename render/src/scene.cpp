@@ -1,0 +1,48 @@
+#include "isim/render/scene.hpp"
+
+#include <string>
+
+#include "isim/sim/errors.hpp"
+
+namespace isim::render {
+
+std::vector<DistractorConfig> DefaultDistractors() {
+  std::vector<DistractorConfig> d;
+  auto add = [&d](const std::string& kind, double n, double e, double h, double r,
+                  const Eigen::Vector3d& rgb) {
+    DistractorConfig c;
+    c.kind = kind;
+    c.base_W_m = {n, e, 0.0};
+    c.height_m = h;
+    c.radius_m = r;
+    c.rgb = rgb;
+    d.push_back(c);
+  };
+  add("tree", 58.0, -16.0, 10.0, 0.25, {0.16, 0.36, 0.12});
+  d.back().canopy_radius_m = 3.0;
+  add("tree", 75.0, 22.0, 12.0, 0.3, {0.20, 0.40, 0.15});
+  d.back().canopy_radius_m = 3.5;
+  add("pole", 45.0, 9.0, 9.0, 0.15, {0.62, 0.62, 0.64});           // grey
+  add("pole", 64.0, -3.0, 11.0, 0.18, {0.20, 0.32, 0.78});         // blue
+  add("pole", 42.0, -6.0, 12.0, 0.22, {0.55, 0.27, 0.17});         // reddish-brown, hue ~16 deg
+  add("sphere", 90.0, 6.0, 4.0, 0.8, {0.25, 0.35, 0.85});          // blue ball
+  return d;
+}
+
+void ValidateSceneConfig(const SceneConfig& s) {
+  if (!(s.sky.fog_end_m > s.sky.fog_start_m))
+    throw InputError("scene.sky.fog_end_m: must be greater than fog_start_m");
+  for (std::size_t i = 0; i < s.distractors.size(); ++i) {
+    const DistractorConfig& d = s.distractors[i];
+    const std::string key = "scene.distractors[" + std::to_string(i) + "]";
+    if (d.kind != "pole" && d.kind != "tree" && d.kind != "sphere")
+      throw InputError(key + ".kind: expected pole, tree or sphere, got '" + d.kind + "'");
+    if (!(d.height_m > 0.0) || !(d.radius_m > 0.0) || !(d.canopy_radius_m > 0.0))
+      throw InputError(key + ": height_m, radius_m and canopy_radius_m must be > 0");
+    if (d.kind == "sphere" && !(d.height_m >= 2.0 * d.radius_m))
+      throw InputError(key + ".height_m: a sphere needs height_m >= 2 radius_m");
+    if (!d.base_W_m.allFinite()) throw InputError(key + ".base_W_m: must be finite");
+  }
+}
+
+}  // namespace isim::render

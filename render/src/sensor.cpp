@@ -1,0 +1,141 @@
+#include "isim/render/sensor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "isim/sim/errors.hpp"
+
+namespace isim::render {
+
+CameraSensor::CameraSensor(const CameraConfig& camera, const SensorConfig& sensor,
+                           const SceneConfig& scene)
+    : CameraSensor(camera, sensor, scene,
+                   sensor.source == "render" ? CreateRenderer(sensor.render, camera, scene)
+                                             : nullptr) {}
+
+CameraSensor::CameraSensor(const CameraConfig& camera, const SensorConfig& sensor,
+                           const SceneConfig& scene, std::unique_ptr<Renderer> renderer)
+    : camera_(camera), config_(sensor), K_(IntrinsicsOf(camera)), renderer_(std::move(renderer)) {
+  ValidateSceneConfig(scene);
+  mode_ = ParseConversionMode(config_.conversion);
+  if (config_.source != "oracle" && config_.source != "render")
+    throw InputError("sensor.source: expected 'oracle' or 'render', got '" + config_.source + "'");
+  if (!(std::abs(config_.attitude_time_offset_s) <= 1.0))
+    throw InputError("sensor.attitude_time_offset_s: must be within [-1, 1] s");
+  if (config_.oracle.pixel_noise_px < 0.0 || config_.oracle.dropout_probability < 0.0 ||
+      config_.oracle.dropout_probability > 1.0)
+    throw InputError("sensor.oracle: pixel_noise_px must be >= 0 and dropout_probability in [0, 1]");
+  if (config_.source == "render") {
+    if (!renderer_) throw InvariantError("CameraSensor: source 'render' needs a renderer");
+    detector_ = std::make_unique<RedBalloonDetector>(config_.detector);
+  }
+}
+
+CameraSensor::~CameraSensor() = default;
+CameraSensor::CameraSensor(CameraSensor&&) noexcept = default;
+CameraSensor& CameraSensor::operator=(CameraSensor&&) noexcept = default;
+
+void CameraSensor::RecordAttitude(double t_s, const Eigen::Quaterniond& q_WB) {
+  if (!attitudes_.empty() && t_s < attitudes_.back().first)
+    throw InvariantError("CameraSensor::RecordAttitude: time went backwards");
+  if (!attitudes_.empty() && t_s == attitudes_.back().first) {
+    attitudes_.back().second = q_WB.normalized();
+  } else {
+    attitudes_.emplace_back(t_s, q_WB.normalized());
+  }
+  // Keep what pending frames (or the next one) may still ask for, plus one older entry.
+  const double oldest_needed =
+      (pending_.empty() ? t_s : pending_.front().out.capture_time_s) +
+      std::min(0.0, config_.attitude_time_offset_s) - 0.5;
+  while (attitudes_.size() >= 2 && attitudes_[1].first <= oldest_needed) attitudes_.pop_front();
+}
+
+Eigen::Quaterniond CameraSensor::AttitudeAt(double t) const {
+  if (attitudes_.empty()) return Eigen::Quaterniond::Identity();
+  if (t <= attitudes_.front().first) return attitudes_.front().second;
+  if (t >= attitudes_.back().first) return attitudes_.back().second;
+  const auto it = std::lower_bound(
+      attitudes_.begin(), attitudes_.end(), t,
+      [](const std::pair<double, Eigen::Quaterniond>& e, double v) { return e.first < v; });
+  const auto& b = *it;
+  const auto& a = *(it - 1);
+  const double s = (t - a.first) / (b.first - a.first);
+  return a.second.slerp(s, b.second);
+}
+
+void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
+  if (frames_ > 0 && sample.t_s < last_capture_time_s_)
+    throw InvariantError("CameraSensor::Capture: time went backwards");
+  last_capture_time_s_ = sample.t_s;
+  const CameraPose pose = StrapdownPose(camera_, sample.q_WB, sample.p_WB_W);
+  SceneState state;
+  state.target_present = sample.target_present;
+  state.p_WT_W = sample.p_WT_W;
+  state.target_radius_m = sample.target_radius_m;
+
+  Pending p;
+  SensorOutput& out = p.out;
+  out.has_frame = true;
+  out.frame_index = frames_++;
+  out.capture_time_s = sample.t_s;
+  out.available_time_s = sample.t_s + camera_.latency_s;
+  if (config_.source == "oracle") {
+    out.strapdown = OracleDetect(config_.oracle, K_, pose, state, rng);
+  } else {
+    renderer_->Render(state, pose, &frame_);
+    out.strapdown = detector_->Detect(frame_);
+    if (config_.keep_frames) frame_.copyTo(last_frame_);
+  }
+  out.p_bar_s = PixelToNormalised(K_, out.strapdown.centre_px);
+  // Ground truth in the gimbal frame at capture time.
+  const PointProjection truth =
+      ProjectPoint(K_, GimbalPose(sample.q_WB, sample.p_WB_W), sample.p_WT_W);
+  out.c_z_true_m = truth.depth_m;
+  out.p_bar_g_true = truth.p_bar;
+
+  if (!attitudes_.empty() && attitudes_.back().first > sample.t_s) {
+    // The runner recorded attitudes ahead of this capture; keep the history as it is.
+  } else {
+    RecordAttitude(sample.t_s, sample.q_WB);
+  }
+  pending_.push_back(std::move(p));
+  next_capture_time_s_ = sample.t_s + 1.0 / camera_.rate_hz;
+}
+
+void CameraSensor::Finish(SensorOutput* out) const {
+  out->attitude_time_s = out->capture_time_s + config_.attitude_time_offset_s;
+  out->q_WB_used = AttitudeAt(out->attitude_time_s);
+  const GimbalConversion conv = ConvertToGimbal(camera_, out->q_WB_used, out->p_bar_s, mode_);
+  out->strapdown_angles = conv.strapdown_angles;
+  out->detected = out->strapdown.detected && conv.ok;
+  if (out->detected) {
+    out->p_bar_g = conv.p_bar_g;
+    out->p_g_px = K_.focal_px * conv.p_bar_g;
+  }
+}
+
+SensorOutput CameraSensor::Latest(double t_s) {
+  while (!pending_.empty() && pending_.front().out.available_time_s <= t_s + 1e-12) {
+    current_ = pending_.front().out;
+    pending_.pop_front();
+    Finish(&current_);
+  }
+  return current_;
+}
+
+cv::Mat RenderSnapshot(const CameraConfig& camera, const SensorConfig& sensor,
+                       const SceneConfig& scene, const WorldSample& sample, Detection* detection) {
+  std::unique_ptr<Renderer> renderer = CreateRenderer(sensor.render, camera, scene);
+  SceneState state;
+  state.target_present = sample.target_present;
+  state.p_WT_W = sample.p_WT_W;
+  state.target_radius_m = sample.target_radius_m;
+  cv::Mat frame = renderer->Render(state, StrapdownPose(camera, sample.q_WB, sample.p_WB_W));
+  RedBalloonDetector detector(sensor.detector);
+  const Detection d = detector.Detect(frame);
+  DrawDetectionOverlay(&frame, d, IntrinsicsOf(camera));
+  if (detection != nullptr) *detection = d;
+  return frame;
+}
+
+}  // namespace isim::render

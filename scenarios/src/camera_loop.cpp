@@ -1,0 +1,33 @@
+#include "isim/scenarios/camera_loop.hpp"
+
+#include <cmath>
+
+namespace isim::scenarios {
+
+render::WorldSample MakeWorldSample(const Scenario& s, double t_s, const sim::PlantState& x) {
+  render::WorldSample w;
+  w.t_s = t_s;
+  w.p_WB_W = x.p_W_m;
+  w.q_WB = x.q_WB.normalized();
+  w.target_present = s.target.present;
+  w.p_WT_W = s.target.position_ned_m;
+  w.target_radius_m = s.target.radius_m;
+  return w;
+}
+
+CameraObserver::CameraObserver(const Scenario& s, std::uint64_t seed)
+    : s_(s),
+      sensor_(std::make_unique<render::CameraSensor>(s.camera, s.sensor, s.scene)),
+      rng_(seed),
+      rate_hz_(static_cast<int>(std::lround(s.camera.rate_hz))) {}
+
+std::optional<sim::Termination> CameraObserver::Tick(const sim::TickContext& ctx) {
+  const sim::PlantState& x = *ctx.truth;
+  sensor_->RecordAttitude(ctx.t_s, x.q_WB.normalized());
+  while (sensor_->NextCaptureTime() <= ctx.t_s + 1e-9)
+    sensor_->Capture(MakeWorldSample(s_, sensor_->NextCaptureTime(), x), &rng_);
+  track_.push_back(sensor_->Latest(ctx.t_s));
+  return std::nullopt;
+}
+
+}  // namespace isim::scenarios

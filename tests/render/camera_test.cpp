@@ -1,0 +1,209 @@
+// Projection of points and spheres, against hand-computed values.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "isim/render/camera.hpp"
+#include "isim/sim/errors.hpp"
+
+namespace isim::render {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Quaterniond Yaw(double yaw_rad) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+}
+
+TEST(CameraModel, DefaultsArePaperCamera) {
+  const CameraConfig c;
+  const Intrinsics K = IntrinsicsOf(c);
+  EXPECT_EQ(K.width_px, 1280);
+  EXPECT_EQ(K.height_px, 720);
+  EXPECT_DOUBLE_EQ(K.focal_px, 640.0);
+  EXPECT_DOUBLE_EQ(K.cx_px, 639.5);
+  EXPECT_DOUBLE_EQ(K.cy_px, 359.5);
+  EXPECT_DOUBLE_EQ(c.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(c.mount_rpy_deg.y(), 15.0);
+}
+
+TEST(CameraModel, PointOnOpticalAxisOfUnpitchedCameraHitsPrincipalPoint) {
+  CameraConfig c;
+  c.mount_rpy_deg.setZero();
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), {0, 0, -10});
+  const PointProjection p = ProjectPoint(K, pose, {10, 0, -10});
+  ASSERT_TRUE(p.visible());
+  EXPECT_NEAR(p.depth_m, 10.0, 1e-12);
+  EXPECT_NEAR(p.pixel_px.x(), 639.5, 1e-9);
+  EXPECT_NEAR(p.pixel_px.y(), 359.5, 1e-9);
+  // 1 m right and 0.5 m down at 10 m: p̄ = (0.1, 0.05), pixels = centre + 640 p̄.
+  const PointProjection q = ProjectPoint(K, pose, {10, 1, -9.5});
+  EXPECT_NEAR(q.p_bar.x(), 0.1, 1e-12);
+  EXPECT_NEAR(q.p_bar.y(), 0.05, 1e-12);
+  EXPECT_NEAR(q.pixel_px.x(), 639.5 + 64.0, 1e-9);
+  EXPECT_NEAR(q.pixel_px.y(), 359.5 + 32.0, 1e-9);
+}
+
+TEST(CameraModel, PitchedMountFacingEastHandComputed) {
+  // Body level, facing east. The optical axis points east and 15° up; camera x points south;
+  // camera y = (0, sin α, cos α) in NED (down and a little east).
+  const CameraConfig c;  // mount pitch 15°
+  const Intrinsics K = IntrinsicsOf(c);
+  const double a = 15.0 * kDeg;
+  const CameraPose pose = StrapdownPose(c, Yaw(90.0 * kDeg), Eigen::Vector3d::Zero());
+  const Eigen::Vector3d p_W(-2.0, 20.0, -5.0);  // 2 m south, 20 m east, 5 m up
+  const double x = 2.0;
+  const double y = 20.0 * std::sin(a) - 5.0 * std::cos(a);
+  const double z = 20.0 * std::cos(a) + 5.0 * std::sin(a);
+  const PointProjection p = ProjectPoint(K, pose, p_W);
+  ASSERT_TRUE(p.visible());
+  EXPECT_NEAR(p.depth_m, z, 1e-12);
+  EXPECT_NEAR(p.pixel_px.x(), 639.5 + 640.0 * x / z, 1e-9);
+  EXPECT_NEAR(p.pixel_px.y(), 359.5 + 640.0 * y / z, 1e-9);
+}
+
+TEST(CameraModel, HorizonOfLevelPitchedCameraIsAboveCentreByTanAlpha) {
+  // A far point on the horizon straight ahead sits tan(15°) f above the image centre.
+  const CameraConfig c;
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), {0, 0, -10});
+  const PointProjection p = ProjectPoint(K, pose, {1e5, 0, -10});
+  ASSERT_TRUE(p.visible());
+  EXPECT_NEAR(p.pixel_px.y(), 359.5 + 640.0 * std::tan(15.0 * kDeg), 1e-6);
+  EXPECT_NEAR(p.pixel_px.x(), 639.5, 1e-9);
+}
+
+TEST(CameraModel, MountOffsetMovesCameraCentreInBodyFrame) {
+  CameraConfig c;
+  c.mount_rpy_deg.setZero();
+  c.mount_offset_B_m = {0.1, 0.0, 0.05};  // 10 cm forward, 5 cm down
+  const CameraPose pose = StrapdownPose(c, Yaw(90.0 * kDeg), {1, 2, -3});
+  EXPECT_NEAR((pose.p_WC_W - Eigen::Vector3d(1.0, 2.1, -2.95)).norm(), 0.0, 1e-12);
+}
+
+TEST(CameraModel, MountRollRotatesImage) {
+  // Mount rolled 90° about body x: camera x = body down, camera y = body left, so a point to
+  // the body's right appears above the image centre.
+  CameraConfig c;
+  c.mount_rpy_deg = {90.0, 0.0, 0.0};
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  const PointProjection p = ProjectPoint(K, pose, {10, 1, 0});
+  EXPECT_NEAR(p.p_bar.x(), 0.0, 1e-12);
+  EXPECT_NEAR(p.p_bar.y(), -0.1, 1e-12);
+}
+
+TEST(CameraModel, PointsBehindCameraAreInvisible) {
+  const CameraConfig c;
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(-10, 0, 0), Eigen::Vector3d(-1, 0.01, 0.01),
+                                   Eigen::Vector3d(0, 5, 1.0)}) {
+    const PointProjection q = ProjectPoint(K, pose, p);
+    EXPECT_FALSE(q.in_front) << p.transpose();
+    EXPECT_FALSE(q.visible()) << p.transpose();
+  }
+}
+
+TEST(CameraModel, PointsOutsideImageAreInvisible) {
+  CameraConfig c;
+  c.mount_rpy_deg.setZero();
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  // p̄_x = 1.1 → u = 639.5 + 704 > 1279.5.
+  const PointProjection right = ProjectPoint(K, pose, {10, 11, 0});
+  EXPECT_TRUE(right.in_front);
+  EXPECT_FALSE(right.in_image);
+  EXPECT_FALSE(right.visible());
+  // p̄_y = -0.6 → v = 359.5 - 384 < -0.5.
+  EXPECT_FALSE(ProjectPoint(K, pose, {10, 0, -6}).visible());
+  // Edges: u = -0.5 is inside, u = width - 0.5 is outside.
+  EXPECT_TRUE(InsideImage(K, {-0.5, 0.0}));
+  EXPECT_FALSE(InsideImage(K, {1279.5, 0.0}));
+  EXPECT_TRUE(InsideImage(K, {1279.49, 719.49}));
+  EXPECT_FALSE(InsideImage(K, {0.0, 719.5}));
+}
+
+TEST(CameraModel, PrincipalPointFromConfig) {
+  CameraConfig c;
+  c.mount_rpy_deg.setZero();
+  c.principal_point_centred = false;
+  c.cx_px = 600.0;
+  c.cy_px = 400.0;
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  const PointProjection p = ProjectPoint(K, pose, {10, 0, 0});
+  EXPECT_NEAR(p.pixel_px.x(), 600.0, 1e-12);
+  EXPECT_NEAR(p.pixel_px.y(), 400.0, 1e-12);
+  EXPECT_NEAR((PixelToNormalised(K, NormalisedToPixel(K, {0.3, -0.2})) -
+               Eigen::Vector2d(0.3, -0.2)).norm(), 0.0, 1e-15);
+}
+
+TEST(CameraModel, BadConfigThrowsInputError) {
+  CameraConfig c;
+  c.far_m = c.near_m;
+  EXPECT_THROW(IntrinsicsOf(c), InputError);
+  c = CameraConfig();
+  c.focal_px = 0.0;
+  EXPECT_THROW(IntrinsicsOf(c), InputError);
+}
+
+TEST(SphereImage, OnAxisSphereIsCircleOfTangentHalfAngle) {
+  CameraConfig c;
+  c.mount_rpy_deg.setZero();
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  const double d = 5.0, r = 0.15;
+  const SphereImage s = ProjectSphere(K, pose, {d, 0, 0}, r);
+  ASSERT_TRUE(s.valid);
+  const double radius_px = 640.0 * r / std::sqrt(d * d - r * r);  // f tan(asin(r/d))
+  EXPECT_NEAR(s.semi_axes_px.x(), radius_px, 1e-9);
+  EXPECT_NEAR(s.semi_axes_px.y(), radius_px, 1e-9);
+  EXPECT_NEAR(s.centre_px.x(), 639.5, 1e-9);
+  EXPECT_NEAR(s.centre_px.y(), 359.5, 1e-9);
+  EXPECT_NEAR(s.area_px2, M_PI * radius_px * radius_px, 1e-6);
+  EXPECT_NEAR(s.bbox_px(0), 639.5 - radius_px, 1e-9);
+  EXPECT_NEAR(s.bbox_px(3), 359.5 + radius_px, 1e-9);
+}
+
+TEST(SphereImage, OffAxisEllipseCentreLiesOutsideCentreProjection) {
+  // Sphere in the horizontal plane at angle β right of the axis: its image spans
+  // u = f tan(β ± ρ), sin ρ = r / d; the ellipse centre is the mid-point, beyond f tan β.
+  CameraConfig c;
+  c.mount_rpy_deg.setZero();
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  const double d = 2.0, r = 0.15, beta = 40.0 * kDeg, rho = std::asin(r / d);
+  const SphereImage s = ProjectSphere(K, pose, {d * std::cos(beta), d * std::sin(beta), 0}, r);
+  ASSERT_TRUE(s.valid);
+  const double u_lo = 640.0 * std::tan(beta - rho), u_hi = 640.0 * std::tan(beta + rho);
+  EXPECT_NEAR(s.centre_px.x(), 639.5 + 0.5 * (u_lo + u_hi), 1e-9);
+  EXPECT_NEAR(s.semi_axes_px.x(), 0.5 * (u_hi - u_lo), 1e-9);
+  EXPECT_NEAR(s.angle_rad, 0.0, 1e-9);
+  EXPECT_NEAR(s.centre_projection_px.x(), 639.5 + 640.0 * std::tan(beta), 1e-9);
+  EXPECT_GT(s.centre_px.x(), s.centre_projection_px.x() + 1.0);
+  EXPECT_NEAR(s.centre_px.y(), 359.5, 1e-9);
+}
+
+TEST(SphereImage, SphereCrossingCameraPlaneIsNotAnEllipse) {
+  const CameraConfig c;
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  EXPECT_FALSE(ProjectSphere(K, pose, pose.R_WC * Eigen::Vector3d(0.5, 0, 0.1), 0.15).valid);
+  EXPECT_FALSE(ProjectSphere(K, pose, pose.R_WC * Eigen::Vector3d(0, 0, -3), 0.15).valid);
+}
+
+TEST(Rotation, RpyRoundTrip) {
+  for (double r : {-2.0, -0.3, 0.0, 0.7})
+    for (double p : {-1.2, 0.0, 0.4})
+      for (double y : {-3.0, 0.0, 1.5}) {
+        const Eigen::Vector3d rpy = RpyFromRotation(RotationFromRpy(r, p, y));
+        EXPECT_NEAR(rpy.x(), r, 1e-12);
+        EXPECT_NEAR(rpy.y(), p, 1e-12);
+        EXPECT_NEAR(rpy.z(), y, 1e-12);
+      }
+}
+
+}  // namespace
+}  // namespace isim::render

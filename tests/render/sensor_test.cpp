@@ -1,0 +1,162 @@
+// The camera sensor in the loop (oracle source; the rendered source is in render_gl_test).
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "isim/render/sensor.hpp"
+#include "isim/sim/errors.hpp"
+
+namespace isim::render {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Quaterniond Rolling(double t) {
+  return Eigen::Quaterniond(RotationFromRpy(20.0 * kDeg * std::sin(2.0 * t), -5.0 * kDeg, 0.3));
+}
+
+WorldSample Sample(double t) {
+  WorldSample s;
+  s.t_s = t;
+  s.p_WB_W = {0, 0, -10};
+  s.q_WB = Rolling(t);
+  s.p_WT_W = s.p_WB_W + 30.0 * Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0.0);
+  return s;
+}
+
+TEST(CameraSensor, OutputArrivesAfterLatencyAtCameraRate) {
+  CameraConfig cam;
+  cam.latency_s = 0.15;
+  SensorConfig cfg;
+  CameraSensor sensor(cam, cfg, SceneConfig{});
+  std::mt19937_64 rng(1);
+  std::vector<double> captures;
+  long last_frame = -1;
+  for (int k = 0; k <= 100; ++k) {  // 100 Hz loop for 1 s
+    const double t = 0.01 * k;
+    while (sensor.NextCaptureTime() <= t + 1e-9) {
+      captures.push_back(sensor.NextCaptureTime());
+      sensor.Capture(Sample(sensor.NextCaptureTime()), &rng);
+    }
+    const SensorOutput out = sensor.Latest(t);
+    if (t < 0.15 - 1e-9) {
+      EXPECT_FALSE(out.has_frame) << t;
+      continue;
+    }
+    ASSERT_TRUE(out.has_frame) << t;
+    // Newest frame whose capture + latency <= t.
+    const long expected = static_cast<long>(std::floor((t - 0.15) * 10.0 + 1e-6));
+    EXPECT_EQ(out.frame_index, expected) << t;
+    EXPECT_NEAR(out.capture_time_s, 0.1 * expected, 1e-9);
+    EXPECT_NEAR(out.available_time_s, out.capture_time_s + 0.15, 1e-12);
+    EXPECT_LE(out.available_time_s, t + 1e-9);
+    EXPECT_GE(out.frame_index, last_frame);
+    last_frame = out.frame_index;
+  }
+  ASSERT_EQ(captures.size(), 11u);
+  EXPECT_NEAR(captures[10], 1.0, 1e-9);
+}
+
+TEST(CameraSensor, ReportsGimbalCoordinatesOfTargetOnGimbalAxis) {
+  CameraConfig cam;
+  SensorConfig cfg;
+  cfg.conversion = "exact";
+  CameraSensor sensor(cam, cfg, SceneConfig{});
+  std::mt19937_64 rng(1);
+  for (int k = 0; k < 10; ++k) {
+    const WorldSample s = Sample(0.1 * k + 0.05);
+    sensor.Capture(s, &rng);
+    const SensorOutput out = sensor.Latest(s.t_s);
+    ASSERT_TRUE(out.detected);
+    // Ellipse centre vs sphere-centre direction: at 30 m the difference is far below a pixel.
+    EXPECT_LT(640.0 * out.p_bar_g.norm(), 0.05) << k;
+    EXPECT_NEAR(out.c_z_true_m, 30.0, 1e-9);
+    EXPECT_LT(out.p_bar_g_true.norm(), 1e-12);
+    EXPECT_EQ(out.q_WB_used.coeffs(), s.q_WB.normalized().coeffs());
+    EXPECT_NEAR((out.p_g_px - 640.0 * out.p_bar_g).norm(), 0.0, 1e-12);
+    // The strapdown coordinates themselves move with the roll.
+    if (std::abs(std::sin(2.0 * s.t_s)) > 0.3) {
+      EXPECT_GT(out.p_bar_s.norm(), 0.05);
+    }
+  }
+}
+
+TEST(CameraSensor, AttitudeTimeOffsetUsesLaterAttitude) {
+  CameraConfig cam;
+  cam.latency_s = 0.1;
+  SensorConfig cfg;
+  cfg.attitude_time_offset_s = 0.04;
+  cfg.conversion = "exact";
+  CameraSensor sensor(cam, cfg, SceneConfig{});
+  std::mt19937_64 rng(1);
+  int checked = 0;
+  for (int k = 0; k <= 200; ++k) {  // 200 Hz attitude
+    const double t = 0.005 * k;
+    sensor.RecordAttitude(t, Rolling(t));
+    while (sensor.NextCaptureTime() <= t + 1e-9) sensor.Capture(Sample(sensor.NextCaptureTime()), &rng);
+    const SensorOutput out = sensor.Latest(t);
+    if (!out.has_frame) continue;
+    EXPECT_NEAR(out.attitude_time_s, out.capture_time_s + 0.04, 1e-12);
+    // Slerp between 5 ms samples of a smooth roll: within 1e-4 rad of the true attitude.
+    EXPECT_LT(out.q_WB_used.angularDistance(Rolling(out.attitude_time_s)), 1e-4);
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(CameraSensor, DesynchronisedAttitudeShiftsGimbalCoordinates) {
+  // The frame is converted when it becomes available, so a later attitude needs latency.
+  CameraConfig cam;
+  cam.latency_s = 0.05;
+  SensorConfig sync, late;
+  sync.conversion = late.conversion = "exact";
+  late.attitude_time_offset_s = 0.05;
+  CameraSensor a(cam, sync, SceneConfig{}), b(cam, late, SceneConfig{});
+  std::mt19937_64 rng(1);
+  double worst_sync = 0, worst_late = 0;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.01 * k;
+    a.RecordAttitude(t, Rolling(t));
+    b.RecordAttitude(t, Rolling(t));
+    while (a.NextCaptureTime() <= t + 1e-9) a.Capture(Sample(a.NextCaptureTime()), &rng);
+    while (b.NextCaptureTime() <= t + 1e-9) b.Capture(Sample(b.NextCaptureTime()), &rng);
+    worst_sync = std::max(worst_sync, a.Latest(t).p_g_px.norm());
+    worst_late = std::max(worst_late, b.Latest(t).p_g_px.norm());
+  }
+  EXPECT_LT(worst_sync, 0.05);
+  // 40 deg/s roll rate x 50 ms = 2 deg of roll error, on a target ~15 deg off the camera axis.
+  EXPECT_GT(worst_late, 1.0);
+}
+
+TEST(CameraSensor, BadConfigIsInputError) {
+  SensorConfig cfg;
+  cfg.conversion = "approximate";
+  EXPECT_THROW(CameraSensor(CameraConfig{}, cfg, SceneConfig{}), InputError);
+  cfg = SensorConfig{};
+  cfg.source = "lidar";
+  EXPECT_THROW(CameraSensor(CameraConfig{}, cfg, SceneConfig{}), InputError);
+}
+
+TEST(CameraSensor, NullRendererPathDetectsLikeTheOracle) {
+  // The "render" source through the no-GL back-end: same answer as the oracle within a pixel.
+  CameraConfig cam;
+  SensorConfig oracle_cfg, render_cfg;
+  render_cfg.source = "render";
+  render_cfg.render.backend = "null";
+  CameraSensor oracle(cam, oracle_cfg, SceneConfig{}), rendered(cam, render_cfg, SceneConfig{});
+  std::mt19937_64 rng(1);
+  for (int k = 0; k < 5; ++k) {
+    WorldSample s = Sample(0.1 * k);
+    s.p_WT_W = s.p_WB_W + Eigen::Vector3d(12.0, 1.0 + 0.3 * k, -2.0);
+    oracle.Capture(s, &rng);
+    rendered.Capture(s, &rng);
+    const SensorOutput o = oracle.Latest(s.t_s), r = rendered.Latest(s.t_s);
+    ASSERT_TRUE(o.detected && r.detected);
+    EXPECT_LT((o.strapdown.centre_px - r.strapdown.centre_px).norm(), 0.5);
+    EXPECT_LT((o.p_g_px - r.p_g_px).norm(), 0.6);
+  }
+}
+
+}  // namespace
+}  // namespace isim::render
