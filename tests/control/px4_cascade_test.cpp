@@ -389,6 +389,44 @@ TEST(Px4VelocityControl, AccelerationDecoupleChangesTilt) {
   EXPECT_NEAR(TiltOf(cpl.attitude_setpoint().thrust_W), std::atan2(a.x(), kG - a.z()), 1e-12);
 }
 
+// Reset clears integrators, filters and the latched yaw but keeps the setpoint.
+TEST(Px4VelocityControl, ResetClearsState) {
+  Px4Params p;
+  Px4Cascade c(p);
+  c.SetOffboardSetpoint(Sp(Eigen::Vector3d(2.0, 0.0, -0.5), kNaN, 0.4));
+  VehicleEstimate est = Est(Eigen::Vector3d(0.0, 1.0, 0.0), Rot(0.2, Eigen::Vector3d::UnitX()),
+                            Eigen::Vector3d(0.3, 0.0, 0.0));
+  for (int k = 0; k < 50; ++k) {
+    est.v_W_mps.y() = 1.0 + 0.05 * k;  // accelerating: non-zero velocity derivative
+    est.w_B_radps.x() = 0.3 + 0.01 * k;
+    c.UpdateVelocity(est, kVelDt);
+    c.UpdateAttitude(est);
+    c.UpdateRate(est, kRateDt);
+  }
+  ASSERT_GT(c.velocity_derivative().norm(), 1.0);
+  ASSERT_GT(c.angular_acceleration().norm(), 1.0);
+  ASSERT_GT(c.velocity_integral().norm(), 0.0);
+  ASSERT_GT(c.rate_integral().norm(), 0.0);
+  c.Reset();
+  EXPECT_EQ(c.velocity_integral().norm(), 0.0);
+  EXPECT_EQ(c.rate_integral().norm(), 0.0);
+  EXPECT_EQ(c.velocity_derivative().norm(), 0.0);
+  EXPECT_EQ(c.angular_acceleration().norm(), 0.0);
+  EXPECT_EQ(c.torque_setpoint().norm(), 0.0);
+  EXPECT_DOUBLE_EQ(c.offboard_setpoint().v_W_mps.x(), 2.0);
+  // A fresh run from Reset reproduces a fresh cascade exactly.
+  Px4Cascade fresh(p);
+  fresh.SetOffboardSetpoint(Sp(Eigen::Vector3d(2.0, 0.0, -0.5), kNaN, 0.4));
+  for (Px4Cascade* x : {&c, &fresh}) {
+    x->UpdateVelocity(est, kVelDt);
+    x->UpdateAttitude(est);
+    x->UpdateRate(est, kRateDt);
+  }
+  EXPECT_EQ(c.yaw_setpoint_used(), fresh.yaw_setpoint_used());
+  EXPECT_EQ((c.torque_setpoint() - fresh.torque_setpoint()).norm(), 0.0);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(c.mixer_output().u[i], fresh.mixer_output().u[i]);
+}
+
 // Parameters that cannot work are rejected with an InputError.
 TEST(Px4VelocityControl, InvalidParamsThrow) {
   Px4Params p;
@@ -436,6 +474,16 @@ TEST(Px4ControlMath, ThrustToAttitudeBodyZAndYaw) {
       }
     }
   }
+  // Upside down (thrust pointing down): the nose still points along the yaw setpoint.
+  for (double yaw : {0.0, 0.7, -2.0}) {
+    const Eigen::Quaterniond inv = detail::ThrustToAttitude(Eigen::Vector3d(0.05, 0.0, 0.5), yaw);
+    const Eigen::Vector3d x_b = inv * Eigen::Vector3d::UnitX();
+    EXPECT_GT(x_b.head<2>().normalized().dot(Eigen::Vector2d(std::cos(yaw), std::sin(yaw))),
+              1.0 - 1e-12);
+    EXPECT_NEAR(((inv * Eigen::Vector3d::UnitZ()) + Eigen::Vector3d(0.05, 0.0, 0.5).normalized())
+                    .norm(),
+                0.0, 1e-12);
+  }
   const Eigen::Quaterniond level = detail::ThrustToAttitude(Eigen::Vector3d::Zero(), 0.4);
   EXPECT_NEAR(AngleBetween(level, Rot(0.4, Eigen::Vector3d::UnitZ())), 0.0, 1e-12);
   // Degenerate horizontal thrust still gives a valid rotation with the right body z.
@@ -472,6 +520,19 @@ TEST(Px4AttitudeControl, ZeroErrorZeroRate) {
       EXPECT_NEAR(c.rate_setpoint().norm(), 0.0, 1e-12);
     }
   }
+}
+
+// Upside down against a level setpoint (opposite thrust axes: the full setpoint is used): the
+// canonical error gives the same rate setpoint for both signs of the estimate quaternion.
+TEST(Px4AttitudeControl, UpsideDownErrorIndependentOfQuaternionSign) {
+  Px4Params p;
+  p.MC_ROLLRATE_MAX = 1000.0;
+  const Eigen::Quaterniond q(0.0, 1.0, 0.0, 0.0);  // 180 deg about x
+  const Eigen::Vector3d a = AttitudeRates(p, q);
+  const Eigen::Vector3d b = AttitudeRates(p, Eigen::Quaterniond(0.0, -1.0, 0.0, 0.0));
+  EXPECT_NEAR((a - b).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(std::abs(a.x()), p.MC_ROLL_P * 2.0, 1e-12);  // 2 sin(90 deg) * P
+  EXPECT_NEAR(a.tail<2>().norm(), 0.0, 1e-12);
 }
 
 // A pure roll (pitch) error gives MC_ROLL_P (MC_PITCH_P) * 2 sin(err/2) on that axis only.
@@ -755,6 +816,9 @@ TEST(Px4Allocation, DesaturationSweep) {
               EXPECT_LE(std::abs(got[a]), std::abs(cmd[a]) + 1e-12) << "axis " << a << " grew";
             }
           }
+          if (tau.z() == 0.0) {
+            EXPECT_LE(got[0], t + 1e-12) << "thrust added";
+          }
           const Eigen::Vector2d c2 = cmd.segment<2>(1), g2 = got.segment<2>(1);
           EXPECT_GE(c2.dot(g2), -1e-12);
           // Torques fit in the range once the thrust is cut: roll/pitch exactly as commanded.
@@ -792,6 +856,17 @@ TEST(Px4Allocation, SequentialDesaturationCutsRollBeforePitch) {
   EXPECT_NEAR(got[2], 0.5, 1e-12);                        // pitch kept
   EXPECT_NEAR(m.u[2], 1.0, 1e-12);
   EXPECT_NEAR(m.u[3], 0.0, 1e-12);
+}
+
+// Without airmode the allocator never adds thrust to make room: at low thrust the roll is
+// cut instead (0.1 thrust fits at most 0.1/sqrt(1/2) roll).
+TEST(Px4Allocation, NeverAddsThrustWithoutAirmode) {
+  const MixerOutput m = detail::MixQuadX(0.1, Eigen::Vector3d(0.5, 0.0, 0.0));
+  const Eigen::Vector4d got = detail::QuadXAchieved(m.u);
+  EXPECT_NEAR(got[0], 0.1, 1e-12);
+  EXPECT_NEAR(got[1], 0.1 / std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(m.u[0], 0.0, 1e-12);
+  EXPECT_NEAR(m.u[1], 0.2, 1e-12);
 }
 
 // Yaw gets 15 % headroom above full thrust, then thrust is cut to bring rotors back to 1.

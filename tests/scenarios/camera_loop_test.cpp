@@ -19,7 +19,7 @@ std::vector<render::SensorOutput> Track(Scenario s, const std::string& source) {
 }
 
 TEST(CameraLoop, RenderedTrackMatchesOracleInGimbalCoordinates) {
-  const Scenario s = LoadScenario(std::string(ISIM_TEST_DATA) + "/flyby.yaml");
+  const Scenario s = LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/camera_flyby.yaml");
   const auto rendered = Track(s, "render"), oracle = Track(s, "oracle");
   ASSERT_EQ(rendered.size(), oracle.size());
   ASSERT_EQ(rendered.size(), 81u);  // 10 Hz over 8 s, both ends

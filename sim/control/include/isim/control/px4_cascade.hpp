@@ -67,8 +67,9 @@ class Px4Cascade {
   // attitude estimate gives a zero rate setpoint.
   void UpdateAttitude(const VehicleEstimate& est);
   // Rate loop + allocation. Returns rotor commands. dt is clamped to [1.25e-4, 0.02] (PX4
-  // mc_rate_control; NaN dt -> 1.25e-4). The rate integral uses the previous tick's
-  // saturation flags and is frozen while est.landed.
+  // mc_rate_control; NaN dt -> 1.25e-4). Gyro (IMU_GYRO_CUTOFF), gyro derivative
+  // (IMU_DGYRO_CUTOFF) and yaw torque (MC_YAW_TQ_CUTOFF) low-passes are first order. The rate
+  // integral uses the previous tick's saturation flags and is frozen while est.landed.
   const MixerOutput& UpdateRate(const VehicleEstimate& est, double dt_s);
 
   // Latest internals, for logging and tests.
@@ -130,10 +131,13 @@ class Px4Cascade {
 
 // Building blocks, exposed for unit tests (each is pure).
 namespace detail {
-// PX4 ControlMath::limitTilt: limit body_unit (desired body z-up in NED) to max_tilt_rad.
+// PX4 ControlMath::limitTilt: limit the angle between unit vectors body_unit and world_unit to
+// max_tilt_rad, keeping the tilt direction. The velocity loop passes the desired body z axis
+// (FRD, pointing down: normalize(-a_x, -a_y, g)) and world_unit = (0, 0, 1).
 Eigen::Vector3d LimitTilt(const Eigen::Vector3d& body_unit, const Eigen::Vector3d& world_unit,
                           double max_tilt_rad);
-// PX4 ControlMath::bodyzToAttitude / thrustToAttitude.
+// PX4 ControlMath::bodyzToAttitude / thrustToAttitude: attitude whose body z is
+// -thrust_W/|thrust_W| (level if |thrust_W| ~ 0) with heading yaw_sp_rad (NaN -> 0), canonical.
 Eigen::Quaterniond ThrustToAttitude(const Eigen::Vector3d& thrust_W, double yaw_sp_rad);
 // Quad-X sequential desaturation (MC_AIRMODE 0). Non-finite inputs are treated as 0.
 // Saturation rule: axis a is saturated positively when some rotor whose mix coefficient for a
@@ -141,7 +145,7 @@ Eigen::Quaterniond ThrustToAttitude(const Eigen::Vector3d& thrust_W, double yaw_
 // that rotor cannot move further in the direction +a needs; negatively likewise, mirrored.
 MixerOutput MixQuadX(double thrust_norm, const Eigen::Vector3d& torque_norm);
 
-// Mix matrix of spec section 5: u = kMix * (T, tau_x, tau_y, tau_z).
+// Mix matrix of spec section 5: u = QuadXMixMatrix() * (T, tau_x, tau_y, tau_z).
 Eigen::Matrix4d QuadXMixMatrix();
 // Inverse of the mix: (T, tau_x, tau_y, tau_z) produced by rotor commands u.
 Eigen::Vector4d QuadXAchieved(const std::array<double, 4>& u);

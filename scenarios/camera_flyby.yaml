@@ -1,6 +1,7 @@
-# A scripted flight past a balloon (camera-in-the-loop test): from hover 10 m up, fly north at
-# 8 m/s, passing 2 m to the left of and 1 m below the balloon, yawing slowly.
-name: flyby
+# A scripted flight past a balloon, seen by the rendered camera (the camera-in-the-loop test):
+# from hover 10 m up, fly north at 8 m/s, passing the balloon 2 m to its left and 1 m below it
+# (the balloon is 2 m east and 1 m up of the flight line), yawing slowly.
+name: camera_flyby
 vehicle: vehicles/paper_quad.yaml
 duration_s: 8
 initial: {position_ned_m: [0, 0, -10]}
