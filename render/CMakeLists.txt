@@ -5,6 +5,7 @@
 add_library(isim_render
   src/camera.cpp
   src/gimbal.cpp
+  src/image_jacobian.cpp
   src/scene.cpp
   src/renderer.cpp
   src/detector.cpp

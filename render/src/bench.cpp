@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 
 #include "isim/render/camera.hpp"
 #include "isim/render/detector.hpp"
@@ -39,6 +40,13 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+// Process CPU time (all threads), s.
+double CpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 }  // namespace
 
 RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) {
@@ -47,7 +55,8 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
   result.lp_num_threads = lp ? lp : "";
   const std::vector<std::string> backends =
       options.backends.empty() ? AvailableGlBackends() : options.backends;
-  const SceneConfig scene;
+  SceneConfig scene;
+  if (options.plain_ground) scene.ground.pattern = "plain";
   const int n = std::max(1, options.frames);
   for (const std::string& name : backends) {
     BackendBenchmark b;
@@ -84,11 +93,13 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
         detector.Detect(frame);
       }
       auto t0 = Clock::now();
+      double c0 = CpuSeconds();
       for (int i = 0; i < n; ++i) {
         ScriptedFrame(i, cam, &pose, &state);
         r->Render(state, pose, &frame);
       }
       b.render_fps_1280x720 = n / Seconds(t0, Clock::now());
+      b.render_cpu_ms_1280x720 = 1e3 * (CpuSeconds() - c0) / n;
 
       std::vector<cv::Mat> stored;
       for (int i = 0; i < 16; ++i) {
@@ -97,8 +108,10 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
       }
       int hits = 0;
       t0 = Clock::now();
+      c0 = CpuSeconds();
       for (int i = 0; i < n; ++i) hits += detector.Detect(stored[i % stored.size()]).detected;
       b.detect_fps_1280x720 = n / Seconds(t0, Clock::now());
+      b.detect_cpu_ms_1280x720 = 1e3 * (CpuSeconds() - c0) / n;
       (void)hits;
 
       t0 = Clock::now();
@@ -122,7 +135,9 @@ std::vector<std::pair<std::string, double>> BenchmarkFigures(const RenderBenchma
         {"render_fps_640x480", b.render_fps_640x480},
         {"render_fps_1280x720", b.render_fps_1280x720},
         {"detect_fps_1280x720", b.detect_fps_1280x720},
-        {"render_detect_fps_1280x720", b.render_detect_fps_1280x720}};
+        {"render_detect_fps_1280x720", b.render_detect_fps_1280x720},
+        {"render_cpu_ms_1280x720", b.render_cpu_ms_1280x720},
+        {"detect_cpu_ms_1280x720", b.detect_cpu_ms_1280x720}};
     for (const auto& [key, value] : figures) {
       if (i == 0) out.emplace_back(key, value);
       out.emplace_back(key + "_" + b.backend, value);

@@ -253,15 +253,21 @@ void DrawDetectionOverlay(cv::Mat* bgr, const Detection& d, const Intrinsics& K)
   cv::line(*bgr, P(cx, cy + gap), P(cx, cy + arm), white, 1, cv::LINE_AA, kShift);
   char text[128];
   if (d.detected) {
-    // Box (at least 16 px so a far balloon stays visible), centre cross.
-    const double half_w = std::max(8.0, 0.5 * (d.bbox_px(2) - d.bbox_px(0)) + 2.0);
-    const double half_h = std::max(8.0, 0.5 * (d.bbox_px(3) - d.bbox_px(1)) + 2.0);
+    // Box (at least 20 px so a far balloon stays visible); the centre is marked by four ticks
+    // pointing at it from outside the blob, plus a dot on big blobs, so the blob stays visible.
+    const double blob_w = 0.5 * (d.bbox_px(2) - d.bbox_px(0));
+    const double blob_h = 0.5 * (d.bbox_px(3) - d.bbox_px(1));
+    const double half_w = std::max(10.0, blob_w + 8.0), half_h = std::max(10.0, blob_h + 8.0);
     const double mu = 0.5 * (d.bbox_px(0) + d.bbox_px(2)), mv = 0.5 * (d.bbox_px(1) + d.bbox_px(3));
     cv::rectangle(*bgr, P(mu - half_w, mv - half_h), P(mu + half_w, mv + half_h), green, 1,
                   cv::LINE_AA, kShift);
-    const double u = d.centre_px.x(), v = d.centre_px.y(), s = 4.0;
-    cv::line(*bgr, P(u - s, v), P(u + s, v), yellow, 1, cv::LINE_AA, kShift);
-    cv::line(*bgr, P(u, v - s), P(u, v + s), yellow, 1, cv::LINE_AA, kShift);
+    const double u = d.centre_px.x(), v = d.centre_px.y();
+    const double gu = blob_w + 1.0, gv = blob_h + 1.0;
+    cv::line(*bgr, P(u - gu - 5, v), P(u - gu, v), yellow, 1, cv::LINE_AA, kShift);
+    cv::line(*bgr, P(u + gu, v), P(u + gu + 5, v), yellow, 1, cv::LINE_AA, kShift);
+    cv::line(*bgr, P(u, v - gv - 5), P(u, v - gv), yellow, 1, cv::LINE_AA, kShift);
+    cv::line(*bgr, P(u, v + gv), P(u, v + gv + 5), yellow, 1, cv::LINE_AA, kShift);
+    if (blob_w > 6.0) cv::circle(*bgr, P(u, v), 2 << kShift, yellow, cv::FILLED, cv::LINE_AA, kShift);
     std::snprintf(text, sizeof(text), "target (%.1f, %.1f) px  area %.0f px2  conf %.2f", u, v,
                   d.area_px2, d.confidence);
     cv::putText(*bgr, text, cv::Point(static_cast<int>(mu + half_w + 6), static_cast<int>(mv)),

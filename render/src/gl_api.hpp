@@ -52,6 +52,7 @@ namespace isim::render::gl {
   X(GLint, GetUniformLocation, (GLuint, const GLchar*))                                       \
   X(void, Uniform1f, (GLint, GLfloat))                                                        \
   X(void, Uniform2f, (GLint, GLfloat, GLfloat))                                               \
+  X(void, Uniform2fv, (GLint, GLsizei, const GLfloat*))                                       \
   X(void, Uniform3f, (GLint, GLfloat, GLfloat, GLfloat))                                      \
   X(void, Uniform4f, (GLint, GLfloat, GLfloat, GLfloat, GLfloat))                             \
   X(void, UniformMatrix3fv, (GLint, GLsizei, GLboolean, const GLfloat*))                      \

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 namespace isim::render {
 
 namespace gl {
@@ -26,65 +28,74 @@ namespace {
 // ---- Shaders (GLSL 3.30 core). gl_FragCoord.xy - 0.5 is the pixel (u, v) of camera.hpp: the
 // projection maps image row v to framebuffer row v, so glReadPixels returns rows top first.
 
-// Sky and ground in one full-screen pass, drawn last at depth 1 so only uncovered pixels run it.
-// The ground is ray-cast: camera ray → plane hit → procedural field texture, box-filtered
-// with fwidth() so distant lines fade to their mean instead of aliasing.
+// Sky and ground, drawn first without a depth test (objects are drawn over them). The image is
+// split at the horizon on the CPU into a sky polygon and a ground polygon, so every pixel runs
+// just one of the two (llvmpipe pays ~0.1 ms per shader instruction per 1280x720 frame, so
+// both are kept lean). Corners come in NDC through u_poly; the ray direction is affine in the
+// image, so it is computed per vertex and interpolated without perspective.
+// All fragment shaders write (b, g, r, 1): reading the RGBA8 buffer as GL_RGBA then gives BGRA
+// bytes, the cheapest read-back on llvmpipe.
 constexpr const char* kBackgroundVs = R"(#version 330 core
+uniform vec2 u_poly[8];   // polygon corners, NDC (triangle fan)
+uniform mat3 u_R_WC;      // camera -> NED
+uniform vec4 u_intr;      // f, cx, cy (pixels), unused
+uniform vec2 u_size;      // width, height (pixels)
+uniform vec2 u_scale_xy;  // scale of the ray's north/east components (1 / grid spacing)
+noperspective out vec3 v_d;
 void main() {
-  vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);
+  vec2 p = u_poly[gl_VertexID];
+  vec2 uv = (0.5 * p + 0.5) * u_size - 0.5;
+  vec3 d = u_R_WC * vec3((uv.x - u_intr.y) / u_intr.x, (uv.y - u_intr.z) / u_intr.x, 1.0);
+  v_d = vec3(d.xy * u_scale_xy, d.z);
   gl_Position = vec4(p, 1.0, 1.0);
 }
 )";
 
-constexpr const char* kBackgroundFs = R"(#version 330 core
-uniform mat3 u_R_WC;      // camera -> NED
-uniform vec3 u_intr;      // f, cx, cy (pixels)
-uniform float u_height;   // camera height above the ground, m
-uniform vec2 u_ne_grid;   // camera north/east modulo the grid spacing, m
-uniform vec2 u_ne_stripe; // camera north/east modulo two stripe widths, m
-uniform vec3 u_grid;      // grid spacing, line width, stripe width (m)
-uniform vec3 u_grass;
-uniform vec3 u_grass_alt;
-uniform vec3 u_line;
-uniform vec3 u_zenith;
-uniform vec3 u_horizon;
-uniform vec2 u_fog;       // start, end (m)
+// Sky: horizon colour blending to the zenith colour with the ray's (unnormalised) down
+// component, which is affine in the image.
+constexpr const char* kSkyFs = R"(#version 330 core
+uniform vec3 u_horizon;   // bgr
+uniform vec3 u_delta;     // (zenith - horizon) bgr
+uniform float u_k;        // gradient steepness
+noperspective in vec3 v_d;
 layout(location = 0) out vec4 o_colour;
-
-float Lines(float x, float spacing, float width) {
-  float fw = max(fwidth(x), 1e-5);
-  float dist = abs(fract(x / spacing + 0.5) - 0.5) * spacing;
-  float cov = clamp((0.5 * width - dist) / fw + 0.5, 0.0, 1.0);
-  return mix(cov, width / spacing, smoothstep(0.25 * spacing, spacing, fw));
-}
-
-// Integral of the square wave that is 1 on the second half of each period 2w.
-float SquareIntegral(float x, float w) {
-  float p = 2.0 * w;
-  return floor(x / p) * w + max(fract(x / p) - 0.5, 0.0) * p;
-}
-
-float Stripes(float x, float w) {
-  float h = 0.5 * max(fwidth(x), 1e-4);
-  return (SquareIntegral(x + h, w) - SquareIntegral(x - h, w)) / (2.0 * h);
-}
-
 void main() {
-  vec2 uv = gl_FragCoord.xy - 0.5;
-  vec3 dW = u_R_WC * vec3((uv.x - u_intr.y) / u_intr.x, (uv.y - u_intr.z) / u_intr.x, 1.0);
-  float len = length(dW);
-  float elev = -dW.z / len;
-  vec3 sky = mix(u_horizon, u_zenith, sqrt(clamp(elev, 0.0, 1.0)));
-  // Ground terms are computed everywhere (derivatives need uniform control flow).
-  float t = u_height / max(dW.z, 1e-6);
-  vec2 g_grid = u_ne_grid + t * dW.xy;
-  vec2 g_stripe = u_ne_stripe + t * dW.xy;
-  float lines = max(Lines(g_grid.x, u_grid.x, u_grid.y), Lines(g_grid.y, u_grid.x, u_grid.y));
-  vec3 grass = mix(u_grass, u_grass_alt, Stripes(g_stripe.x, u_grid.z));
-  grass *= 0.94 + 0.12 * Stripes(g_stripe.y, 4.0 * u_grid.z);
-  vec3 ground = mix(grass, u_line, lines);
-  ground = mix(ground, u_horizon, smoothstep(u_fog.x, u_fog.y, t * len));
-  o_colour = vec4((dW.z > 0.0 && u_height > 0.0) ? ground : sky, 1.0);
+  o_colour = vec4(u_horizon + u_delta * clamp(-u_k * v_d.z, 0.0, 1.0), 1.0);
+}
+)";
+
+// Ground: ray/plane hit → position in grid periods → grid lines (box-filtered pulse of the
+// line width, fading to its mean as the pixel footprint grows) and mown stripes along north
+// (centred box filter, fading to the 50 % mean), then distance fog. The footprint is the
+// radial one, t² / (f h) metres at hit distance t: no aliasing, some blur of far radial lines.
+constexpr const char* kGroundFs = R"(#version 330 core
+uniform vec4 u_g;         // h (m), footprint coefficient (periods / t^2), half line width, line width (periods)
+uniform vec3 u_ne;        // camera north, east mod grid (periods); camera north mod 2 stripes (stripe periods)
+uniform float u_stripe;   // stripe periods per grid period
+uniform vec2 u_fog;       // fog = clamp(t * x - y)
+uniform vec3 u_grass;     // bgr
+uniform vec3 u_dstripe;   // (alternate - grass) bgr
+uniform vec3 u_line;      // bgr
+uniform vec3 u_horizon;   // bgr
+noperspective in vec3 v_d;
+layout(location = 0) out vec4 o_colour;
+void main() {
+  float t = u_g.x / max(v_d.z, 1e-7);
+#ifdef ISIM_PLAIN_GROUND
+  vec3 c = u_grass + 0.5 * u_dstripe;
+#else
+  vec2 gp = u_ne.xy + t * v_d.xy;
+  float fw = max(t * t * u_g.y, 1e-4);
+  vec2 a = abs(fract(gp) - 0.5);
+  float dl = 0.5 - max(a.x, a.y);
+  float lines = clamp((u_g.z + 0.5 * fw - dl) / fw, 0.0, min(1.0, u_g.w / fw));
+  float sp = u_ne.z + t * v_d.x * u_stripe;
+  float stripe = clamp((abs(fract(sp) - 0.5) - 0.25) / (fw * u_stripe) + 0.5, 0.0, 1.0);
+  vec3 c = u_grass + u_dstripe * stripe;
+  c += (u_line - c) * lines;
+#endif
+  c += (u_horizon - c) * clamp(t * u_fog.x - u_fog.y, 0.0, 1.0);
+  o_colour = vec4(c, 1.0);
 }
 )";
 
@@ -117,7 +128,7 @@ void main() {
   vec3 n = normalize(v_normal);
   float diffuse = max(dot(n, u_sun), 0.0);
   vec3 c = u_rgb * (u_ambient + (1.0 - u_ambient) * diffuse);
-  o_colour = vec4(mix(c, u_horizon, smoothstep(u_fog.x, u_fog.y, length(v_rel))), 1.0);
+  o_colour = vec4(mix(c, u_horizon, smoothstep(u_fog.x, u_fog.y, length(v_rel))).bgr, 1.0);
 }
 )";
 
@@ -161,7 +172,7 @@ void main() {
   float spec = pow(max(dot(reflect(-u_sun, n), view), 0.0), 24.0);
   vec3 c = u_rgb * (u_ambient + (1.0 - u_ambient) * diffuse) + vec3(u_specular * spec);
   c = mix(min(c, vec3(1.0)), u_horizon, smoothstep(u_fog.x, u_fog.y, length(p)));
-  o_colour = vec4(c, 1.0);
+  o_colour = vec4(c.bgr, 1.0);
   gl_FragDepth = 0.5 * (u_depth.y + u_depth.z / t) + 0.5;
 }
 )";
@@ -263,7 +274,11 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
     throw std::runtime_error("render: framebuffer incomplete (status " + std::to_string(status) +
                              ")");
 
-  prog_background_ = BuildProgram(kBackgroundVs, kBackgroundFs, "background");
+  prog_sky_ = BuildProgram(kBackgroundVs, kSkyFs, "sky");
+  std::string ground_fs = kGroundFs;
+  if (scene_.ground.pattern == "plain")  // after the #version line
+    ground_fs.insert(ground_fs.find('\n') + 1, "#define ISIM_PLAIN_GROUND 1\n");
+  prog_ground_ = BuildProgram(kBackgroundVs, ground_fs.c_str(), "ground");
   prog_mesh_ = BuildProgram(kMeshVs, kMeshFs, "mesh");
   prog_balloon_ = BuildProgram(kBalloonVs, kBalloonFs, "balloon");
 
@@ -323,7 +338,8 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
 }
 
 GlSceneDrawer::~GlSceneDrawer() {
-  gl_->DeleteProgram(prog_background_);
+  gl_->DeleteProgram(prog_sky_);
+  gl_->DeleteProgram(prog_ground_);
   gl_->DeleteProgram(prog_mesh_);
   gl_->DeleteProgram(prog_balloon_);
   gl_->DeleteBuffers(1, &vbo_mesh_);
@@ -398,14 +414,95 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
 
   gl_->BindFramebuffer(GL_FRAMEBUFFER, fbo_);
   gl_->Viewport(0, 0, K_.width_px, K_.height_px);
-  gl_->Enable(GL_DEPTH_TEST);
   gl_->DepthMask(GL_TRUE);
-  gl_->DepthFunc(GL_LESS);
   gl_->ClearDepth(1.0);
-  gl_->ClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-  gl_->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // Colour needs no clear: sky and ground cover every pixel no object covers.
+  gl_->Clear(GL_DEPTH_BUFFER_BIT);
 
-  // Distractors.
+  // Sky and ground first, with no depth test (cheaper on llvmpipe than testing every pixel;
+  // the few pixels objects cover are then shaded twice): the image rectangle split by the line
+  // where the ray's down component equals eps (d_z = r3 . (x̄, ȳ, 1) is affine in the image).
+  // Beyond eps the ground is fully fogged, i.e. the horizon colour the sky starts with.
+  {
+    const GroundConfig& g = scene_.ground;
+    const double h = g.ground_down_m - pose.p_WC_W.z();
+    const double eps = h > 0.0 ? h / sky.fog_end_m : 1e300;
+    const Eigen::Vector3d r3 = pose.R_WC.row(2).transpose();
+    const double W = K_.width_px, H = K_.height_px;
+    auto dz = [&](const Eigen::Vector2d& ndc) {
+      const double u = 0.5 * (ndc.x() + 1.0) * W - 0.5, v = 0.5 * (ndc.y() + 1.0) * H - 0.5;
+      return r3.dot(Eigen::Vector3d((u - K_.cx_px) / K_.focal_px, (v - K_.cy_px) / K_.focal_px, 1));
+    };
+    const Eigen::Vector2d rect[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    // One Sutherland-Hodgman step per side of the line.
+    auto clip = [&](double sign, std::vector<Eigen::Vector2d>* out) {
+      out->clear();
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector2d& a = rect[i];
+        const Eigen::Vector2d& b = rect[(i + 1) % 4];
+        const double fa = sign * (dz(a) - eps), fb = sign * (dz(b) - eps);
+        if (fa >= 0) out->push_back(a);
+        if ((fa >= 0) != (fb >= 0)) out->push_back(a + (b - a) * (fa / (fa - fb)));
+      }
+    };
+    std::vector<Eigen::Vector2d> sky_poly, ground_poly;
+    clip(-1.0, &sky_poly);
+    clip(+1.0, &ground_poly);
+    gl_->Disable(GL_DEPTH_TEST);
+    gl_->BindVertexArray(vao_empty_);
+    const Eigen::Matrix3f R = pose.R_WC.cast<float>();
+    auto common = [&](unsigned p, const std::vector<Eigen::Vector2d>& poly, double scale_xy) {
+      gl_->UseProgram(p);
+      float corners[16] = {0};
+      for (std::size_t i = 0; i < poly.size() && i < 8; ++i) {
+        corners[2 * i] = float(poly[i].x());
+        corners[2 * i + 1] = float(poly[i].y());
+      }
+      gl_->Uniform2fv(loc(p, "u_poly"), 8, corners);
+      gl_->UniformMatrix3fv(loc(p, "u_R_WC"), 1, GL_FALSE, R.data());
+      gl_->Uniform4f(loc(p, "u_intr"), float(K_.focal_px), float(K_.cx_px), float(K_.cy_px), 0.f);
+      gl_->Uniform2f(loc(p, "u_size"), float(W), float(H));
+      gl_->Uniform2f(loc(p, "u_scale_xy"), float(scale_xy), float(scale_xy));
+    };
+    auto bgr3 = [&](unsigned p, const char* name, const Eigen::Vector3d& rgb) {
+      gl_->Uniform3f(loc(p, name), float(rgb.z()), float(rgb.y()), float(rgb.x()));
+    };
+    if (sky_poly.size() >= 3) {
+      const unsigned p = prog_sky_;
+      common(p, sky_poly, 1.0);
+      bgr3(p, "u_horizon", sky.horizon_rgb);
+      bgr3(p, "u_delta", sky.zenith_rgb - sky.horizon_rgb);
+      gl_->Uniform1f(loc(p, "u_k"), 1.1f);
+      gl_->DrawArrays(GL_TRIANGLE_FAN, 0, static_cast<GLsizei>(sky_poly.size()));
+    }
+    if (ground_poly.size() >= 3) {
+      const unsigned p = prog_ground_;
+      const double inv_grid = 1.0 / g.grid_spacing_m;
+      common(p, ground_poly, inv_grid);
+      const double line_w = g.line_width_m * inv_grid;
+      gl_->Uniform4f(loc(p, "u_g"), float(h), float(inv_grid / (K_.focal_px * h)),
+                     float(0.5 * line_w), float(line_w));
+      // Camera offsets reduced modulo the pattern periods in double, so the float maths in the
+      // shader stays precise far from the origin.
+      const double stripes_per_grid = g.grid_spacing_m / (2.0 * g.stripe_width_m);
+      const double ne_n = pose.p_WC_W.x() * inv_grid, ne_e = pose.p_WC_W.y() * inv_grid;
+      const double ns = pose.p_WC_W.x() / (2.0 * g.stripe_width_m);
+      gl_->Uniform3f(loc(p, "u_ne"), float(ne_n - std::floor(ne_n)), float(ne_e - std::floor(ne_e)),
+                     float(ns - std::floor(ns)));
+      gl_->Uniform1f(loc(p, "u_stripe"), float(stripes_per_grid));
+      const double span = sky.fog_end_m - sky.fog_start_m;
+      gl_->Uniform2f(loc(p, "u_fog"), float(1.0 / span), float(sky.fog_start_m / span));
+      bgr3(p, "u_grass", g.grass_rgb);
+      bgr3(p, "u_dstripe", g.grass_alt_rgb - g.grass_rgb);
+      bgr3(p, "u_line", g.line_rgb);
+      bgr3(p, "u_horizon", sky.horizon_rgb);
+      gl_->DrawArrays(GL_TRIANGLE_FAN, 0, static_cast<GLsizei>(ground_poly.size()));
+    }
+  }
+
+  // Distractors and balloon, depth-tested against each other.
+  gl_->Enable(GL_DEPTH_TEST);
+  gl_->DepthFunc(GL_LESS);
   if (!objects_.empty()) {
     gl_->UseProgram(prog_mesh_);
     gl_->UniformMatrix4fv(loc(prog_mesh_, "u_vp"), 1, GL_FALSE, VP.data());
@@ -464,45 +561,12 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
     }
   }
 
-  // Sky and ground where nothing was drawn.
-  {
-    const unsigned p = prog_background_;
-    gl_->UseProgram(p);
-    gl_->DepthFunc(GL_LEQUAL);
-    gl_->DepthMask(GL_FALSE);
-    const Eigen::Matrix3f R = pose.R_WC.cast<float>();
-    gl_->UniformMatrix3fv(loc(p, "u_R_WC"), 1, GL_FALSE, R.data());
-    gl_->Uniform3f(loc(p, "u_intr"), float(K_.focal_px), float(K_.cx_px), float(K_.cy_px));
-    const GroundConfig& g = scene_.ground;
-    gl_->Uniform1f(loc(p, "u_height"), float(g.ground_down_m - pose.p_WC_W.z()));
-    const double sg = g.grid_spacing_m;
-    gl_->Uniform2f(loc(p, "u_ne_grid"), float(std::fmod(pose.p_WC_W.x(), sg)),
-                   float(std::fmod(pose.p_WC_W.y(), sg)));
-    // The stripe offset feeds two patterns, of periods 2w and 8w: reduce it modulo 8w.
-    const double s8 = 8.0 * g.stripe_width_m;
-    gl_->Uniform2f(loc(p, "u_ne_stripe"), float(std::fmod(pose.p_WC_W.x(), s8)),
-                   float(std::fmod(pose.p_WC_W.y(), s8)));
-    gl_->Uniform3f(loc(p, "u_grid"), float(sg), float(g.line_width_m), float(g.stripe_width_m));
-    auto set3 = [&](const char* name, const Eigen::Vector3d& v) {
-      gl_->Uniform3f(loc(p, name), float(v.x()), float(v.y()), float(v.z()));
-    };
-    set3("u_grass", g.grass_rgb);
-    set3("u_grass_alt", g.grass_alt_rgb);
-    set3("u_line", g.line_rgb);
-    set3("u_zenith", sky.zenith_rgb);
-    set3("u_horizon", sky.horizon_rgb);
-    gl_->Uniform2f(loc(p, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
-    gl_->BindVertexArray(vao_empty_);
-    gl_->DrawArrays(GL_TRIANGLES, 0, 3);
-  }
-
-  // Read back: BGR, rows top first (see ProjectionMatrix), tightly packed.
-  if (bgr->rows != K_.height_px || bgr->cols != K_.width_px || bgr->type() != CV_8UC3 ||
-      !bgr->isContinuous())
-    bgr->create(K_.height_px, K_.width_px, CV_8UC3);
-  gl_->PixelStorei(GL_PACK_ALIGNMENT, 1);
+  // Read back: the shaders wrote BGRA bytes; rows come top first (see ProjectionMatrix).
+  bgra_.create(K_.height_px, K_.width_px, CV_8UC4);
+  gl_->PixelStorei(GL_PACK_ALIGNMENT, 4);
   gl_->ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl_->ReadPixels(0, 0, K_.width_px, K_.height_px, GL_BGR, GL_UNSIGNED_BYTE, bgr->data);
+  gl_->ReadPixels(0, 0, K_.width_px, K_.height_px, GL_RGBA, GL_UNSIGNED_BYTE, bgra_.data);
+  cv::cvtColor(bgra_, *bgr, cv::COLOR_BGRA2BGR);
   CheckGl("draw");
 }
 

@@ -47,7 +47,8 @@ class GlSceneDrawer {
   std::vector<Object> objects_;
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
   unsigned vao_mesh_ = 0, vbo_mesh_ = 0, vao_empty_ = 0;
-  unsigned prog_background_ = 0, prog_mesh_ = 0, prog_balloon_ = 0;
+  unsigned prog_sky_ = 0, prog_ground_ = 0, prog_mesh_ = 0, prog_balloon_ = 0;
+  cv::Mat bgra_;  // read-back buffer
 };
 
 }  // namespace isim::render

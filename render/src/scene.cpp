@@ -32,6 +32,8 @@ std::vector<DistractorConfig> DefaultDistractors() {
 void ValidateSceneConfig(const SceneConfig& s) {
   if (!(s.sky.fog_end_m > s.sky.fog_start_m))
     throw InputError("scene.sky.fog_end_m: must be greater than fog_start_m");
+  if (s.ground.pattern != "field" && s.ground.pattern != "plain")
+    throw InputError("scene.ground.pattern: expected field or plain, got '" + s.ground.pattern + "'");
   for (std::size_t i = 0; i < s.distractors.size(); ++i) {
     const DistractorConfig& d = s.distractors[i];
     const std::string key = "scene.distractors[" + std::to_string(i) + "]";

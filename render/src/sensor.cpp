@@ -45,7 +45,7 @@ void CameraSensor::RecordAttitude(double t_s, const Eigen::Quaterniond& q_WB) {
   }
   // Keep what pending frames (or the next one) may still ask for, plus one older entry.
   const double oldest_needed =
-      (pending_.empty() ? t_s : pending_.front().out.capture_time_s) +
+      (pending_.empty() ? t_s : pending_.front().capture_time_s) +
       std::min(0.0, config_.attitude_time_offset_s) - 0.5;
   while (attitudes_.size() >= 2 && attitudes_[1].first <= oldest_needed) attitudes_.pop_front();
 }
@@ -73,8 +73,7 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
   state.p_WT_W = sample.p_WT_W;
   state.target_radius_m = sample.target_radius_m;
 
-  Pending p;
-  SensorOutput& out = p.out;
+  SensorOutput out;
   out.has_frame = true;
   out.frame_index = frames_++;
   out.capture_time_s = sample.t_s;
@@ -98,7 +97,7 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
   } else {
     RecordAttitude(sample.t_s, sample.q_WB);
   }
-  pending_.push_back(std::move(p));
+  pending_.push_back(out);
   next_capture_time_s_ = sample.t_s + 1.0 / camera_.rate_hz;
 }
 
@@ -115,8 +114,8 @@ void CameraSensor::Finish(SensorOutput* out) const {
 }
 
 SensorOutput CameraSensor::Latest(double t_s) {
-  while (!pending_.empty() && pending_.front().out.available_time_s <= t_s + 1e-12) {
-    current_ = pending_.front().out;
+  while (!pending_.empty() && pending_.front().available_time_s <= t_s + 1e-12) {
+    current_ = pending_.front();
     pending_.pop_front();
     Finish(&current_);
   }

@@ -255,7 +255,7 @@ TEST_P(RenderBackend, DefaultSnapshotDetectsBalloon) {
   const SphereImage truth = ProjectSphere(IntrinsicsOf(cam), StrapdownPose(cam, s.q_WB, s.p_WB_W),
                                           s.p_WT_W, s.target_radius_m);
   EXPECT_LT((d.centre_px - truth.centre_px).norm(), 1.0);
-  EXPECT_TRUE(cv::imwrite("snapshot_" + GetParam() + ".png", img));
+  EXPECT_TRUE(cv::imwrite(::testing::TempDir() + "/snapshot_" + GetParam() + ".png", img));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, RenderBackend, ::testing::Values("osmesa", "egl", "null"),

@@ -7,8 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "command_registry.hpp"
-#include "isim/render/detector.hpp"
-#include "isim/render/renderer.hpp"
+#include "isim/render/sensor.hpp"
 #include "isim/scenarios/camera_loop.hpp"
 #include "isim/scenarios/fly.hpp"
 #include "isim/sim/errors.hpp"
@@ -46,20 +45,13 @@ isim::cli::Registrar reg{
         s.duration_s = o->t_s;
         const isim::sim::RunResult r = isim::scenarios::FlyScenario(s, nullptr);
         const isim::render::WorldSample w = isim::scenarios::MakeWorldSample(s, r.t_end_s, r.final_state);
-        auto renderer = isim::render::CreateRenderer(s.sensor.render, s.camera, s.scene);
-        isim::render::SceneState st;
-        st.target_present = w.target_present;
-        st.p_WT_W = w.p_WT_W;
-        st.target_radius_m = w.target_radius_m;
-        cv::Mat frame = renderer->Render(st, isim::render::StrapdownPose(s.camera, w.q_WB, w.p_WB_W));
-        isim::render::RedBalloonDetector detector(s.sensor.detector);
-        const isim::render::Detection d = detector.Detect(frame);
-        isim::render::DrawDetectionOverlay(&frame, d, isim::render::IntrinsicsOf(s.camera));
+        isim::render::Detection d;
+        cv::Mat frame = isim::render::RenderSnapshot(s.camera, s.sensor, s.scene, w, &d);
         if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
         const std::string tmp = o->out + ".tmp.png";
         if (!cv::imwrite(tmp, frame)) throw std::runtime_error(o->out + ": cannot write PNG");
         std::filesystem::rename(tmp, o->out);
-        std::cout << s.name << " at t=" << r.t_end_s << " s (" << renderer->backend() << "): "
+        std::cout << s.name << " at t=" << r.t_end_s << " s: "
                   << (d.detected ? "balloon detected at (" + std::to_string(d.centre_px.x()) + ", " +
                                        std::to_string(d.centre_px.y()) + ") px"
                                  : std::string("no detection"))

@@ -11,6 +11,7 @@ struct RenderBenchmarkOptions {
   int frames = 300;                   // timed frames per figure
   int warmup_frames = 20;             // untimed frames first (shader compilation, caches)
   std::vector<std::string> backends;  // empty: every GL back-end that initialises here
+  bool plain_ground = false;          // ground.pattern = "plain" instead of the field
 };
 
 struct BackendBenchmark {
@@ -20,6 +21,11 @@ struct BackendBenchmark {
   double render_fps_1280x720 = 0.0;
   double detect_fps_1280x720 = 0.0;       // detector alone on rendered 1280x720 frames
   double render_detect_fps_1280x720 = 0.0;// render + detect, one after the other
+  // CPU time per frame over all threads (llvmpipe's and OpenCV's included), ms: the figure
+  // that does not depend on what else the machine is running. With n idle cores the frame
+  // rate can reach about n * 1000 / (render_cpu_ms + detect_cpu_ms).
+  double render_cpu_ms_1280x720 = 0.0;
+  double detect_cpu_ms_1280x720 = 0.0;
 };
 
 struct RenderBenchmarkResult {

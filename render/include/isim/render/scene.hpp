@@ -12,6 +12,9 @@
 namespace isim::render {
 
 struct GroundConfig {
+  // "field": mown stripes and grid lines; "plain": flat grass with fog only (about 2 ms less
+  // CPU per 1280x720 frame on llvmpipe, for throughput runs).
+  std::string pattern = "field";
   double ground_down_m = 0.0;     // NED down coordinate of the ground plane, m
   double grid_spacing_m = 10.0;   // spacing of the painted grid lines, m
   double line_width_m = 0.12;     // width of a grid line, m
@@ -22,6 +25,7 @@ struct GroundConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
+    a->VisitChoice("pattern", &pattern, {"field", "plain"});
     a->Visit("ground_down_m", &ground_down_m, Bounds::Closed(-1e4, 1e4));
     a->Visit("grid_spacing_m", &grid_spacing_m, Bounds::Closed(0.5, 1000.0));
     a->Visit("line_width_m", &line_width_m, Bounds::Closed(0.0, 10.0));

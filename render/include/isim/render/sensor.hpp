@@ -115,9 +115,6 @@ class CameraSensor {
   Renderer* renderer() const { return renderer_.get(); }
 
  private:
-  struct Pending {
-    SensorOutput out;
-  };
   Eigen::Quaterniond AttitudeAt(double t_s) const;
   void Finish(SensorOutput* out) const;
 
@@ -130,7 +127,7 @@ class CameraSensor {
   cv::Mat frame_;
   cv::Mat last_frame_;
   std::deque<std::pair<double, Eigen::Quaterniond>> attitudes_;
-  std::deque<Pending> pending_;
+  std::deque<SensorOutput> pending_;  // captured, not yet available
   SensorOutput current_;
   long frames_ = 0;
   double last_capture_time_s_ = 0.0;
