@@ -13,9 +13,3 @@ gtest_discover_tests(test_render PROPERTIES LABELS unit)
 add_executable(test_render_gl render_gl_test.cpp)
 target_link_libraries(test_render_gl PRIVATE isim_render GTest::gtest_main)
 gtest_discover_tests(test_render_gl PROPERTIES LABELS unit)
-
-# Tools, not tests: the snapshot PNG for docs/ and the render benchmark.
-add_executable(isim_render_snapshot snapshot_main.cpp)
-target_link_libraries(isim_render_snapshot PRIVATE isim_render)
-add_executable(isim_render_bench bench_main.cpp)
-target_link_libraries(isim_render_bench PRIVATE isim_render)
