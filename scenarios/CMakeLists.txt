@@ -2,7 +2,7 @@
 file(GLOB ISIM_SCENARIOS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(isim_scenarios ${ISIM_SCENARIOS_SOURCES})
 target_include_directories(isim_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(isim_scenarios PUBLIC isim_sim isim_control isim_render yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(isim_scenarios PUBLIC isim_sim isim_control isim_render isim_policy yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(isim_scenarios PUBLIC
   ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -11,7 +11,7 @@ file(GLOB ISIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli
 add_executable(interceptsim ${ISIM_CLI_SOURCES})
 target_link_libraries(interceptsim PRIVATE isim_scenarios CLI11::CLI11)
 # Libraries the CLI subcommands call into (render/, policy/) are linked when they exist.
-foreach(lib isim_render isim_method isim_nn)
+foreach(lib isim_render isim_policy isim_method isim_nn)
   if(TARGET ${lib})
     target_link_libraries(interceptsim PRIVATE ${lib})
   endif()

@@ -33,7 +33,7 @@ verify:
   reference: {v_z_mps: 15, omega_y_radps: 0, pbar_other: 0}
   reference_resolution: [1000, 1000]      # pbar x c_z: 1e6 points per axis
   full_roi_resolution: [100, 30, 100, 5, 5]
-  map_resolution: [201, 200]
+  map_resolution: [200, 200]
 particle:
   v_z_mps: 15
   c_z_stop_m: 0.5

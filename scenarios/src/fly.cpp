@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
+#include "isim/scenarios/intercept.hpp"
 #include "isim/scenarios/output.hpp"
 #include "isim/sim/scripted_commands.hpp"
 
@@ -17,10 +19,34 @@ std::vector<sim::ScriptStep> MakeScript(const Scenario& s) {
   return steps;
 }
 
-sim::RunResult FlyScenario(const Scenario& s, TrajectoryRecorder* trajectory) {
-  sim::ScriptedCommands commands(MakeScript(s));
-  return sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, s.MakeRunConfig(),
-                            s.MakeInitialState(), &commands, {}, trajectory);
+sim::RunResult FlyScenario(const Scenario& s, TrajectoryRecorder* trajectory,
+                           InterceptSummary* intercept, std::uint64_t seed) {
+  std::vector<sim::RunObserver*> observers;
+  std::optional<InterceptObserver> icpt;
+  if (s.target.present) {
+    icpt.emplace(s);
+    observers.push_back(&*icpt);
+  }
+  sim::RunResult r;
+  if (s.policy.type == "none") {
+    sim::ScriptedCommands commands(MakeScript(s));
+    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, s.MakeRunConfig(), s.MakeInitialState(),
+                           &commands, observers, trajectory);
+  } else {
+    CameraObserver camera(s, seed);
+    PolicyCommandSource commands(s, MakePolicy(s), &camera, seed ^ 0x9e3779b97f4a7c15ULL);
+    observers.insert(observers.begin(), &camera);
+    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, s.MakeRunConfig(), s.MakeInitialState(),
+                           &commands, observers, trajectory);
+  }
+  if (intercept && icpt) {
+    intercept->measured = true;
+    intercept->miss_distance_m = icpt->miss_distance_m();
+    intercept->time_to_closest_s = icpt->time_to_closest_s();
+    intercept->speed_at_closest_mps = icpt->speed_at_closest_mps();
+    intercept->hit = icpt->hit();
+  }
+  return r;
 }
 
 std::string TrajectoryCsv(const std::vector<sim::TrajectorySample>& samples) {
@@ -49,7 +75,8 @@ std::string TrajectoryCsv(const std::vector<sim::TrajectorySample>& samples) {
 }
 
 void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunResult& r,
-                     const std::vector<sim::TrajectorySample>& samples) {
+                     const std::vector<sim::TrajectorySample>& samples,
+                     const InterceptSummary& intercept) {
   EnsureDirectory(dir);
   WriteFileAtomic(dir + "/scenario.resolved.yaml", ResolvedScenarioYaml(s));
   WriteFileAtomic(dir + "/trajectory.csv", TrajectoryCsv(samples));
@@ -64,6 +91,12 @@ void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunRe
   j["rate_ticks"] = r.rate_ticks;
   j["integrator_steps"] = r.integrator_steps;
   j["rhs_evaluations"] = r.rhs_evaluations;
+  if (intercept.measured) {
+    j["hit"] = intercept.hit;
+    j["miss_distance_m"] = intercept.miss_distance_m;
+    j["time_to_closest_s"] = intercept.time_to_closest_s;
+    j["speed_at_closest_mps"] = intercept.speed_at_closest_mps;
+  }
   WriteFileAtomic(dir + "/result.json", j.dump(2) + "\n");
 }
 

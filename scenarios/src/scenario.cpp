@@ -80,6 +80,18 @@ Scenario LoadScenario(const std::string& path) {
     throw InputError(Where(path, v) + ": key 'vehicle': expected a file name or a mapping");
   }
   YamlReader::ReadStruct(path, root["controller"], "controller", &s.vehicle.px4);
+  // The policy's params: read into the struct of the chosen type.
+  if (root["policy"] && root["policy"]["params"]) {
+    const YAML::Node params = root["policy"]["params"];
+    const std::string key = "policy.params";
+    const std::string& t = s.policy.type;
+    if (t == "paper_nn") YamlReader::ReadStruct(path, params, key, &s.policy.paper_nn);
+    else if (t == "ibvs") YamlReader::ReadStruct(path, params, key, &s.policy.ibvs);
+    else if (t == "pn") YamlReader::ReadStruct(path, params, key, &s.policy.pn);
+    else if (t == "pursuit") YamlReader::ReadStruct(path, params, key, &s.policy.pursuit);
+    else throw InputError(Where(path, params) + ": key 'policy.params': policy type '" + t +
+                          "' takes no params");
+  }
   ValidateScenario(s, root);
   return s;
 }
@@ -94,6 +106,11 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
     const std::string k = kv.first.Scalar();
     if (k != "name" && k != "description") out[k] = kv.second;
   }
+  const std::string& t = s.policy.type;
+  if (t == "paper_nn") out["policy"]["params"] = ToYamlNode(s.policy.paper_nn);
+  else if (t == "ibvs") out["policy"]["params"] = ToYamlNode(s.policy.ibvs);
+  else if (t == "pn") out["policy"]["params"] = ToYamlNode(s.policy.pn);
+  else if (t == "pursuit") out["policy"]["params"] = ToYamlNode(s.policy.pursuit);
   return "# Resolved scenario: every default written out; vehicle from " + s.vehicle_source +
          "\n" + EmitYaml(out);
 }

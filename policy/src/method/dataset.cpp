@@ -1,5 +1,6 @@
 #include "isim/policy/method/dataset.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -19,20 +20,34 @@ void ValidateDatasetConfig(const DatasetConfig& cfg, const Problem& p, const std
     for (int c : cfg.grid) total *= c;
     if (total > 1e8) throw InputError("key '" + key + ".grid': more than 1e8 grid points");
   }
+  for (const auto& name : cfg.log_spaced) {
+    const auto it = std::find(p.state_names.begin(), p.state_names.end(), name);
+    if (it == p.state_names.end())
+      throw InputError("key '" + key + ".log_spaced': '" + name + "' is not a state of " + p.name);
+    if (!(p.roi_lo(it - p.state_names.begin()) > 0))
+      throw InputError("key '" + key + ".log_spaced': '" + name + "' needs a RoI with lo > 0");
+  }
 }
 
 namespace {
 
-// Point k of a uniform grid with `counts` per state over the RoI (endpoints included; a count of
-// 1 is the midpoint). The first state varies fastest.
-Eigen::VectorXd GridPoint(const Problem& p, const std::vector<int>& counts, long long k) {
+// Maps t in [0, 1] to state i's RoI range, linearly or logarithmically.
+double FromUnit(const Problem& p, const std::vector<bool>& log_dim, int i, double t) {
+  const double lo = p.roi_lo(i), hi = p.roi_hi(i);
+  if (log_dim[static_cast<std::size_t>(i)]) return std::min(hi, lo * std::pow(hi / lo, t));
+  return lo + (hi - lo) * t;
+}
+
+// Point k of a grid with `counts` per state over the RoI (endpoints included; a count of 1 is
+// the midpoint). The first state varies fastest.
+Eigen::VectorXd GridPoint(const Problem& p, const std::vector<bool>& log_dim,
+                          const std::vector<int>& counts, long long k) {
   Eigen::VectorXd x(p.state_dim());
   for (int i = 0; i < p.state_dim(); ++i) {
     const int c = counts[static_cast<std::size_t>(i)];
     const long long idx = k % c;
     k /= c;
-    x(i) = c == 1 ? 0.5 * (p.roi_lo(i) + p.roi_hi(i))
-                  : p.roi_lo(i) + (p.roi_hi(i) - p.roi_lo(i)) * static_cast<double>(idx) / (c - 1);
+    x(i) = FromUnit(p, log_dim, i, c == 1 ? 0.5 : static_cast<double>(idx) / (c - 1));
   }
   return x;
 }
@@ -49,14 +64,17 @@ Dataset SearchDataset(const Problem& p, const DatasetConfig& cfg, std::uint64_t 
     for (int c : cfg.grid) total *= c;
   }
   // 1. The states, in a fixed order.
+  std::vector<bool> log_dim(static_cast<std::size_t>(n), false);
+  for (const auto& name : cfg.log_spaced)
+    log_dim[static_cast<std::size_t>(std::find(p.state_names.begin(), p.state_names.end(), name) -
+                                     p.state_names.begin())] = true;
   Eigen::MatrixXd states(n, total);
   if (cfg.sampling == "grid") {
-    for (long long k = 0; k < total; ++k) states.col(k) = GridPoint(p, cfg.grid, k);
+    for (long long k = 0; k < total; ++k) states.col(k) = GridPoint(p, log_dim, cfg.grid, k);
   } else {
     std::mt19937_64 rng(DeriveSeed(seed, 1));
     for (long long k = 0; k < total; ++k)
-      for (int i = 0; i < n; ++i)
-        states(i, k) = p.roi_lo(i) + Uniform01(&rng) * (p.roi_hi(i) - p.roi_lo(i));
+      for (int i = 0; i < n; ++i) states(i, k) = FromUnit(p, log_dim, i, Uniform01(&rng));
   }
   // 2. Solve each state; state k's random starts come from its own stream (thread-independent).
   const std::uint64_t solver_seed = DeriveSeed(seed, 2);

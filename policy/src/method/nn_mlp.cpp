@@ -10,8 +10,9 @@ namespace isim::policy::method {
 
 namespace {
 
+// `source` names the file (and network) the spec came from.
 [[noreturn]] void Bad(const std::string& source, const std::string& what) {
-  throw InputError(source + ": network: " + what);
+  throw InputError(source + ": " + what);
 }
 
 bool AllFinite(const Eigen::MatrixXd& m) { return m.allFinite(); }
@@ -43,7 +44,7 @@ nlohmann::json VecToJson(const Eigen::VectorXd& v) {
 
 const nlohmann::json& Field(const nlohmann::json& j, const char* key, const std::string& source) {
   auto it = j.find(key);
-  if (it == j.end()) Bad(source, std::string("missing '") + key + "'");
+  if (it == j.end()) Bad(source, std::string("network: missing '") + key + "'");
   return *it;
 }
 
@@ -122,10 +123,10 @@ nlohmann::json MlpSpecToJson(const MlpSpec& s) {
 }
 
 MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) Bad(source, "expected an object");
+  if (!j.is_object()) Bad(source, "network: expected an object");
   MlpSpec s;
   const auto& name = Field(j, "name", source);
-  if (!name.is_string()) Bad(source, "'name' must be a string");
+  if (!name.is_string()) Bad(source, "network: 'name' must be a string");
   s.name = name.get<std::string>();
   const std::string src = source + ": network '" + s.name + "'";
   s.input_names = NamesFromJson(Field(j, "input_names", src), src, "input_names");

@@ -18,8 +18,6 @@ const char* AxisName(Axis a) { return a == Axis::kX ? "x" : "y"; }
 
 namespace {
 
-constexpr const char* kProblemName = "paper_ibvs";
-
 [[noreturn]] void BadKey(const std::string& key, const std::string& msg) {
   throw InputError("key '" + key + "': " + msg);
 }
@@ -56,12 +54,6 @@ std::string Fixed(double v, int digits) {
   os.precision(digits);
   os << v;
   return os.str();
-}
-
-nlohmann::json Vec(const Eigen::VectorXd& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
-  return a;
 }
 
 }  // namespace
@@ -218,157 +210,9 @@ BatchPolicy NetworkBatchPolicy(const MlpSpec& net, double fixed_c_z_m) {
   };
 }
 
-namespace {
-
-nlohmann::json AxisProblemJson(const Problem& p, Axis axis) {
-  nlohmann::json j;
-  j["state_names"] = p.state_names;
-  j["input_names"] = p.input_names;
-  j["policy_inputs"] = p.PolicyInputNames();
-  j["roi_lo"] = Vec(p.roi_lo);
-  j["roi_hi"] = Vec(p.roi_hi);
-  j["input_lo"] = Vec(p.u_lo);
-  j["input_hi"] = Vec(p.u_hi);
-  j["eta"] = p.eta;
-  if (axis == Axis::kX) {
-    j["V"] = "0.5*pbar_x^2";
-    j["W"] = "w_gain*pbar_x^2";
-    j["D"] = "pbar_x*(-v_x_mps/c_z_m + v_z_mps*pbar_x/c_z_m - (1 + pbar_x^2)*omega_y_radps)";
-  } else {
-    j["V"] = "0.5*pbar_y^2";
-    j["W"] = "w_gain*pbar_y^2";
-    j["D"] = "pbar_y*(-v_y_mps/c_z_m + v_z_mps*pbar_y/c_z_m - pbar_x*pbar_y*omega_y_radps)";
-  }
-  return j;
-}
-
-nlohmann::json DatasetStats(const Dataset& d, double seconds) {
-  (void)seconds;
-  return {{"sampled", d.sampled},
-          {"kept", d.kept},
-          {"kept_inexact", d.kept_inexact},
-          {"excluded_infeasible", d.excluded_infeasible},
-          {"excluded_inexact", d.excluded_inexact},
-          {"excluded_equilibrium", d.excluded_equilibrium},
-          {"excluded", d.excluded()},
-          {"max_residual", d.residual.size() ? d.residual.maxCoeff() : 0.0},
-          {"solver_evaluations", d.evaluations}};
-}
-
-}  // namespace
-
-PaperTrainOutput TrainPaperIbvs(const PaperIbvsConfig& cfg, const LogFn& log_in) {
-  Validate(cfg);
-  std::mutex log_mu;
-  auto log = [&](const std::string& s) {
-    if (!log_in) return;
-    std::lock_guard<std::mutex> lock(log_mu);
-    log_in(s);
-  };
-  const std::uint64_t seed = static_cast<std::uint64_t>(cfg.seed);
-  const Axis axes[2] = {Axis::kX, Axis::kY};
-  Problem problems[2] = {MakePaperIbvsProblem(cfg.problem, Axis::kX),
-                         MakePaperIbvsProblem(cfg.problem, Axis::kY)};
-  PaperTrainOutput out;
-  Dataset* datasets[2] = {&out.dataset_x, &out.dataset_y};
-
-  // 1. Datasets (Eq. searchingdatacondition), both axes; the solver uses all threads.
-  for (int a = 0; a < 2; ++a) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::string ax = AxisName(axes[a]);
-    long long next_report = 0;
-    *datasets[a] = SearchDataset(
-        problems[a], AxisDatasetConfig(cfg.dataset, axes[a]), DeriveSeed(seed, 100 + a), cfg.threads,
-        [&](long long done, long long total) {
-          if (done >= next_report || done == total) {
-            log("dataset " + ax + ": " + std::to_string(done) + "/" + std::to_string(total) + " states");
-            next_report = done + total / 4;
-          }
-        });
-    const Dataset& d = *datasets[a];
-    log("dataset " + ax + ": kept " + std::to_string(d.kept) + " of " + std::to_string(d.sampled) +
-        " states; excluded " + std::to_string(d.excluded()) + " (infeasible " +
-        std::to_string(d.excluded_infeasible) + ", bound-limited " + std::to_string(d.excluded_inexact) +
-        ", at pbar = 0 " + std::to_string(d.excluded_equilibrium) + ") in " + Fixed(Elapsed(t0), 2) + " s");
-    if (d.kept < 2) throw InputError("dataset " + ax + ": fewer than 2 valid states; widen the RoI or input bounds");
-  }
-
-  // 2. Training, one network per axis; the two run in parallel when threads >= 2 (each is
-  // single-threaded and seeded, so the weights do not depend on this).
-  TrainResult results[2];
-  auto train = [&](int a) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Problem& p = problems[a];
-    const Dataset& d = *datasets[a];
-    const std::vector<int> pin = p.PolicyInputs();
-    Eigen::MatrixXd in(static_cast<Eigen::Index>(pin.size()), d.size());
-    Eigen::VectorXd lo(in.rows()), hi(in.rows());
-    for (std::size_t j = 0; j < pin.size(); ++j) {
-      in.row(static_cast<Eigen::Index>(j)) = d.x.row(pin[j]);
-      lo(static_cast<Eigen::Index>(j)) = p.roi_lo(pin[j]);
-      hi(static_cast<Eigen::Index>(j)) = p.roi_hi(pin[j]);
-    }
-    const std::string ax = AxisName(axes[a]);
-    const int every = std::max(1, cfg.training.epochs / 10);
-    results[a] = TrainNetwork(in, d.u, lo, hi, cfg.training, DeriveSeed(seed, 200 + a),
-                              [&](int e, int n, double tl, double vl) {
-                                if (e % every == 0 || e == n || e == 1)
-                                  log("train " + ax + ": epoch " + std::to_string(e) + "/" + std::to_string(n) +
-                                      "  loss " + FormatDouble(tl).substr(0, 10) + "  validation " +
-                                      FormatDouble(vl).substr(0, 10));
-                              });
-    results[a].net.name = ax;
-    results[a].net.input_names = p.PolicyInputNames();
-    results[a].net.output_names = p.input_names;
-    log("train " + ax + ": done in " + Fixed(Elapsed(t0), 2) + " s");
-  };
-  if (cfg.threads >= 2) {
-    std::exception_ptr err[2];
-    std::thread ty([&] {
-      try {
-        train(1);
-      } catch (...) {
-        err[1] = std::current_exception();
-      }
-    });
-    try {
-      train(0);
-    } catch (...) {
-      err[0] = std::current_exception();
-    }
-    ty.join();
-    for (auto& e : err)
-      if (e) std::rethrow_exception(e);
-  } else {
-    train(0);
-    train(1);
-  }
-
-  // 3. The policy document.
-  PolicyFile f;
-  f.problem = {{"name", kProblemName},
-               {"description", "IBVS interception, Ke et al.: per-axis networks (pbar, v_z, c_z) -> v"},
-               {"axes", {{"x", AxisProblemJson(problems[0], Axis::kX)},
-                         {"y", AxisProblemJson(problems[1], Axis::kY)}}}};
-  f.config = ToJson(cfg);
-  for (int a = 0; a < 2; ++a) {
-    const std::string ax = AxisName(axes[a]);
-    f.networks[ax] = results[a].net;
-    f.training[ax] = {{"loss", cfg.training.loss},
-                      {"loss_units", "normalised outputs"},
-                      {"loss_curve", results[a].train_loss},
-                      {"validation_curve", results[a].validation_loss},
-                      {"train_points", results[a].train_points},
-                      {"validation_points", results[a].validation_points},
-                      {"dataset", DatasetStats(*datasets[a], 0)}};
-  }
-  out.policy = PolicyFileToJson(f);
-  return out;
-}
-
 PaperIbvsConfig ConfigFromPolicy(const PolicyFile& file) {
-  if (file.problem.value("name", std::string()) != kProblemName)
-    throw InputError(file.source + ": policy was not trained for the '" + std::string(kProblemName) +
+  if (file.problem.value("name", std::string()) != kPaperIbvsProblemName)
+    throw InputError(file.source + ": policy was not trained for the '" + std::string(kPaperIbvsProblemName) +
                      "' problem");
   PaperIbvsConfig cfg = FromJson<PaperIbvsConfig>(file.config, file.source + " (config)");
   Validate(cfg);
@@ -544,7 +388,7 @@ nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& c
   nlohmann::json summary;
   for (const bool fixed : {false, true}) {
     const std::string mode = fixed ? "fixed" : "true";
-    double max_px = 0, max_py = 0, max_p = 0;
+    double max_px = 0, max_py = 0, max_p = 0, sum_p = 0;
     bool all_ok = true;
     for (std::size_t i = 0; i < pc.initial_states.size(); ++i) {
       const ParticleRun run = SimulateParticle(pc, pc.initial_states[i], cmd, fixed, static_cast<int>(i + 1));
@@ -556,6 +400,21 @@ nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& c
            << FormatDouble(s.pbar_y) << "," << FormatDouble(s.v_x_mps) << "," << FormatDouble(s.v_y_mps) << "\n";
       WriteFileAtomic((fs::path(out_dir) / csv).string(), os.str());
       const double fp = std::hypot(run.final_abs_px, run.final_abs_py);
+      // |pbar| on the way in (linear interpolation in c_z), to compare convergence, not only
+      // the end point.
+      nlohmann::json on_the_way;
+      for (const double cz : {10.0, 5.0, 2.0, 1.0}) {
+        for (std::size_t k = 1; k < run.samples.size(); ++k) {
+          const auto& a = run.samples[k - 1];
+          const auto& b = run.samples[k];
+          if (a.c_z_m >= cz && b.c_z_m <= cz && a.c_z_m > b.c_z_m) {
+            const double w = (a.c_z_m - cz) / (a.c_z_m - b.c_z_m);
+            on_the_way[Fixed(cz, 0)] = std::hypot(a.pbar_x + w * (b.pbar_x - a.pbar_x),
+                                                  a.pbar_y + w * (b.pbar_y - a.pbar_y));
+            break;
+          }
+        }
+      }
       runs.push_back({{"index", run.index},
                       {"c_z_mode", mode},
                       {"initial", {{"c_z_m", run.init.c_z_m}, {"pbar_x", run.init.pbar_x}, {"pbar_y", run.init.pbar_y}}},
@@ -563,20 +422,26 @@ nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& c
                       {"final_abs_px", run.final_abs_px},
                       {"final_abs_py", run.final_abs_py},
                       {"final_abs_p", fp},
+                      {"abs_p_at_c_z_m", on_the_way},
                       {"status", run.status},
                       {"csv", csv}});
       all_ok = all_ok && run.status == "ok";
       max_px = std::max(max_px, run.final_abs_px);
       max_py = std::max(max_py, run.final_abs_py);
       max_p = std::max(max_p, fp);
+      sum_p += fp;
       if (log)
         log("particle " + mode + " c_z, state " + std::to_string(i + 1) + ": |pbar_x| = " +
             Fixed(run.final_abs_px, 5) + ", |pbar_y| = " + Fixed(run.final_abs_py, 5) + " at c_z = " +
             FormatDouble(pc.c_z_stop_m) + " m" + (run.status == "ok" ? "" : " (" + run.status + ")"));
     }
     summary[mode] = {{"max_final_abs_px", max_px}, {"max_final_abs_py", max_py},
-                     {"max_final_abs_p", max_p}, {"all_ok", all_ok}};
+                     {"max_final_abs_p", max_p},
+                     {"mean_final_abs_p", sum_p / static_cast<double>(pc.initial_states.size())},
+                     {"all_ok", all_ok}};
   }
+  summary["fixed_at_least_as_good"] =
+      summary["fixed"]["max_final_abs_p"].get<double>() <= summary["true"]["max_final_abs_p"].get<double>();
   doc["runs"] = runs;
   doc["summary"] = summary;
   // D maps under the trajectories: the policy fed the true c_z, and fed the fixed c_z.

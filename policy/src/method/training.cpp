@@ -132,6 +132,8 @@ TrainResult TrainNetwork(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& t
   TrainResult res;
   MlpSpec& spec = res.net;
   spec.activation = cfg.activation;
+  for (Eigen::Index i = 0; i < k; ++i) spec.input_names.push_back("in" + std::to_string(i));
+  for (Eigen::Index i = 0; i < m; ++i) spec.output_names.push_back("out" + std::to_string(i));
   spec.input_offset = 0.5 * (in_lo + in_hi);
   spec.input_scale = 0.5 * (in_hi - in_lo);
   if (!(spec.input_scale.array() > 0).all()) throw InputError("training: empty input box");

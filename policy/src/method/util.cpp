@@ -1,5 +1,6 @@
 #include "isim/policy/method/util.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,9 +50,9 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
 }
 
 std::string FormatDouble(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact round trip
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace isim::policy::method

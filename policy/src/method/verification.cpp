@@ -60,7 +60,9 @@ VerifyResult VerifyGrid(const Problem& p, const BatchPolicy& policy, const State
   }
   Eigen::MatrixXd U(m, P);
   ParallelChunks(P, threads, [&](int, long long b, long long e) {
-    const long long chunk = 65536;
+    // Cache-sized chunks: Eigen zero-fills each product's destination, and small blocks are
+    // reused from the heap instead of being mapped (and faulted in) afresh.
+    const long long chunk = 2048;
     for (long long c0 = b; c0 < e; c0 += chunk) {
       const long long c1 = std::min(e, c0 + chunk);
       Eigen::MatrixXd in(k, c1 - c0);

@@ -13,6 +13,7 @@ struct FlyOptions {
   std::string scenario;
   std::string out;
   std::string integrator;
+  std::uint64_t seed = 1;
 };
 
 isim::cli::Registrar reg{
@@ -23,13 +24,19 @@ isim::cli::Registrar reg{
       app->add_option("--out", o->out, "Output directory (created if missing)")->required();
       app->add_option("--integrator", o->integrator, "Override integrator.type")
           ->check(CLI::IsMember({"cvode", "rk4"}));
+      app->add_option("--seed", o->seed, "Seed of the sensor noise and the policy")->capture_default_str();
       return [o]() -> int {
         // Load and validate everything before anything is written.
         isim::scenarios::Scenario s = isim::scenarios::LoadScenario(o->scenario);
         if (!o->integrator.empty()) s.integrator.type = o->integrator;
         isim::scenarios::TrajectoryRecorder rec;
-        const isim::sim::RunResult r = isim::scenarios::FlyScenario(s, &rec);
-        isim::scenarios::WriteFlyOutputs(o->out, s, r, rec.samples);
+        isim::scenarios::InterceptSummary icpt;
+        const isim::sim::RunResult r = isim::scenarios::FlyScenario(s, &rec, &icpt, o->seed);
+        isim::scenarios::WriteFlyOutputs(o->out, s, r, rec.samples, icpt);
+        if (icpt.measured)
+          std::cout << s.name << ": miss distance " << icpt.miss_distance_m << " m at t="
+                    << icpt.time_to_closest_s << " s, " << icpt.speed_at_closest_mps << " m/s"
+                    << (icpt.hit ? " (hit)" : " (miss)") << "\n";
         std::cout << s.name << ": " << r.termination << (r.message.empty() ? "" : " (" + r.message + ")")
                   << " at t=" << r.t_end_s << " s; " << rec.samples.size() << " samples -> "
                   << o->out << "/trajectory.csv\n";

@@ -114,13 +114,11 @@ isim::cli::Registrar reg{
         if (!o->no_plots) {
           isim::cli::RunReportsPlot(o->python, "method_maps", {"verify", o->out});
           nlohmann::json plots = nlohmann::json::array();
-          for (const auto& mp : doc["maps"]) {
-            const std::string png = mp["name"].get<std::string>() + ".png";
+          for (const std::string png : {"verify_maps.png", "verify_all_maps.png"}) {
             if (!fs::exists(fs::path(o->out) / png))
               throw std::runtime_error("plotting did not produce " + png);
             plots.push_back(png);
           }
-          plots.push_back("verify_maps.png");
           doc["plots"] = plots;
           m::WriteFileAtomic((fs::path(o->out) / "verify.json").string(), doc.dump(1) + "\n");
         }

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "isim/control/px4_params.hpp"
+#include "isim/policy/builtin.hpp"
 #include "isim/render/camera.hpp"
 #include "isim/render/scene.hpp"
 #include "isim/render/sensor.hpp"
@@ -88,6 +89,64 @@ struct TargetConfig {
   }
 };
 
+// Where the onboard computer's distance estimate c_z comes from.
+struct PolicyDistanceConfig {
+  std::string source = "fixed";  // "fixed" (the paper's deployment), "true", "box_size"
+  double fixed_m = 10.0;         // c_z for source "fixed"
+  double target_radius_m = 0.15; // balloon radius the box-size estimate assumes
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->VisitChoice("source", &source, {"fixed", "true", "box_size"});
+    a->Visit("fixed_m", &fixed_m, Bounds::Positive());
+    a->Visit("target_radius_m", &target_radius_m, Bounds::Positive());
+  }
+};
+
+// What the onboard computer does while it has no detection.
+struct PolicyLostConfig {
+  double hold_s = 0.5;                  // repeat the last command this long after the last detection
+  double search_yaw_rate_degps = 0.0;   // then yaw at this rate ...
+  double search_forward_speed_mps = 0.0; // ... flying forward (gimbal z) at this speed
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("hold_s", &hold_s, Bounds::NonNegative());
+    a->Visit("search_yaw_rate_degps", &search_yaw_rate_degps, Bounds::Closed(-200, 200));
+    a->Visit("search_forward_speed_mps", &search_forward_speed_mps, Bounds::Closed(0, 30));
+  }
+};
+
+// The onboard policy. type "none" flies the scripted `commands:` instead.
+struct PolicyConfig {
+  std::string type = "none";
+  double start_s = 1.0;             // hover until then, then enter interception
+  double forward_speed_mps = 15.0;  // final commanded speed along the gimbal z axis
+  double ramp_s = 3.0;              // linear ramp from 0 to forward_speed_mps
+  double max_speed_mps = 30.0;      // an action faster than this is a policy_error
+  double max_yaw_rate_degps = 200.0;// likewise for |ω_y|
+  PolicyDistanceConfig distance;
+  PolicyLostConfig lost;
+  // The `params:` of the chosen type (only that one is read and written).
+  policy::PaperNnParams paper_nn;
+  policy::IbvsParams ibvs;
+  policy::PnParams pn;
+  policy::PursuitParams pursuit;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->VisitChoice("type", &type, {"none", "paper_nn", "ibvs", "pn", "pursuit"});
+    a->Visit("start_s", &start_s, Bounds::NonNegative());
+    a->Visit("forward_speed_mps", &forward_speed_mps, Bounds::Closed(0, 30));
+    a->Visit("ramp_s", &ramp_s, Bounds::NonNegative());
+    a->Visit("max_speed_mps", &max_speed_mps, Bounds::Positive());
+    a->Visit("max_yaw_rate_degps", &max_yaw_rate_degps, Bounds::Positive());
+    a->Visit("distance", &distance);
+    a->Visit("lost", &lost);
+    a->Ignore("params");
+  }
+};
+
 struct Scenario {
   std::string name = "unnamed";
   std::string description;
@@ -105,6 +164,7 @@ struct Scenario {
   render::CameraConfig camera;   // the strapdown camera (mount, intrinsics, rate, latency)
   render::SensorConfig sensor;   // oracle or rendered + detector; gimbal conversion mode
   render::SceneConfig scene;     // what the renderer draws besides the target
+  PolicyConfig policy;           // the onboard policy (type none: scripted commands)
 
   // Everything but vehicle/controller, which LoadScenario handles itself.
   template <class Archive>
@@ -124,6 +184,7 @@ struct Scenario {
     a->Visit("camera", &camera);
     a->Visit("sensor", &sensor);
     a->Visit("scene", &scene);
+    a->Visit("policy", &policy);
   }
 
   sim::RunConfig MakeRunConfig() const;

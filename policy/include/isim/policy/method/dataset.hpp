@@ -19,6 +19,9 @@ struct DatasetConfig {
   std::string sampling = "random";  // "random": `samples` uniform points; "grid": `grid` counts
   int samples = 40000;              // random sampling: number of states
   std::vector<int> grid;            // grid sampling: points per state (endpoints included)
+  // States sampled with logarithmic density (log-uniform random, geometric grid); need lo > 0.
+  // E.g. c_z_m: the D margin eta W is reached with |u| ~ c_z, so errors matter most at small c_z.
+  std::vector<std::string> log_spaced;
   // States whose best u leaves |D + eta W| above tolerance (input bounds binding):
   // "exclude" (every kept point meets the condition) or "keep" (the paper's min, D < 0 only).
   std::string inexact = "exclude";
@@ -29,6 +32,7 @@ struct DatasetConfig {
     a->VisitChoice("sampling", &sampling, {"random", "grid"});
     a->Visit("samples", &samples, Bounds::Closed(1, 1e9));
     a->Visit("grid", &grid, Bounds::Closed(1, 1e6));
+    a->Visit("log_spaced", &log_spaced);
     a->VisitChoice("inexact", &inexact, {"exclude", "keep"});
     a->Visit("solver", &solver);
   }
@@ -61,7 +65,7 @@ Dataset SearchDataset(const Problem& p, const DatasetConfig& cfg, std::uint64_t 
                       int threads = 1, const ProgressFn& progress = nullptr);
 
 // CSV: '#' header lines (problem, eta, tolerance, counts), then a column header
-// "<state names>,<input names>,D,W,residual" and one row per point ("%.17g", exact round trip).
+// "<state names>,<input names>,D,W,residual" and one row per point (shortest exact round trip).
 std::string DatasetToCsv(const Dataset& d, const std::string& problem_name);
 Dataset DatasetFromCsv(const std::string& text, const std::string& source);
 

@@ -35,6 +35,9 @@
 
 namespace isim::policy::method {
 
+// The "problem.name" of case-study policy files.
+inline constexpr const char* kPaperIbvsProblemName = "paper_ibvs";
+
 enum class Axis { kX, kY };
 const char* AxisName(Axis a);  // "x" / "y"
 
@@ -99,7 +102,7 @@ struct PaperIbvsVerifyConfig {
   std::vector<int> reference_resolution = {1000, 1000};  // pbar, c_z: 1e6 points per axis
   // The whole RoI: pbar, v_z, c_z, omega_y, pbar_other (the last for the y axis only).
   std::vector<int> full_roi_resolution = {100, 30, 100, 5, 5};
-  std::vector<int> map_resolution = {201, 200};  // pbar, c_z for the CSV/PNG maps
+  std::vector<int> map_resolution = {200, 200};  // pbar, c_z for the CSV/PNG maps (even: no pbar = 0)
   std::vector<PaperIbvsSlice> maps = {{15, 0, 0}, {15, 0.2, 0.5}, {5, 0, 0}};
 
   template <class Archive>

@@ -42,7 +42,7 @@ struct TrainingConfig {
 };
 
 struct TrainResult {
-  MlpSpec net;
+  MlpSpec net;  // input/output names "in0".., "out0..": the caller names them
   std::vector<double> train_loss;       // per epoch, mean over batches (normalised units)
   std::vector<double> validation_loss;  // per epoch, on the held-out points
   long long train_points = 0, validation_points = 0;

@@ -33,7 +33,7 @@ double Uniform01(Rng* rng) {
 // reader never sees a partial file. Throws std::runtime_error on I/O failure.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
-// Text for a double that reads back to exactly the same value ("%.17g").
+// Shortest text for a double that reads back to exactly the same value (std::to_chars).
 std::string FormatDouble(double v);
 
 }  // namespace isim::policy::method

@@ -1,0 +1,73 @@
+// Interception in the closed loop: the onboard policy as a command source (sensor output ->
+// Observation -> Policy -> gimbal-frame Action -> NED velocity setpoint + yaw rate), and the
+// observer that measures the continuous closest approach to the target.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "isim/policy/builtin.hpp"
+#include "isim/policy/policy.hpp"
+#include "isim/scenarios/camera_loop.hpp"
+#include "isim/sim/runner.hpp"
+
+namespace isim::scenarios {
+
+class PolicyCommandSource final : public sim::CommandSource {
+ public:
+  // `camera` supplies the detections; `policy` is owned.
+  PolicyCommandSource(const Scenario& s, std::unique_ptr<policy::Policy> policy,
+                      CameraObserver* camera, std::uint64_t seed);
+  void Reset() override;
+  control::OffboardSetpoint Command(const sim::TickContext& ctx,
+                                    std::optional<sim::Termination>* stop) override;
+
+  // The observation of the latest tick (for logging and tests).
+  const policy::Observation& last_observation() const { return obs_; }
+  const policy::Action& last_action() const { return act_; }
+  // Commanded forward speed of the ramp at time t.
+  double ForwardSpeed(double t_s) const;
+
+ private:
+  policy::Observation Observe(const sim::TickContext& ctx);
+
+  const Scenario& s_;
+  std::unique_ptr<policy::Policy> policy_;
+  CameraObserver* camera_;
+  std::uint64_t seed_;
+  policy::Observation obs_;
+  policy::Action act_;
+  bool have_valid_ = false;
+  double t_last_valid_ = -1e9;
+  policy::Action last_valid_action_;
+};
+
+// Creates the scenario's policy (throws InputError for bad parameters or files).
+std::unique_ptr<policy::Policy> MakePolicy(const Scenario& s);
+
+// Closest approach between the vehicle centre and a static target, continuous within each
+// integration interval (linear motion between its ends). Ends the run once the target has been
+// passed: "hit" if the closest approach was within the sum of the radii, else "target_passed".
+class InterceptObserver final : public sim::RunObserver {
+ public:
+  explicit InterceptObserver(const Scenario& s);
+  int rate_hz() const override { return 1; }  // no tick work; all in AfterInterval
+  std::optional<sim::Termination> Tick(const sim::TickContext&) override { return std::nullopt; }
+  std::optional<sim::Termination> AfterInterval(double t0, const sim::PlantState& x0, double t1,
+                                                const sim::PlantState& x1) override;
+
+  double miss_distance_m() const { return min_dist_; }
+  double time_to_closest_s() const { return t_min_; }
+  double speed_at_closest_mps() const { return speed_min_; }
+  bool hit() const { return min_dist_ <= hit_radius_; }
+  double hit_radius_m() const { return hit_radius_; }
+
+ private:
+  Eigen::Vector3d target_;
+  double hit_radius_;
+  double min_dist_ = std::numeric_limits<double>::infinity();
+  double t_min_ = 0, speed_min_ = 0;
+};
+
+}  // namespace isim::scenarios
