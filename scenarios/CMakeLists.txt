@@ -2,7 +2,7 @@
 file(GLOB ISIM_SCENARIOS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(isim_scenarios ${ISIM_SCENARIOS_SOURCES})
 target_include_directories(isim_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(isim_scenarios PUBLIC isim_sim isim_control isim_render isim_policy yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(isim_scenarios PUBLIC isim_sim isim_control isim_render isim_policy isim_policy_plugin isim_policy_torch yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(isim_scenarios PUBLIC
   ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

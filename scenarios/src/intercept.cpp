@@ -20,6 +20,8 @@ std::unique_ptr<policy::Policy> MakePolicy(const Scenario& s) {
   if (p.type == "ibvs") return policy::MakeIbvsPolicy(p.ibvs);
   if (p.type == "pn") return policy::MakePnPolicy(p.pn);
   if (p.type == "pursuit") return policy::MakePursuitPolicy(p.pursuit);
+  if (p.type == "plugin") return policy::MakePluginPolicy(p.plugin, base);
+  if (p.type == "torchscript") return policy::MakeTorchScriptPolicy(p.torchscript, base);
   throw InputError(s.source_path + ": key 'policy.type': '" + p.type + "' is not a policy");
 }
 

@@ -89,6 +89,8 @@ Scenario LoadScenario(const std::string& path) {
     else if (t == "ibvs") YamlReader::ReadStruct(path, params, key, &s.policy.ibvs);
     else if (t == "pn") YamlReader::ReadStruct(path, params, key, &s.policy.pn);
     else if (t == "pursuit") YamlReader::ReadStruct(path, params, key, &s.policy.pursuit);
+    else if (t == "plugin") YamlReader::ReadStruct(path, params, key, &s.policy.plugin);
+    else if (t == "torchscript") YamlReader::ReadStruct(path, params, key, &s.policy.torchscript);
     else throw InputError(Where(path, params) + ": key 'policy.params': policy type '" + t +
                           "' takes no params");
   }
@@ -111,6 +113,8 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
   else if (t == "ibvs") out["policy"]["params"] = ToYamlNode(s.policy.ibvs);
   else if (t == "pn") out["policy"]["params"] = ToYamlNode(s.policy.pn);
   else if (t == "pursuit") out["policy"]["params"] = ToYamlNode(s.policy.pursuit);
+  else if (t == "plugin") out["policy"]["params"] = ToYamlNode(s.policy.plugin);
+  else if (t == "torchscript") out["policy"]["params"] = ToYamlNode(s.policy.torchscript);
   return "# Resolved scenario: every default written out; vehicle from " + s.vehicle_source +
          "\n" + EmitYaml(out);
 }

@@ -51,3 +51,14 @@ if(TARGET benchmark::benchmark)
   target_compile_definitions(bench_policy_plugins PRIVATE ${_isim_plugin_defs})
   add_dependencies(bench_policy_plugins isim_example_plugin)
 endif()
+
+# Acceptance: the example .so and a TorchScript module fly paper_balloon_15ms through the
+# plug-in path of the scenario.
+add_executable(test_policy_plugin_flight plugin_flight_test.cpp)
+target_link_libraries(test_policy_plugin_flight PRIVATE isim_scenarios torch GTest::gtest_main)
+if(_isim_torch_inc)
+  target_include_directories(test_policy_plugin_flight SYSTEM PRIVATE ${_isim_torch_inc})
+endif()
+target_compile_definitions(test_policy_plugin_flight PRIVATE ${_isim_plugin_defs})
+add_dependencies(test_policy_plugin_flight isim_example_plugin ${_isim_test_plugins})
+gtest_discover_tests(test_policy_plugin_flight PROPERTIES LABELS integration)

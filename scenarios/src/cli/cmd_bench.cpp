@@ -1,5 +1,6 @@
 // interceptsim bench [--json]: closed-loop throughput of the simulator (one thread, no camera).
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.hpp"
+#include "isim/policy/builtin.hpp"
 #include "isim/render/bench.hpp"
 #include "isim/scenarios/fly.hpp"
 
@@ -68,6 +70,24 @@ isim::cli::Registrar reg{
           }
         }
         j["simulated_s"] = s.duration_s;
+        // Policy inference cost per call (the shipped paper network through the Eigen evaluator).
+        {
+          auto nn = isim::policy::MakePaperNnPolicy(isim::policy::PaperNnParams{}, ISIM_SOURCE_DIR);
+          isim::policy::Observation ob;
+          ob.target_valid = true;
+          ob.forward_speed_cmd_mps = 15;
+          ob.c_z_m = 10;
+          const int n = 200000;
+          double sink = 0;
+          const auto t0 = std::chrono::steady_clock::now();
+          for (int i = 0; i < n; ++i) {
+            ob.p_bar = Eigen::Vector2d(-0.9 + 1.8 * (i % 997) / 997.0, 0.5 - (i % 613) / 613.0);
+            sink += nn->Act(ob).v_G_mps.x();
+          }
+          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          j["policy_ns_per_call_paper_nn"] = wall / n * 1e9;
+          if (!std::isfinite(sink)) j["policy_ns_per_call_paper_nn"] = nullptr;
+        }
         // Rendering + detection per GL back-end (keys suffixed _osmesa / _egl; unsuffixed =
         // the back-end "auto" picks).
         if (!o->no_render) {

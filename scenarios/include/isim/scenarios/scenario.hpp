@@ -11,6 +11,8 @@
 
 #include "isim/control/px4_params.hpp"
 #include "isim/policy/builtin.hpp"
+#include "isim/policy/plugin_policy.hpp"
+#include "isim/policy/torchscript_policy.hpp"
 #include "isim/render/camera.hpp"
 #include "isim/render/scene.hpp"
 #include "isim/render/sensor.hpp"
@@ -132,10 +134,12 @@ struct PolicyConfig {
   policy::IbvsParams ibvs;
   policy::PnParams pn;
   policy::PursuitParams pursuit;
+  policy::PluginParams plugin;            // type "plugin": a shared library (C ABI)
+  policy::TorchScriptParams torchscript;  // type "torchscript": a TorchScript module
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->VisitChoice("type", &type, {"none", "paper_nn", "ibvs", "pn", "pursuit"});
+    a->VisitChoice("type", &type, {"none", "paper_nn", "ibvs", "pn", "pursuit", "plugin", "torchscript"});
     a->Visit("start_s", &start_s, Bounds::NonNegative());
     a->Visit("forward_speed_mps", &forward_speed_mps, Bounds::Closed(0, 30));
     a->Visit("ramp_s", &ramp_s, Bounds::NonNegative());

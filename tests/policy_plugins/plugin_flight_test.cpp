@@ -1,0 +1,63 @@
+// The plug-in path end to end: policy.type plugin / torchscript in a scenario intercepts the
+// paper's balloon like the built-in pursuit law they implement; a throwing plug-in ends the run
+// with reason policy_error and its message.
+#include <gtest/gtest.h>
+
+#include "isim/scenarios/fly.hpp"
+#include "isim/sim/errors.hpp"
+#include "tiny_modules.hpp"
+
+namespace isim::scenarios {
+namespace {
+
+Scenario Paper() {
+  return LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml");
+}
+
+void ExpectHit(const Scenario& s) {
+  InterceptSummary icpt;
+  const sim::RunResult r = FlyScenario(s, nullptr, &icpt, 3);
+  EXPECT_EQ(r.termination, "hit") << r.message;
+  EXPECT_LT(icpt.miss_distance_m, s.target.radius_m + s.vehicle.params.collision_radius_m);
+  EXPECT_GE(icpt.speed_at_closest_mps, 14.0);
+}
+
+TEST(PluginFlight, SharedLibraryPluginHitsTheBalloon) {
+  Scenario s = Paper();
+  s.policy.type = "plugin";
+  s.policy.plugin.path = ISIM_EXAMPLE_PLUGIN;
+  s.policy.plugin.config = "k=0.002";
+  ExpectHit(s);
+}
+
+TEST(PluginFlight, TorchScriptModuleHitsTheBalloon) {
+  Scenario s = Paper();
+  s.policy.type = "torchscript";
+  s.policy.torchscript.path = policy::testing::SaveTinyPursuit(::testing::TempDir() + "/tiny_pursuit.pt");
+  ExpectHit(s);
+}
+
+TEST(PluginFlight, ThrowingPluginEndsTheRunWithPolicyError) {
+  Scenario s = Paper();
+  s.policy.type = "plugin";
+  s.policy.plugin.path = ISIM_EXAMPLE_PLUGIN;
+  s.policy.plugin.config = "throw=5";
+  const sim::RunResult r = FlyScenario(s, nullptr, nullptr, 3);
+  EXPECT_EQ(r.termination, "policy_error");
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(PluginFlight, BadPluginPathIsInputErrorNamingIt) {
+  Scenario s = Paper();
+  s.policy.type = "plugin";
+  s.policy.plugin.path = "no_such_plugin.so";
+  try {
+    FlyScenario(s, nullptr, nullptr, 3);
+    FAIL() << "no error";
+  } catch (const isim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_plugin.so"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace isim::scenarios
