@@ -8,7 +8,7 @@ duration_s: 12
 initial: {position_ned_m: [0, 0, -10]}
 target: {present: true, position_ned_m: [40, 5, -13], radius_m: 0.15}
 camera: {rate_hz: 10, latency_s: 0.0}
-sensor: {source: oracle, conversion: exact}
+sensor: {source: oracle, conversion: exact, oracle: {pixel_noise_px: 1.0, dropout_probability: 0.02}}
 policy:
   type: paper_nn
   start_s: 1.0
@@ -16,3 +16,10 @@ policy:
   ramp_s: 3.0
   distance: {source: fixed, fixed_m: 10}
   params: {policy_file: policy/networks/paper_ibvs.json}
+campaign:
+  runs: 200
+  seed: 1
+  vary:
+    target.position_ned_m[0]: {uniform: [35, 45]}
+    target.position_ned_m[1]: {uniform: [-8, 8]}
+    target.position_ned_m[2]: {uniform: [-15, -11]}

@@ -139,12 +139,27 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
     t_min_ = t0 + u * (t1 - t0);
     speed_min_ = ((1 - u) * x0.v_W_mps + u * x1.v_W_mps).norm();
   }
-  // Passed: moving away from the target and already 1 m beyond the closest approach.
+  // Contact: the balloon is hit and the run ends. The closest approach of the centres is then
+  // that of the straight line the vehicle is on (it would pass within the next few cm).
+  if (min_dist_ <= hit_radius_) {
+    const Eigen::Vector3d v = x1.v_W_mps;
+    const double vv = v.squaredNorm();
+    const double s = vv > 0 ? std::max(0.0, (target_ - x1.p_W_m).dot(v) / vv) : 0.0;
+    const double d_line = (x1.p_W_m + s * v - target_).norm();
+    if (d_line < min_dist_) {
+      min_dist_ = d_line;
+      t_min_ = t1 + s;
+      speed_min_ = v.norm();
+    }
+    return sim::Termination{"hit", "contact at t=" + std::to_string(t1) + " s; closest approach " +
+                                       std::to_string(min_dist_) + " m, " + std::to_string(speed_min_) + " m/s"};
+  }
+  // Passed: moving away from the target and 1 m beyond the closest approach.
   const Eigen::Vector3d r = target_ - x1.p_W_m;
-  if (r.dot(x1.v_W_mps) < 0 && r.norm() > min_dist_ + 1.0 && std::isfinite(min_dist_) && t1 > t_min_) {
+  if (r.dot(x1.v_W_mps) < 0 && std::isfinite(min_dist_) && t1 > t_min_ && r.norm() > min_dist_ + 1.0) {
     const std::string msg = "closest approach " + std::to_string(min_dist_) + " m at t=" +
                             std::to_string(t_min_) + " s, " + std::to_string(speed_min_) + " m/s";
-    return sim::Termination{hit() ? "hit" : "target_passed", msg};
+    return sim::Termination{"target_passed", msg};
   }
   return std::nullopt;
 }

@@ -58,8 +58,9 @@ void ValidateScenario(const Scenario& s, const YAML::Node& root) {
 
 }  // namespace
 
-Scenario LoadScenario(const std::string& path) {
-  const YAML::Node root = LoadYamlNode(path);
+Scenario LoadScenario(const std::string& path) { return LoadScenarioFromNode(LoadYamlNode(path), path); }
+
+Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path) {
   if (!root.IsMap()) throw InputError(Where(path, root) + ": a scenario file must be a mapping");
   Scenario s;
   YamlReader::ReadStruct(path, root, "", &s);

@@ -4,7 +4,7 @@ target_compile_definitions(test_scenarios PRIVATE ISIM_TEST_DATA="${CMAKE_CURREN
 gtest_discover_tests(test_scenarios PROPERTIES LABELS unit)
 
 # Closed loop on the shipped velocity_step scenario and the CLI end to end.
-add_executable(test_cli cli_test.cpp velocity_step_test.cpp camera_loop_test.cpp)
+add_executable(test_cli cli_test.cpp velocity_step_test.cpp camera_loop_test.cpp campaign_test.cpp)
 target_link_libraries(test_cli PRIVATE isim_scenarios GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE
   ISIM_CLI="$<TARGET_FILE:interceptsim>" ISIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

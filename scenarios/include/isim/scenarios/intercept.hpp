@@ -47,8 +47,9 @@ class PolicyCommandSource final : public sim::CommandSource {
 std::unique_ptr<policy::Policy> MakePolicy(const Scenario& s);
 
 // Closest approach between the vehicle centre and a static target, continuous within each
-// integration interval (linear motion between its ends). Ends the run once the target has been
-// passed: "hit" if the closest approach was within the sum of the radii, else "target_passed".
+// integration interval (linear motion between its ends). Ends the run at contact (centres
+// within the sum of the radii: "hit"; the miss distance is then the closest approach of the
+// straight line the vehicle is on), or once the target has been passed ("target_passed").
 class InterceptObserver final : public sim::RunObserver {
  public:
   explicit InterceptObserver(const Scenario& s);

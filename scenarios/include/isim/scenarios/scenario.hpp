@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
 
 #include "isim/control/px4_params.hpp"
 #include "isim/policy/builtin.hpp"
@@ -189,6 +190,7 @@ struct Scenario {
     a->Visit("sensor", &sensor);
     a->Visit("scene", &scene);
     a->Visit("policy", &policy);
+    a->Ignore("campaign");  // Monte-Carlo settings: read by LoadCampaign
   }
 
   sim::RunConfig MakeRunConfig() const;
@@ -198,6 +200,8 @@ struct Scenario {
 // Loads and validates a scenario; `vehicle:` may name a file (relative to the scenario's
 // folder, then to the source tree's scenarios/) or hold the vehicle inline. Throws InputError.
 Scenario LoadScenario(const std::string& path);
+// The same from a parsed document; `path` names it in errors and anchors relative paths.
+Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path);
 
 // The scenario with every default written out and the vehicle inline; LoadScenario reads it
 // back to the same Scenario.
