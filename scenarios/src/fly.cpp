@@ -21,23 +21,26 @@ std::vector<sim::ScriptStep> MakeScript(const Scenario& s) {
 
 sim::RunResult FlyScenario(const Scenario& s, TrajectoryRecorder* trajectory,
                            InterceptSummary* intercept, std::uint64_t seed) {
+  const RunWorld world = MakeRunWorld(s, seed);
+  sim::RunConfig cfg = s.MakeRunConfig();
+  if (s.wind.gust.type != "none") cfg.wind_at = [&world](double t) { return world.wind.At(t); };
   std::vector<sim::RunObserver*> observers;
   std::optional<InterceptObserver> icpt;
   if (s.target.present) {
-    icpt.emplace(s);
+    icpt.emplace(s, world);
     observers.push_back(&*icpt);
   }
   sim::RunResult r;
   if (s.policy.type == "none") {
     sim::ScriptedCommands commands(MakeScript(s));
-    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, s.MakeRunConfig(), s.MakeInitialState(),
-                           &commands, observers, trajectory);
+    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, cfg, s.MakeInitialState(), &commands,
+                           observers, trajectory);
   } else {
-    CameraObserver camera(s, seed);
-    PolicyCommandSource commands(s, MakePolicy(s), &camera, seed ^ 0x9e3779b97f4a7c15ULL);
+    CameraObserver camera(s, world, seed);
+    PolicyCommandSource commands(s, world, MakePolicy(s), &camera, seed ^ 0x9e3779b97f4a7c15ULL);
     observers.insert(observers.begin(), &camera);
-    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, s.MakeRunConfig(), s.MakeInitialState(),
-                           &commands, observers, trajectory);
+    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, cfg, s.MakeInitialState(), &commands,
+                           observers, trajectory);
   }
   if (intercept && icpt) {
     intercept->measured = true;

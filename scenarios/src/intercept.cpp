@@ -25,9 +25,10 @@ std::unique_ptr<policy::Policy> MakePolicy(const Scenario& s) {
   throw InputError(s.source_path + ": key 'policy.type': '" + p.type + "' is not a policy");
 }
 
-PolicyCommandSource::PolicyCommandSource(const Scenario& s, std::unique_ptr<policy::Policy> policy,
+PolicyCommandSource::PolicyCommandSource(const Scenario& s, const RunWorld& world,
+                                         std::unique_ptr<policy::Policy> policy,
                                          CameraObserver* camera, std::uint64_t seed)
-    : s_(s), policy_(std::move(policy)), camera_(camera), seed_(seed) {}
+    : s_(s), world_(world), policy_(std::move(policy)), camera_(camera), seed_(seed) {}
 
 void PolicyCommandSource::Reset() {
   policy_->Reset(seed_);
@@ -67,7 +68,7 @@ policy::Observation PolicyCommandSource::Observe(const sim::TickContext& ctx) {
     o.c_z_m = d.fixed_m;
     o.c_z_source = policy::DistanceSource::kFixed;
   } else if (d.source == "true") {
-    o.c_z_m = policy::NedToGimbal(o.yaw_rad, s_.target.position_ned_m - x.p_W_m).z();
+    o.c_z_m = policy::NedToGimbal(o.yaw_rad, world_.target.Position(ctx.t_s) - x.p_W_m).z();
     o.c_z_source = policy::DistanceSource::kTrue;
   } else {
     const double w = std::max(o.box_size_px.x(), o.box_size_px.y());
@@ -110,6 +111,10 @@ control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& c
     have_valid_ = true;
     t_last_valid_ = ctx.t_s;
     last_valid_action_ = a;
+  } else if (ctx.t_s - std::max(t_last_valid_, p.start_s) > s_.termination.target_lost_s) {
+    *stop = sim::Termination{"target_lost", "no detection for " +
+                                                std::to_string(s_.termination.target_lost_s) + " s"};
+    return sp;
   } else if (have_valid_ && ctx.t_s - t_last_valid_ <= p.lost.hold_s) {
     a = last_valid_action_;  // target lost: hold the last command for a while
   } else {
@@ -123,17 +128,18 @@ control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& c
   return sp;
 }
 
-InterceptObserver::InterceptObserver(const Scenario& s)
-    : target_(s.target.position_ned_m),
+InterceptObserver::InterceptObserver(const Scenario& s, const RunWorld& world)
+    : target_(world.target),
       hit_radius_(s.target.radius_m + s.vehicle.params.collision_radius_m) {}
 
 std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, const sim::PlantState& x0,
                                                                  double t1, const sim::PlantState& x1) {
-  // Closest point of the segment x0 -> x1 to the target.
-  const Eigen::Vector3d a = x0.p_W_m, d = x1.p_W_m - x0.p_W_m;
+  // Closest approach of the relative motion, linear over the interval.
+  const Eigen::Vector3d r0 = x0.p_W_m - target_.Position(t0), r1 = x1.p_W_m - target_.Position(t1);
+  const Eigen::Vector3d d = r1 - r0;
   const double dd = d.squaredNorm();
-  const double u = dd > 0 ? std::clamp((target_ - a).dot(d) / dd, 0.0, 1.0) : 0.0;
-  const double dist = (a + u * d - target_).norm();
+  const double u = dd > 0 ? std::clamp(-r0.dot(d) / dd, 0.0, 1.0) : 0.0;
+  const double dist = (r0 + u * d).norm();
   if (dist < min_dist_) {
     min_dist_ = dist;
     t_min_ = t0 + u * (t1 - t0);
@@ -142,21 +148,21 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
   // Contact: the balloon is hit and the run ends. The closest approach of the centres is then
   // that of the straight line the vehicle is on (it would pass within the next few cm).
   if (min_dist_ <= hit_radius_) {
-    const Eigen::Vector3d v = x1.v_W_mps;
+    const Eigen::Vector3d v = x1.v_W_mps - target_.Velocity(t1);  // relative velocity
     const double vv = v.squaredNorm();
-    const double s = vv > 0 ? std::max(0.0, (target_ - x1.p_W_m).dot(v) / vv) : 0.0;
-    const double d_line = (x1.p_W_m + s * v - target_).norm();
+    const double s = vv > 0 ? std::max(0.0, -r1.dot(v) / vv) : 0.0;
+    const double d_line = (r1 + s * v).norm();
     if (d_line < min_dist_) {
       min_dist_ = d_line;
       t_min_ = t1 + s;
-      speed_min_ = v.norm();
+      speed_min_ = x1.v_W_mps.norm();
     }
     return sim::Termination{"hit", "contact at t=" + std::to_string(t1) + " s; closest approach " +
                                        std::to_string(min_dist_) + " m, " + std::to_string(speed_min_) + " m/s"};
   }
   // Passed: moving away from the target and 1 m beyond the closest approach.
-  const Eigen::Vector3d r = target_ - x1.p_W_m;
-  if (r.dot(x1.v_W_mps) < 0 && std::isfinite(min_dist_) && t1 > t_min_ && r.norm() > min_dist_ + 1.0) {
+  const Eigen::Vector3d rv = x1.v_W_mps - target_.Velocity(t1);
+  if (r1.dot(rv) > 0 && std::isfinite(min_dist_) && t1 > t_min_ && r1.norm() > min_dist_ + 1.0) {
     const std::string msg = "closest approach " + std::to_string(min_dist_) + " m at t=" +
                             std::to_string(t_min_) + " s, " + std::to_string(speed_min_) + " m/s";
     return sim::Termination{"target_passed", msg};

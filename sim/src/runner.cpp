@@ -157,6 +157,7 @@ RunResult RunClosedLoop(const VehicleParams& vehicle, const control::Px4Params& 
     for (auto p : p_obs) consider(p);
     const double t_next = static_cast<double>(next) / base;
     const PlantState before = state;
+    if (cfg.wind_at) input.wind_W_mps = cfg.wind_at(t);
     while (integ->time() < t_next) {
       input.landed = landed;
       const AdvanceStatus st = integ->Advance(t_next, input, landed ? std::numeric_limits<double>::infinity() : ground_d);

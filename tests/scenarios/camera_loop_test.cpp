@@ -10,7 +10,8 @@ namespace {
 
 std::vector<render::SensorOutput> Track(Scenario s, const std::string& source) {
   s.sensor.source = source;
-  CameraObserver cam(s, 7);
+  const RunWorld world = MakeRunWorld(s, 7);
+  CameraObserver cam(s, world, 7);
   sim::ScriptedCommands cmd(MakeScript(s));
   const sim::RunResult r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, s.MakeRunConfig(),
                                               s.MakeInitialState(), &cmd, {&cam}, nullptr);

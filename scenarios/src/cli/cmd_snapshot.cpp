@@ -44,7 +44,8 @@ isim::cli::Registrar reg{
         // Fly to t, then look through the strapdown camera at the state there.
         s.duration_s = o->t_s;
         const isim::sim::RunResult r = isim::scenarios::FlyScenario(s, nullptr);
-        const isim::render::WorldSample w = isim::scenarios::MakeWorldSample(s, r.t_end_s, r.final_state);
+        const isim::render::WorldSample w = isim::scenarios::MakeWorldSample(
+            s, isim::scenarios::MakeRunWorld(s, 1), r.t_end_s, r.final_state);
         isim::render::Detection d;
         cv::Mat frame = isim::render::RenderSnapshot(s.camera, s.sensor, s.scene, w, &d);
         if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());

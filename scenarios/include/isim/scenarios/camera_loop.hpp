@@ -9,14 +9,22 @@
 
 #include "isim/render/sensor.hpp"
 #include "isim/scenarios/scenario.hpp"
+#include "isim/sim/environment.hpp"
 #include "isim/sim/runner.hpp"
 
 namespace isim::scenarios {
 
+// The per-run moving world: target motion and wind, seeded from the run's seed.
+struct RunWorld {
+  sim::TargetMotion target;
+  sim::WindModel wind;
+};
+RunWorld MakeRunWorld(const Scenario& s, std::uint64_t seed);
+
 class CameraObserver final : public sim::RunObserver {
  public:
   // Throws InputError / std::runtime_error as render::CameraSensor does.
-  CameraObserver(const Scenario& s, std::uint64_t seed);
+  CameraObserver(const Scenario& s, const RunWorld& world, std::uint64_t seed);
   int rate_hz() const override { return rate_hz_; }
   std::optional<sim::Termination> Tick(const sim::TickContext& ctx) override;
 
@@ -26,6 +34,7 @@ class CameraObserver final : public sim::RunObserver {
 
  private:
   const Scenario& s_;
+  const RunWorld& world_;
   std::unique_ptr<render::CameraSensor> sensor_;
   std::mt19937_64 rng_;
   int rate_hz_;
@@ -33,6 +42,7 @@ class CameraObserver final : public sim::RunObserver {
 };
 
 // World sample of the scenario at a vehicle state.
-render::WorldSample MakeWorldSample(const Scenario& s, double t_s, const sim::PlantState& x);
+render::WorldSample MakeWorldSample(const Scenario& s, const RunWorld& world, double t_s,
+                                    const sim::PlantState& x);
 
 }  // namespace isim::scenarios

@@ -17,8 +17,9 @@ namespace isim::scenarios {
 class PolicyCommandSource final : public sim::CommandSource {
  public:
   // `camera` supplies the detections; `policy` is owned.
-  PolicyCommandSource(const Scenario& s, std::unique_ptr<policy::Policy> policy,
-                      CameraObserver* camera, std::uint64_t seed);
+  PolicyCommandSource(const Scenario& s, const RunWorld& world,
+                      std::unique_ptr<policy::Policy> policy, CameraObserver* camera,
+                      std::uint64_t seed);
   void Reset() override;
   control::OffboardSetpoint Command(const sim::TickContext& ctx,
                                     std::optional<sim::Termination>* stop) override;
@@ -33,6 +34,7 @@ class PolicyCommandSource final : public sim::CommandSource {
   policy::Observation Observe(const sim::TickContext& ctx);
 
   const Scenario& s_;
+  const RunWorld& world_;
   std::unique_ptr<policy::Policy> policy_;
   CameraObserver* camera_;
   std::uint64_t seed_;
@@ -46,13 +48,13 @@ class PolicyCommandSource final : public sim::CommandSource {
 // Creates the scenario's policy (throws InputError for bad parameters or files).
 std::unique_ptr<policy::Policy> MakePolicy(const Scenario& s);
 
-// Closest approach between the vehicle centre and a static target, continuous within each
-// integration interval (linear motion between its ends). Ends the run at contact (centres
+// Closest approach between the vehicle centre and the (moving) target, continuous within each
+// integration interval (linear relative motion between its ends). Ends the run at contact (centres
 // within the sum of the radii: "hit"; the miss distance is then the closest approach of the
 // straight line the vehicle is on), or once the target has been passed ("target_passed").
 class InterceptObserver final : public sim::RunObserver {
  public:
-  explicit InterceptObserver(const Scenario& s);
+  InterceptObserver(const Scenario& s, const RunWorld& world);
   int rate_hz() const override { return 1; }  // no tick work; all in AfterInterval
   std::optional<sim::Termination> Tick(const sim::TickContext&) override { return std::nullopt; }
   std::optional<sim::Termination> AfterInterval(double t0, const sim::PlantState& x0, double t1,
@@ -65,7 +67,7 @@ class InterceptObserver final : public sim::RunObserver {
   double hit_radius_m() const { return hit_radius_; }
 
  private:
-  Eigen::Vector3d target_;
+  const sim::TargetMotion& target_;
   double hit_radius_;
   double min_dist_ = std::numeric_limits<double>::infinity();
   double t_min_ = 0, speed_min_ = 0;

@@ -17,6 +17,7 @@
 #include "isim/render/camera.hpp"
 #include "isim/render/scene.hpp"
 #include "isim/render/sensor.hpp"
+#include "isim/sim/environment.hpp"
 #include "isim/sim/runner.hpp"
 #include "isim/sim/vehicle.hpp"
 
@@ -70,11 +71,23 @@ struct CommandStep {
 };
 
 struct WindConfig {
-  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();  // constant air velocity
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();  // mean air velocity
+  sim::GustConfig gust;
 
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("velocity_ned_mps", &velocity_ned_mps);
+    a->Visit("gust", &gust);
+  }
+};
+
+// Early ends of a run besides hit, target passed and ground crash.
+struct TerminationConfig {
+  double target_lost_s = 2.0;  // no detection for this long after the policy started: "target_lost"
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("target_lost_s", &target_lost_s, Bounds::Positive());
   }
 };
 
@@ -83,12 +96,14 @@ struct TargetConfig {
   bool present = false;
   Eigen::Vector3d position_ned_m = Eigen::Vector3d(40, 0, -20);  // balloon centre
   double radius_m = 0.15;
+  sim::TargetMotionConfig motion;  // from position_ned_m at t = 0
 
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("present", &present);
     a->Visit("position_ned_m", &position_ned_m);
     a->Visit("radius_m", &radius_m, Bounds::Positive());
+    a->Visit("motion", &motion);
   }
 };
 
@@ -170,6 +185,7 @@ struct Scenario {
   render::SensorConfig sensor;   // oracle or rendered + detector; gimbal conversion mode
   render::SceneConfig scene;     // what the renderer draws besides the target
   PolicyConfig policy;           // the onboard policy (type none: scripted commands)
+  TerminationConfig termination;
 
   // Everything but vehicle/controller, which LoadScenario handles itself.
   template <class Archive>
@@ -190,6 +206,7 @@ struct Scenario {
     a->Visit("sensor", &sensor);
     a->Visit("scene", &scene);
     a->Visit("policy", &policy);
+    a->Visit("termination", &termination);
     a->Ignore("campaign");  // Monte-Carlo settings: read by LoadCampaign
   }
 

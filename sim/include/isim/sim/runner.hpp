@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -55,6 +56,9 @@ struct RunConfig {
   LoopRates rates;
   IntegratorConfig integrator;
   Eigen::Vector3d wind_W_mps = Eigen::Vector3d::Zero();  // constant wind, NED
+  // Time-varying wind (gusts), sampled at every tick and held over the interval; when set it
+  // replaces wind_W_mps.
+  std::function<Eigen::Vector3d(double)> wind_at;
   GroundConfig ground;
 };
 
