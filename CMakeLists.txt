@@ -14,7 +14,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 add_compile_options(-Wall -Wextra)
 
-option(ISIM_WITH_MPI "Build MPI scale-out for batch campaigns" OFF)
+# MPI scale-out of `interceptsim batch`: AUTO (default) builds it when MPI is found, ON requires
+# MPI, OFF builds without it. cmake/Dependencies.cmake sets ISIM_MPI to the outcome.
+set(ISIM_WITH_MPI AUTO CACHE STRING "MPI scale-out for batch campaigns: AUTO, ON or OFF")
+set_property(CACHE ISIM_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 option(ISIM_BUILD_TESTS "Build the test suite" ON)
 
 include(cmake/Dependencies.cmake)

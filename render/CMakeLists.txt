@@ -1,6 +1,6 @@
 # render/: camera model, strapdown->gimbal conversion, image Jacobian, off-screen renderers
 # (OSMesa, EGL, null), red-balloon detector, oracle sensor, the camera sensor in the loop and the
-# render benchmark. OSMesa and EGL are optional at build time: a missing one is left out and
+# render benchmark, the video HUD and the MP4 writer. OSMesa and EGL are optional at build time: a missing one is left out and
 # asking for it at run time throws a message naming the package to install.
 add_library(isim_render
   src/camera.cpp
@@ -11,7 +11,9 @@ add_library(isim_render
   src/detector.cpp
   src/oracle.cpp
   src/sensor.cpp
-  src/bench.cpp)
+  src/bench.cpp
+  src/hud.cpp
+  src/video_writer.cpp)
 target_include_directories(isim_render
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

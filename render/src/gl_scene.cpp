@@ -294,6 +294,10 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
   all.insert(all.end(), cone.begin(), cone.end());
   const int sph_first = static_cast<int>(all.size());
   all.insert(all.end(), sph.begin(), sph.end());
+  cyl_first_ = cyl_first;
+  cyl_count_ = static_cast<int>(cyl.size());
+  sph_first_ = sph_first;
+  sph_count_ = static_cast<int>(sph.size());
   for (const DistractorConfig& d : scene_.distractors) {
     Object o;
     if (d.kind == "pole" || d.kind == "tree") {
@@ -503,7 +507,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
   // Distractors and balloon, depth-tested against each other.
   gl_->Enable(GL_DEPTH_TEST);
   gl_->DepthFunc(GL_LESS);
-  if (!objects_.empty()) {
+  if (!objects_.empty() || !state.markers.empty()) {
     gl_->UseProgram(prog_mesh_);
     gl_->UniformMatrix4fv(loc(prog_mesh_, "u_vp"), 1, GL_FALSE, VP.data());
     const Eigen::Vector3f sun = ToF(sun_W);
@@ -521,6 +525,19 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
       gl_->Uniform3f(l_rgb, o.rgb.x(), o.rgb.y(), o.rgb.z());
       gl_->DrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
+    }
+    for (const SceneMarker& m : state.markers) {
+      const bool disc = m.shape == SceneMarker::Shape::kDisc;
+      // The cylinder mesh stands on its base; the sphere mesh is centred.
+      const Eigen::Vector3d base = disc ? m.centre_W_m + Eigen::Vector3d(0, 0, m.half_size_m.z()) : m.centre_W_m;
+      const Eigen::Vector3f off = ToF(base - pose.p_WC_W);
+      const Eigen::Vector3f sc = ToF(disc ? Eigen::Vector3d(m.half_size_m.x(), m.half_size_m.y(), 2 * m.half_size_m.z())
+                                          : m.half_size_m);
+      const Eigen::Vector3f rgb = ToF(m.rgb);
+      gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
+      gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
+      gl_->Uniform3f(l_rgb, rgb.x(), rgb.y(), rgb.z());
+      gl_->DrawArrays(GL_TRIANGLES, disc ? cyl_first_ : sph_first_, disc ? cyl_count_ : sph_count_);
     }
   }
 

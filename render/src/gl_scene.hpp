@@ -45,6 +45,7 @@ class GlSceneDrawer {
   Intrinsics K_;
   SceneConfig scene_;
   std::vector<Object> objects_;
+  int cyl_first_ = 0, cyl_count_ = 0, sph_first_ = 0, sph_count_ = 0;  // unit meshes for markers
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
   unsigned vao_mesh_ = 0, vbo_mesh_ = 0, vao_empty_ = 0;
   unsigned prog_sky_ = 0, prog_ground_ = 0, prog_mesh_ = 0, prog_balloon_ = 0;

@@ -22,9 +22,9 @@ std::vector<DistractorConfig> DefaultDistractors() {
   d.back().canopy_radius_m = 3.0;
   add("tree", 75.0, 22.0, 12.0, 0.3, {0.20, 0.40, 0.15});
   d.back().canopy_radius_m = 3.5;
-  add("pole", 45.0, 9.0, 9.0, 0.15, {0.62, 0.62, 0.64});           // grey
+  add("pole", 45.0, 11.0, 9.0, 0.15, {0.62, 0.62, 0.64});          // grey
   add("pole", 64.0, -3.0, 11.0, 0.18, {0.20, 0.32, 0.78});         // blue
-  add("pole", 42.0, -6.0, 12.0, 0.22, {0.55, 0.27, 0.17});         // reddish-brown, hue ~16 deg
+  add("pole", 42.0, -11.0, 12.0, 0.22, {0.55, 0.27, 0.17});        // reddish-brown, hue ~16 deg
   add("sphere", 90.0, 6.0, 4.0, 0.8, {0.25, 0.35, 0.85});          // blue ball
   return d;
 }

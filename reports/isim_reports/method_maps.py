@@ -90,7 +90,9 @@ def slice_title(entry):
         (", $\\bar p_x$=%g" % entry["pbar_other"]) if entry["axis"] == "y" else "")
 
 
-def plot_verify(folder):
+def plot_verify(folder, out_dir=None):
+    """Draws the maps of the verify output in `folder` into out_dir (default: folder)."""
+    out_dir = out_dir or folder
     doc = results.read_json(os.path.join(folder, "verify.json"))
     maps = doc.get("maps", [])
     if not maps:
@@ -109,7 +111,7 @@ def plot_verify(folder):
             else:
                 axes[i][j].set_visible(False)
     fig.suptitle("D maps of the trained policy (CSV: map_<axis>_<n>.csv)", fontsize=10)
-    results.save_figure(fig, os.path.join(folder, "verify_all_maps.png"))
+    results.save_figure(fig, os.path.join(out_dir, "verify_all_maps.png"))
     plt.close(fig)
     # The paper's figure: the maps at the reference slice, one per axis.
     ref = doc.get("reference", {})
@@ -132,11 +134,13 @@ def plot_verify(folder):
     fig.suptitle("Almost-Lyapunov check: violation fraction x %.3f %%, y %.3f %% (%s samples/axis)"
                  % (100 * vf.get("x", float("nan")), 100 * vf.get("y", float("nan")),
                     doc.get("samples", {}).get("x", "?")), fontsize=10)
-    results.save_figure(fig, os.path.join(folder, "verify_maps.png"))
+    results.save_figure(fig, os.path.join(out_dir, "verify_maps.png"))
     plt.close(fig)
 
 
-def plot_particle(folder):
+def plot_particle(folder, out_dir=None):
+    """Draws the particle trajectories in `folder` into out_dir (default: folder)."""
+    out_dir = out_dir or folder
     doc = results.read_json(os.path.join(folder, "particle.json"))
     maps = {(m["c_z_mode"], m["axis"]): m for m in doc.get("maps", [])}
     runs = doc.get("runs", [])
@@ -163,7 +167,7 @@ def plot_particle(folder):
                 ax.legend(fontsize=7, loc="upper right")
     fig.suptitle("Simplified simulation (Eq. partcle_sim_model), $v_z$ = %g m/s: "
                  "trajectories over the D maps" % doc.get("v_z_mps", float("nan")), fontsize=10)
-    results.save_figure(fig, os.path.join(folder, "particle_trajectories.png"))
+    results.save_figure(fig, os.path.join(out_dir, "particle_trajectories.png"))
     plt.close(fig)
 
 

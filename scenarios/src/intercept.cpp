@@ -32,6 +32,7 @@ PolicyCommandSource::PolicyCommandSource(const Scenario& s, const RunWorld& worl
 
 void PolicyCommandSource::Reset() {
   policy_->Reset(seed_);
+  trace_.clear();
   have_valid_ = false;
   t_last_valid_ = -1e9;
 }
@@ -122,6 +123,9 @@ control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& c
     a.yaw_rate_radps = p.lost.search_yaw_rate_degps * kDeg;
   }
   act_ = a;
+  const Eigen::Vector3d target_W = world_.target.Position(ctx.t_s);
+  trace_.push_back({obs_, a, policy::NedToGimbal(obs_.yaw_rad, target_W - ctx.truth->p_W_m).z(),
+                    ctx.truth->p_W_m, target_W});
   // The paper's step: gimbal-frame velocity to NED with the current yaw.
   sp.v_W_mps = policy::GimbalToNed(obs_.yaw_rad, a.v_G_mps);
   sp.yaw_rate_radps = a.yaw_rate_radps;
@@ -130,7 +134,25 @@ control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& c
 
 InterceptObserver::InterceptObserver(const Scenario& s, const RunWorld& world)
     : target_(world.target),
-      hit_radius_(s.target.radius_m + s.vehicle.params.collision_radius_m) {}
+      hit_radius_(s.target.radius_m + s.vehicle.params.collision_radius_m),
+      collision_(s.vehicle.params.collision_radius_m) {
+  collision_.SetTarget(s.target.radius_m);
+  // The scene's objects are solid: the shapes the renderer draws (render/scene.hpp).
+  const auto& ds = s.scene.distractors;
+  for (std::size_t i = 0; i < ds.size(); ++i) {
+    const auto& d = ds[i];
+    const std::string name = "scene.distractors[" + std::to_string(i) + "] (" + d.kind + ")";
+    const Eigen::Vector3d up(0, 0, -1);
+    if (d.kind == "pole") {
+      collision_.AddCylinder(name, d.base_W_m, d.radius_m, d.height_m);
+    } else if (d.kind == "tree") {
+      collision_.AddCylinder(name, d.base_W_m, d.radius_m, 0.3 * d.height_m);
+      collision_.AddCone(name, d.base_W_m + 0.3 * d.height_m * up, d.canopy_radius_m, 0.7 * d.height_m);
+    } else {
+      collision_.AddSphere(name, d.base_W_m + (d.height_m - d.radius_m) * up, d.radius_m);
+    }
+  }
+}
 
 std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, const sim::PlantState& x0,
                                                                  double t1, const sim::PlantState& x1) {
@@ -144,10 +166,25 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
     min_dist_ = dist;
     t_min_ = t0 + u * (t1 - t0);
     speed_min_ = ((1 - u) * x0.v_W_mps + u * x1.v_W_mps).norm();
+    rel_min_ = r0 + u * d;
+    if (t1 > t0) vrel_min_ = d / (t1 - t0);
   }
-  // Contact: the balloon is hit and the run ends. The closest approach of the centres is then
-  // that of the straight line the vehicle is on (it would pass within the next few cm).
-  if (min_dist_ <= hit_radius_) {
+  // Obstacles: the first position, then every interval swept.
+  if (first_interval_) {
+    first_interval_ = false;
+    if (auto c = collision_.OverlapObstacles(x0.p_W_m))
+      return sim::Termination{"collision", "starts inside " + c->object};
+  }
+  if (auto c = collision_.SweepObstacles(x0.p_W_m, x1.p_W_m))
+    return sim::Termination{"collision", "hit " + c->object + " at t=" +
+                                             std::to_string(t0 + c->fraction * (t1 - t0)) + " s, " +
+                                             std::to_string(((1 - c->fraction) * x0.v_W_mps + c->fraction * x1.v_W_mps).norm()) + " m/s"};
+  // Contact with the target (swept only when the analytic closest approach comes near): the
+  // balloon is hit and the run ends. The closest approach of the centres is then that of the
+  // straight line the vehicle is on (it would pass within the next few cm).
+  if (dist <= hit_radius_ + 0.05)
+    hit_ = collision_.SweepTarget(x0.p_W_m, x1.p_W_m, target_.Position(t0), target_.Position(t1)).has_value();
+  if (hit_) {
     const Eigen::Vector3d v = x1.v_W_mps - target_.Velocity(t1);  // relative velocity
     const double vv = v.squaredNorm();
     const double s = vv > 0 ? std::max(0.0, -r1.dot(v) / vv) : 0.0;
@@ -156,6 +193,8 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
       min_dist_ = d_line;
       t_min_ = t1 + s;
       speed_min_ = x1.v_W_mps.norm();
+      rel_min_ = r1 + s * v;
+      vrel_min_ = v;
     }
     return sim::Termination{"hit", "contact at t=" + std::to_string(t1) + " s; closest approach " +
                                        std::to_string(min_dist_) + " m, " + std::to_string(speed_min_) + " m/s"};

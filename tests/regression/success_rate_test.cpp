@@ -1,23 +1,71 @@
-// Seeded Monte-Carlo campaigns of scenarios/paper_balloon_15ms.yaml (oracle sensor with 1 px
-// noise and 2 % dropout; balloon anywhere in a 10 x 16 x 4 m box 35-45 m ahead). Thresholds
-// are set below the figures measured when they were written (all runs hit for every policy;
-// median miss 0.095 m paper_nn, 0.033 ibvs, 0.055 pn, 0.042 pursuit; slowest closest approach
-// 15.06, 15.04, 14.90, 15.49 m/s) with margins for platform differences: a success rate
-// >= 0.95 allows ~5 % of runs to change outcome, the medians double, the speed floor is the
-// issue's 14.5 m/s.
-#include <filesystem>
+// Regression tests on interception success rate: seeded Monte-Carlo campaigns of the shipped
+// scenarios, for the paper's policy and the baselines, with the oracle sensor and (a short one)
+// with the rendered camera and the detector in the loop.
+//
+// Thresholds are set below the figures measured when they were written (each written beside its
+// threshold): a success-rate floor a few runs below the measured rate, median miss distances
+// about doubled, and the final-speed floor of 14.5 m/s.
+#include <algorithm>
 #include <atomic>
-#include <fstream>
+#include <functional>
 #include <thread>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "isim/scenarios/campaign.hpp"
 #include "isim/scenarios/yaml_archive.hpp"
 
 namespace isim::scenarios {
 namespace {
+
+struct Figures {
+  int runs = 0, hits = 0;
+  double median_miss_m = 0.0;
+  double slowest_hit_mps = 1e9;
+  double rate() const { return static_cast<double>(hits) / runs; }
+};
+
+// Flies `runs` runs per cell of `scenario` (file under scenarios/), after `edit` on the base.
+Figures Campaign(const std::string& scenario, int runs, const std::function<void(Scenario*)>& edit) {
+  const std::string path = std::string(ISIM_SOURCE_DIR) + "/scenarios/" + scenario;
+  const YAML::Node root = LoadYamlNode(path);
+  Scenario base = LoadScenarioFromNode(root, path);
+  edit(&base);
+  CampaignSpec spec = LoadCampaign(root, path, base);
+  spec.runs = runs;
+  std::vector<RunRecord> recs(spec.total_runs());
+  std::vector<std::thread> pool;
+  std::atomic<int> next{0};
+  for (int w = 0; w < 2; ++w)
+    pool.emplace_back([&] {
+      for (int i; (i = next.fetch_add(1)) < spec.total_runs();) recs[i] = FlyRun(base, spec, PlanRun(spec, i));
+    });
+  for (auto& t : pool) t.join();
+  Figures f;
+  std::vector<double> miss;
+  for (const auto& r : recs) {
+    EXPECT_TRUE(r.intercept.measured) << "run " << r.spec.index << ": " << r.termination << " " << r.message;
+    ++f.runs;
+    f.hits += r.intercept.hit;
+    miss.push_back(r.intercept.miss_distance_m);
+    if (r.intercept.hit) f.slowest_hit_mps = std::min(f.slowest_hit_mps, r.intercept.speed_at_closest_mps);
+  }
+  std::sort(miss.begin(), miss.end());
+  f.median_miss_m = miss[miss.size() / 2];
+  ::testing::Test::RecordProperty("success_rate", std::to_string(f.rate()));
+  ::testing::Test::RecordProperty("median_miss_m", std::to_string(f.median_miss_m));
+  ::testing::Test::RecordProperty("slowest_hit_mps", std::to_string(f.slowest_hit_mps));
+  std::printf("%s x %d: %d/%d hits, median miss %.4f m, slowest hit %.2f m/s\n", scenario.c_str(), runs,
+              f.hits, f.runs, f.median_miss_m, f.slowest_hit_mps);
+  return f;
+}
+
+// Reduced offset sweep: measured 27/27 hits, median miss 0.081 m, slowest hit 15.02 m/s; the
+// floor lets 2 of the 27 cells change outcome. Rendered camera: measured 10/10 hits, median
+// 0.115 m, slowest 15.17 m/s; the floor lets 1 run change (llvmpipe and OpenCV versions shift
+// detections by fractions of a pixel).
+constexpr double kOffsetSweepMinSuccess = 25.0 / 27.0, kOffsetSweepMaxMedianMiss = 0.16;
+constexpr double kRenderedMinSuccess = 0.9, kRenderedMaxMedianMiss = 0.23;
 
 struct Case {
   std::string policy;
@@ -27,46 +75,40 @@ struct Case {
 
 class SuccessRate : public ::testing::TestWithParam<Case> {};
 
+// paper_balloon_15ms: balloon anywhere in a 10 x 16 x 4 m box 35-45 m ahead; oracle sensor with
+// 1 px noise and 2 % dropout. Measured: all runs hit for every policy; median miss 0.095 m
+// paper_nn, 0.033 ibvs, 0.055 pn, 0.042 pursuit; slowest closest approach 15.06, 15.04, 14.90,
+// 15.49 m/s. The floor 0.95 lets ~5 % of the runs change outcome.
 TEST_P(SuccessRate, PaperBalloonCampaign) {
   const Case c = GetParam();
-  const std::string scenario = std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml";
-  const YAML::Node root = LoadYamlNode(scenario);
-  Scenario base = LoadScenarioFromNode(root, scenario);
-  base.policy.type = c.policy;
-  CampaignSpec spec = LoadCampaign(root, scenario, base);
-  spec.runs = c.runs;
-  // Fly every run (both cores) and collect the figures.
-  std::vector<RunRecord> recs(spec.total_runs());
-  std::vector<std::thread> pool;
-  std::atomic<int> next{0};
-  for (int w = 0; w < 2; ++w)
-    pool.emplace_back([&] {
-      for (int i; (i = next.fetch_add(1)) < spec.total_runs();) recs[i] = FlyRun(base, spec, PlanRun(spec, i));
-    });
-  for (auto& t : pool) t.join();
-  int hits = 0;
-  std::vector<double> miss;
-  double slowest = 1e9;
-  for (const auto& r : recs) {
-    hits += r.intercept.hit;
-    ASSERT_TRUE(r.intercept.measured);
-    miss.push_back(r.intercept.miss_distance_m);
-    if (r.intercept.hit) slowest = std::min(slowest, r.intercept.speed_at_closest_mps);
-  }
-  std::sort(miss.begin(), miss.end());
-  const double rate = static_cast<double>(hits) / recs.size();
-  const double median = miss[miss.size() / 2];
-  RecordProperty("success_rate", std::to_string(rate));
-  RecordProperty("median_miss_m", std::to_string(median));
-  EXPECT_GE(rate, c.min_success) << c.policy;
-  EXPECT_LE(median, c.max_median_miss_m) << c.policy;
-  EXPECT_GE(slowest, 14.5) << c.policy;
+  const Figures f = Campaign("paper_balloon_15ms.yaml", c.runs, [&](Scenario* s) { s->policy.type = c.policy; });
+  EXPECT_GE(f.rate(), c.min_success) << c.policy;
+  EXPECT_LE(f.median_miss_m, c.max_median_miss_m) << c.policy;
+  EXPECT_GE(f.slowest_hit_mps, 14.5) << c.policy;
 }
 
 INSTANTIATE_TEST_SUITE_P(Policies, SuccessRate,
                          ::testing::Values(Case{"paper_nn", 200, 0.95, 0.19}, Case{"ibvs", 50, 0.95, 0.07},
                                            Case{"pn", 50, 0.95, 0.11}, Case{"pursuit", 50, 0.95, 0.09}),
                          [](const ::testing::TestParamInfo<Case>& i) { return i.param.policy; });
+
+// offset_sweep reduced to one run per cell: 27 cells of bearing (-30, 0, 30 deg), elevation
+// (0, 3, 6 m up) and distance (25, 40, 55 m).
+TEST(SuccessRate, ReducedOffsetSweepPaperNn) {
+  const Figures f = Campaign("offset_sweep.yaml", 1, [](Scenario*) {});
+  EXPECT_GE(f.rate(), kOffsetSweepMinSuccess);
+  EXPECT_LE(f.median_miss_m, kOffsetSweepMaxMedianMiss);
+  EXPECT_GE(f.slowest_hit_mps, 14.5);
+}
+
+// The camera in the loop: the paper scenario with the rendered strapdown view (EGL or OSMesa,
+// llvmpipe) and the OpenCV detector instead of the oracle, 10 runs.
+TEST(SuccessRate, RenderedSensorPaperNn) {
+  const Figures f = Campaign("paper_balloon_15ms.yaml", 10, [](Scenario* s) { s->sensor.source = "render"; });
+  EXPECT_GE(f.rate(), kRenderedMinSuccess);
+  EXPECT_LE(f.median_miss_m, kRenderedMaxMedianMiss);
+  EXPECT_GE(f.slowest_hit_mps, 14.5);
+}
 
 }  // namespace
 }  // namespace isim::scenarios

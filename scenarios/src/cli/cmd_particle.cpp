@@ -12,16 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.hpp"
+#include "reports_plot.hpp"
 #include "isim/policy/method/paper_ibvs.hpp"
 #include "isim/policy/method/util.hpp"
 #include "isim/scenarios/yaml_archive.hpp"
 #include "isim/sim/errors.hpp"
-
-namespace isim::cli {
-// Defined in cmd_verify.cpp.
-void RunReportsPlot(const std::string& python, const std::string& module,
-                    const std::vector<std::string>& args);
-}  // namespace isim::cli
 
 namespace {
 

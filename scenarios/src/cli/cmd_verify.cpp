@@ -1,11 +1,6 @@
 // interceptsim verify POLICY.json --out DIR [--config YAML] [--no-plots]
 // Almost-Lyapunov check of a trained case-study policy: DIR/verify.json, DIR/map_*.csv, and the
 // PNG maps drawn by the reports/ package (isim_reports.method_maps) with /usr/bin/python3.
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -16,58 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.hpp"
+#include "reports_plot.hpp"
 #include "isim/policy/method/paper_ibvs.hpp"
 #include "isim/policy/method/util.hpp"
 #include "isim/scenarios/yaml_archive.hpp"
 #include "isim/sim/errors.hpp"
-
-extern char** environ;
-
-namespace isim::cli {
-
-// Runs `python -m isim_reports.<module> <args...>` with PYTHONPATH = <source>/reports; returns
-// normally on success, throws std::runtime_error with a clear message otherwise. Shared with
-// cmd_particle.cpp.
-void RunReportsPlot(const std::string& python, const std::string& module,
-                    const std::vector<std::string>& args) {
-  if (::access(python.c_str(), X_OK) != 0)
-    throw std::runtime_error("cannot run the plotting interpreter '" + python +
-                             "' (install python3-matplotlib, or pass --no-plots)");
-  const std::string reports = std::string(ISIM_SOURCE_DIR) + "/reports";
-  std::vector<std::string> env;
-  std::string pythonpath = reports;
-  for (char** e = environ; *e; ++e) {
-    const std::string kv(*e);
-    if (kv.rfind("PYTHONPATH=", 0) == 0) {
-      if (kv.size() > 11) pythonpath += ":" + kv.substr(11);
-    } else {
-      env.push_back(kv);
-    }
-  }
-  env.push_back("PYTHONPATH=" + pythonpath);
-  env.push_back("MPLBACKEND=Agg");
-  std::vector<std::string> argv_s = {python, "-m", "isim_reports." + module};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv, envp;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  for (auto& s : env) envp.push_back(s.data());
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0)
-    throw std::runtime_error("cannot start " + python);
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) throw std::runtime_error("waiting for " + python + " failed");
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 3)
-    throw std::runtime_error("plotting needs matplotlib for " + python +
-                             " (Debian: apt-get install python3-matplotlib), or pass --no-plots");
-  throw std::runtime_error("plotting failed: " + python + " -m isim_reports." + module +
-                           " exited with status " +
-                           std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1));
-}
-
-}  // namespace isim::cli
 
 namespace {
 

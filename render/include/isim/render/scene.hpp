@@ -94,7 +94,8 @@ struct DistractorConfig {
 };
 
 // The default distractors: two trees, a grey pole, a blue pole, a blue ball and one
-// reddish-brown pole (hue ≈ 16°), all 35-90 m north of the origin.
+// reddish-brown pole (hue ≈ 16°), all 35-90 m north of the origin and clear of the volume where
+// the shipped campaigns put the balloon (35-50 m north, |east| <= 8 m): they are solid obstacles.
 std::vector<DistractorConfig> DefaultDistractors();
 
 struct SceneConfig {
@@ -115,11 +116,22 @@ struct SceneConfig {
 // Throws InputError for inconsistent values (fog_end <= fog_start, canopy taller than tree...).
 void ValidateSceneConfig(const SceneConfig& scene);
 
+// A moving body drawn with the distractors' shading, axis-aligned in NED (e.g. the vehicle in
+// an external chase view). The "null" back-end does not draw markers.
+struct SceneMarker {
+  enum class Shape { kEllipsoid, kDisc };       // disc: a vertical-axis cylinder
+  Shape shape = Shape::kEllipsoid;
+  Eigen::Vector3d centre_W_m = Eigen::Vector3d::Zero();  // NED, m
+  Eigen::Vector3d half_size_m = Eigen::Vector3d::Constant(0.1);  // semi-axes (disc: r, r, half thickness)
+  Eigen::Vector3d rgb = Eigen::Vector3d::Constant(0.2);
+};
+
 // The moving part of a frame.
 struct SceneState {
   bool target_present = true;
   Eigen::Vector3d p_WT_W = Eigen::Vector3d::Zero();  // balloon centre, NED, m
   double target_radius_m = 0.15;                     // m
+  std::vector<SceneMarker> markers;                  // extra bodies (none for the onboard camera)
 };
 
 }  // namespace isim::render

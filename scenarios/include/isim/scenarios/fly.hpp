@@ -2,9 +2,12 @@
 // writes the result files.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "isim/render/sensor.hpp"
+#include "isim/scenarios/policy_trace.hpp"
 #include "isim/scenarios/scenario.hpp"
 #include "isim/sim/runner.hpp"
 #include "isim/sim/scripted_commands.hpp"
@@ -28,6 +31,18 @@ struct InterceptSummary {
   double time_to_closest_s = 0.0;
   double speed_at_closest_mps = 0.0;
   bool hit = false;                  // miss distance <= target radius + vehicle radius
+  // Closest-approach offset (vehicle - target) in the target plane normal to the relative
+  // velocity: horizontal (right of the approach) and vertical (down) components, m.
+  double impact_h_m = 0.0, impact_v_m = 0.0;
+  // Image and convergence figures along the policy ticks (NaN where not defined).
+  double image_error_at_closest = std::nan("");   // |p̄| of the last detection before closest approach
+  // |p̄| enters and stays within 0.05 while the target is >= 3 m deep (closer, p̄ = offset/depth
+  // grows for any finite miss), from policy.start_s; and the mean |p̄| over that stay.
+  double convergence_time_s = std::nan("");
+  double steady_image_error = std::nan("");
+  double lyapunov_violation_fraction = std::nan("");  // ticks with D_x + D_y > 0 (true c_z)
+  double peak_lateral_accel_mps2 = 0.0;           // |acceleration normal to the velocity|, max
+  int detection_dropouts = 0;                     // camera frames after start_s without detection
 };
 
 // Runs the scenario once (scripted commands, or the policy with the camera in the loop when
@@ -36,12 +51,22 @@ struct InterceptSummary {
 sim::RunResult FlyScenario(const Scenario& s, TrajectoryRecorder* trajectory,
                            InterceptSummary* intercept = nullptr, std::uint64_t seed = 1);
 
+// Everything a run can record besides its RunResult (each filled when non-null).
+struct FlyRecord {
+  TrajectoryRecorder* trajectory = nullptr;       // vehicle state at every control tick
+  InterceptSummary* intercept = nullptr;          // closest approach and per-run metrics
+  PolicyTrace* policy_trace = nullptr;            // policy ticks (policy scenarios)
+  std::vector<render::SensorOutput>* camera_track = nullptr;  // camera ticks (policy scenarios)
+};
+sim::RunResult FlyScenario(const Scenario& s, std::uint64_t seed, const FlyRecord& record);
+
 // trajectory.csv text: header and one row per sample (columns documented in README).
 std::string TrajectoryCsv(const std::vector<sim::TrajectorySample>& samples);
 
-// Writes DIR/trajectory.csv, DIR/scenario.resolved.yaml and DIR/result.json.
+// Writes DIR/trajectory.csv, DIR/scenario.resolved.yaml and DIR/result.json (and DIR/trace.csv
+// when `trace` is given).
 void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunResult& r,
                      const std::vector<sim::TrajectorySample>& samples,
-                     const InterceptSummary& intercept = {});
+                     const InterceptSummary& intercept = {}, const PolicyTrace* trace = nullptr);
 
 }  // namespace isim::scenarios

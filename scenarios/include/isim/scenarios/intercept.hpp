@@ -10,6 +10,8 @@
 #include "isim/policy/builtin.hpp"
 #include "isim/policy/policy.hpp"
 #include "isim/scenarios/camera_loop.hpp"
+#include "isim/scenarios/policy_trace.hpp"
+#include "isim/sim/collision_world.hpp"
 #include "isim/sim/runner.hpp"
 
 namespace isim::scenarios {
@@ -26,6 +28,8 @@ class PolicyCommandSource final : public sim::CommandSource {
 
   // The observation of the latest tick (for logging and tests).
   const policy::Observation& last_observation() const { return obs_; }
+  // Every policy tick after start_s.
+  const PolicyTrace& trace() const { return trace_; }
   const policy::Action& last_action() const { return act_; }
   // Commanded forward speed of the ramp at time t.
   double ForwardSpeed(double t_s) const;
@@ -43,15 +47,19 @@ class PolicyCommandSource final : public sim::CommandSource {
   bool have_valid_ = false;
   double t_last_valid_ = -1e9;
   policy::Action last_valid_action_;
+  PolicyTrace trace_;
 };
 
 // Creates the scenario's policy (throws InputError for bad parameters or files).
 std::unique_ptr<policy::Policy> MakePolicy(const Scenario& s);
 
 // Closest approach between the vehicle centre and the (moving) target, continuous within each
-// integration interval (linear relative motion between its ends). Ends the run at contact (centres
-// within the sum of the radii: "hit"; the miss distance is then the closest approach of the
-// straight line the vehicle is on), or once the target has been passed ("target_passed").
+// integration interval (linear relative motion between its ends), and contact by continuous
+// collision detection in a Bullet world (sim::CollisionWorld: the vehicle's collision sphere swept
+// along the interval against the target sphere and the scene's objects as obstacles). Ends the
+// run at contact with the target ("hit"; the miss distance is then the closest approach of the
+// straight line the vehicle is on), at contact with an obstacle ("collision", naming it), or once
+// the target has been passed ("target_passed").
 class InterceptObserver final : public sim::RunObserver {
  public:
   InterceptObserver(const Scenario& s, const RunWorld& world);
@@ -63,14 +71,20 @@ class InterceptObserver final : public sim::RunObserver {
   double miss_distance_m() const { return min_dist_; }
   double time_to_closest_s() const { return t_min_; }
   double speed_at_closest_mps() const { return speed_min_; }
-  bool hit() const { return min_dist_ <= hit_radius_; }
+  bool hit() const { return hit_; }
+  // Closest-approach offset vehicle - target (NED) and the relative velocity there.
+  const Eigen::Vector3d& offset_at_closest() const { return rel_min_; }
+  const Eigen::Vector3d& relative_velocity_at_closest() const { return vrel_min_; }
   double hit_radius_m() const { return hit_radius_; }
 
  private:
   const sim::TargetMotion& target_;
   double hit_radius_;
+  sim::CollisionWorld collision_;
+  bool hit_ = false, first_interval_ = true;
   double min_dist_ = std::numeric_limits<double>::infinity();
   double t_min_ = 0, speed_min_ = 0;
+  Eigen::Vector3d rel_min_ = Eigen::Vector3d::Zero(), vrel_min_ = Eigen::Vector3d::UnitX();
 };
 
 }  // namespace isim::scenarios

@@ -1,0 +1,124 @@
+// The campaign summary (summary.json) computed from runs.csv, and the Wilson interval.
+#include "campaign_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "isim/scenarios/output.hpp"
+#include "runs_csv.hpp"
+
+namespace isim::scenarios {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+}  // namespace
+
+void WilsonInterval(int k, int n, double* lo, double* hi) {
+  if (n == 0) {
+    *lo = 0;
+    *hi = 1;
+    return;
+  }
+  const double z = 1.959963984540054, p = static_cast<double>(k) / n;
+  const double den = 1 + z * z / n;
+  const double centre = (p + z * z / (2.0 * n)) / den;
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / den;
+  *lo = std::max(0.0, centre - half);
+  *hi = std::min(1.0, centre + half);
+}
+
+CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario& base, const CampaignSpec& c,
+                                     double radii) {
+  std::ifstream in((fs::path(out_dir) / "runs.csv").string());
+  if (!in) throw std::runtime_error(out_dir + "/runs.csv: cannot read");
+  std::string line;
+  std::getline(in, line);
+  const auto cols = CsvSplit(line);
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  const std::size_t c_ih = col("impact_h_m"), c_iv = col("impact_v_m");
+  std::vector<double> radial;
+  const std::size_t c_term = col("termination"), c_hit = col("hit"), c_miss = col("miss_distance_m"),
+                    c_ttc = col("time_to_closest_s"), c_spd = col("speed_at_closest_mps"), c_cell = col("cell");
+  CampaignSummary sum;
+  std::vector<double> miss, ttc, spd;
+  std::map<std::string, int> reasons;
+  std::map<int, std::pair<int, int>> cell_hits;  // cell -> (runs, hits)
+  while (std::getline(in, line)) {
+    const auto f = CsvSplit(line);
+    ++sum.runs;
+    const bool hit = f[c_hit] == "1";
+    sum.hits += hit;
+    ++reasons[f[c_term]];
+    auto& ch = cell_hits[std::stoi(f[c_cell])];
+    ++ch.first;
+    ch.second += hit;
+    if (!f[c_miss].empty()) miss.push_back(std::stod(f[c_miss]));
+    if (!f[c_ih].empty() && !f[c_iv].empty()) radial.push_back(std::hypot(std::stod(f[c_ih]), std::stod(f[c_iv])));
+    if (!f[c_ttc].empty()) ttc.push_back(std::stod(f[c_ttc]));
+    if (!f[c_spd].empty()) spd.push_back(std::stod(f[c_spd]));
+  }
+  sum.success_rate = sum.runs ? static_cast<double>(sum.hits) / sum.runs : 0.0;
+  WilsonInterval(sum.hits, sum.runs, &sum.ci95_lo, &sum.ci95_hi);
+  nlohmann::json j;
+  j["scenario"] = base.name;
+  j["seed"] = c.seed;
+  j["runs"] = sum.runs;
+  j["hits"] = sum.hits;
+  j["success_rate"] = sum.success_rate;
+  j["success_rate_ci95"] = {sum.ci95_lo, sum.ci95_hi};
+  auto stats = [](const std::vector<double>& v) {
+    nlohmann::json s;
+    double mean = 0;
+    for (double x : v) mean += x;
+    s["mean"] = v.empty() ? nlohmann::json(nullptr) : nlohmann::json(mean / v.size());
+    s["median"] = v.empty() ? nlohmann::json(nullptr) : nlohmann::json(Quantile(v, 0.5));
+    s["p95"] = v.empty() ? nlohmann::json(nullptr) : nlohmann::json(Quantile(v, 0.95));
+    s["max"] = v.empty() ? nlohmann::json(nullptr) : nlohmann::json(*std::max_element(v.begin(), v.end()));
+    return s;
+  };
+  j["miss_distance_m"] = stats(miss);
+  // CEP: median radial miss of the impact points in the target plane.
+  j["cep_m"] = radial.empty() ? nlohmann::json(nullptr) : nlohmann::json(Quantile(radial, 0.5));
+  j["hit_radius_m"] = radii;
+  j["time_to_closest_s"] = stats(ttc);
+  j["speed_at_closest_mps"] = stats(spd);
+  j["terminations"] = reasons;
+  if (c.cells() > 1) {
+    nlohmann::json cells = nlohmann::json::array();
+    for (const auto& [cell, rh] : cell_hits) {
+      nlohmann::json e;
+      e["cell"] = cell;
+      e["runs"] = rh.first;
+      e["hits"] = rh.second;
+      e["success_rate"] = static_cast<double>(rh.second) / rh.first;
+      const RunSpec spec = PlanRun(c, cell * c.runs);
+      for (std::size_t i = 0; i < c.vary.size(); ++i)
+        if (c.vary[i].kind == "grid") e[c.vary[i].path] = spec.values[i];
+      cells.push_back(e);
+    }
+    j["cells"] = cells;
+  }
+  WriteFileAtomic((fs::path(out_dir) / "summary.json").string(), j.dump(2) + "\n");
+  return sum;
+}
+
+}  // namespace isim::scenarios

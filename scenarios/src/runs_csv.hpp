@@ -1,0 +1,25 @@
+// The runs.csv format of a campaign (private to scenarios/): one header line, one row a run,
+// fields separated by ',', the message quoted. Shared by the batch runner (writing, --resume)
+// and the campaign summary (reading).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "isim/scenarios/campaign.hpp"
+
+namespace isim::scenarios {
+
+// The exact text of a double (%.17g): reading it back gives the same bits.
+std::string ExactNumber(double v);
+
+// The header line (with '\n') of a campaign's runs.csv: fixed columns, one per vary path, message.
+std::string CsvHeader(const CampaignSpec& c);
+
+// One run's row (with '\n'); `radii` = target radius + vehicle collision radius (m).
+std::string CsvRow(const RunRecord& r, double radii);
+
+// The fields of one line (without its '\n'), quotes removed.
+std::vector<std::string> CsvSplit(const std::string& line);
+
+}  // namespace isim::scenarios
