@@ -243,7 +243,8 @@ class RunPool {
   std::vector<std::thread> threads_;
 };
 
-// Progress on stderr: a line rewritten in place on a terminal, about ten lines otherwise.
+// Progress on stderr: a bar with the rate and ETA rewritten in place on a terminal, about ten
+// plain lines otherwise (logs, CI).
 class ProgressLine {
  public:
   ProgressLine(bool on, int total, std::size_t todo) : on_(on), total_(total), todo_(todo) {}
@@ -252,10 +253,17 @@ class ProgressLine {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
     const double rate = (k + 1) / std::max(el, 1e-9);
     const double eta = (todo_ - k - 1) / rate;
-    char line[160];
-    std::snprintf(line, sizeof line, "batch: %d/%d runs, %.1f runs/s, ETA %.0f s",
-                  total_ - static_cast<int>(todo_ - k - 1), total_, rate, eta);
-    std::cerr << (tty_ ? "\r" : "") << line << (tty_ && k + 1 < todo_ ? "" : "\n") << std::flush;
+    const int done = total_ - static_cast<int>(todo_ - k - 1);
+    char line[200];
+    std::snprintf(line, sizeof line, "batch: %d/%d runs, %.1f runs/s, ETA %.0f s", done, total_, rate, eta);
+    if (!tty_) {
+      std::cerr << line << "\n" << std::flush;
+      return;
+    }
+    constexpr int kWidth = 30;
+    const int filled = total_ > 0 ? static_cast<int>(kWidth * static_cast<double>(done) / total_) : kWidth;
+    const std::string bar = "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "] ";
+    std::cerr << "\r" << bar << line << "\x1b[K" << (k + 1 < todo_ ? "" : "\n") << std::flush;
   }
 
  private:

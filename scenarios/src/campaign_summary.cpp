@@ -80,6 +80,7 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
   WilsonInterval(sum.hits, sum.runs, &sum.ci95_lo, &sum.ci95_hi);
   nlohmann::json j;
   j["scenario"] = base.name;
+  j["scenario_file"] = std::filesystem::absolute(base.source_path).lexically_normal().string();
   j["seed"] = c.seed;
   j["runs"] = sum.runs;
   j["hits"] = sum.hits;

@@ -34,3 +34,16 @@ if(TARGET interceptsim)
   list(APPEND _names reports.cli.ReportCommand)
 endif()
 set_tests_properties(${_names} PROPERTIES LABELS reports TIMEOUT 60)
+
+# End to end on the shipped paper scenario: a 12-run campaign with its three videos, the
+# method's verify/particle outputs, the report, then every check of e2e_check.py.
+if(TARGET interceptsim)
+  set(_e2e ${CMAKE_CURRENT_BINARY_DIR}/e2e/paper)
+  add_test(NAME reports.e2e.PaperCampaignReport
+    COMMAND sh -c "rm -rf '${_e2e}' && \"$1\" batch '${PROJECT_SOURCE_DIR}/scenarios/paper_balloon_15ms.yaml' --runs 12 --out '${_e2e}' --videos 3 --no-progress && \"$1\" verify '${PROJECT_SOURCE_DIR}/policy/networks/paper_ibvs.json' --out '${_e2e}/verify' && \"$1\" particle '${PROJECT_SOURCE_DIR}/policy/networks/paper_ibvs.json' --out '${_e2e}/particle' && \"$1\" report '${_e2e}'"
+            sh $<TARGET_FILE:interceptsim>)
+  add_test(NAME reports.e2e.LinksNumbersVideosChromium COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_check.py ${_e2e})
+  set_tests_properties(reports.e2e.PaperCampaignReport PROPERTIES LABELS reports FIXTURES_SETUP reports_e2e TIMEOUT 300)
+  set_tests_properties(reports.e2e.LinksNumbersVideosChromium PROPERTIES LABELS reports FIXTURES_REQUIRED reports_e2e
+                       TIMEOUT 180 SKIP_RETURN_CODE 77)
+endif()
