@@ -14,9 +14,11 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <iostream>
 #include <mutex>
 #include <optional>
+#include <system_error>
 #include <thread>
 
 #include "batch_comm.hpp"
@@ -128,22 +130,45 @@ struct Previous {
   std::string kept;  // header + complete rows; empty for a fresh campaign
 };
 
+// DIR/scenario.resolved.yaml of a campaign: the resolved base scenario and the campaign section
+// as run (after --runs).
+std::string ResolvedCampaignYaml(const BatchInputs& in) {
+  YAML::Node camp;
+  camp["runs"] = in.c.runs;
+  camp["seed"] = in.c.seed;
+  for (const auto& d : in.c.vary) camp["vary"][d.path][d.kind] = d.values;
+  YAML::Node wrap;
+  wrap["campaign"] = camp;
+  return ResolvedScenarioYaml(in.base) + EmitYaml(wrap);
+}
+
 Previous ReadPrevious(const BatchOptions& o, const BatchInputs& in) {
   const std::string csv_path = (fs::path(o.out_dir) / "runs.csv").string();
+  const std::string resolved_path = (fs::path(o.out_dir) / "scenario.resolved.yaml").string();
   const int total = in.c.total_runs();
   std::vector<char> done(total, 0);
   Previous p;
   if (fs::exists(csv_path)) {
     if (!o.resume)
       throw InputError(csv_path + ": exists; pass --resume to continue that campaign, or choose another --out");
+    // Only the same campaign may continue: same resolved scenario (files it uses included),
+    // same runs, seed and distributions; otherwise rows of two campaigns would mix.
+    std::ifstream prev_yaml(resolved_path, std::ios::binary);
+    const std::string prev_text{std::istreambuf_iterator<char>(prev_yaml), std::istreambuf_iterator<char>()};
+    if (!prev_yaml.is_open() || prev_text != ResolvedCampaignYaml(in))
+      throw InputError(resolved_path + (prev_yaml.is_open() ? ": differs from" : ": missing; cannot check") +
+                       " this scenario and campaign (changed scenario or vehicle file, --runs, seed or "
+                       "distributions?); cannot resume, choose another --out");
     std::ifstream f(csv_path, std::ios::binary);
     std::string line;
     if (!std::getline(f, line) || line + "\n" != in.header)
       throw InputError(csv_path + ": its columns differ from this scenario's; cannot resume");
+    const std::size_t columns = CsvSplit(line).size();
     p.kept = in.header;
     while (std::getline(f, line)) {
       if (f.eof()) break;  // no newline: a row cut by the interruption, redone
       const auto fields = CsvSplit(line);
+      if (fields.size() != columns) break;  // a damaged row: it and the rest are redone
       int idx = -1;
       try {
         idx = std::stoi(fields.at(0));
@@ -166,16 +191,7 @@ std::ofstream CreateOutputs(const BatchOptions& o, const BatchInputs& in, const 
   const std::string csv_path = (fs::path(o.out_dir) / "runs.csv").string();
   EnsureDirectory(o.out_dir);
   if (o.traces) EnsureDirectory((fs::path(o.out_dir) / "traces").string());
-  {
-    std::string resolved = ResolvedScenarioYaml(in.base);
-    YAML::Node camp;
-    camp["runs"] = in.c.runs;
-    camp["seed"] = in.c.seed;
-    for (const auto& d : in.c.vary) camp["vary"][d.path][d.kind] = d.values;
-    YAML::Node wrap;
-    wrap["campaign"] = camp;
-    WriteFileAtomic((fs::path(o.out_dir) / "scenario.resolved.yaml").string(), resolved + EmitYaml(wrap));
-  }
+  WriteFileAtomic((fs::path(o.out_dir) / "scenario.resolved.yaml").string(), ResolvedCampaignYaml(in));
   WriteFileAtomic(csv_path, prev.kept.empty() ? in.header : prev.kept);
   std::ofstream csv(csv_path, std::ios::binary | std::ios::app);
   if (!csv) throw std::runtime_error(csv_path + ": cannot open for appending");
@@ -195,19 +211,14 @@ class RunPool {
   RunPool(const BatchInputs& in, const std::vector<int>& runs, int jobs, bool traces)
       : results_(runs.size()) {
     const int n = std::min<int>(jobs, std::max<std::size_t>(1, runs.size()));
-    for (int w = 0; w < n; ++w)
-      threads_.emplace_back([this, &in, &runs, traces]() {
-        for (;;) {
-          const std::size_t k = next_.fetch_add(1);
-          if (k >= runs.size() || stop_) return;
-          RunRecord r = FlyRun(in.base, in.c, PlanRun(in.c, runs[k]), traces);
-          {
-            std::lock_guard<std::mutex> lock(mu_);
-            results_[k] = std::move(r);
-          }
-          cv_.notify_all();
-        }
-      });
+    try {
+      for (int w = 0; w < n; ++w) Start(in, runs, traces);
+    } catch (const std::system_error& e) {  // e.g. a process limit: stop those started, report
+      stop_ = true;
+      for (auto& t : threads_) t.join();
+      throw std::runtime_error("cannot start " + std::to_string(n) + " worker threads (" + e.what() +
+                               "); try a smaller --jobs");
+    }
   }
 
   // Stops claiming runs (on an error) and waits for the runs in flight.
@@ -235,6 +246,21 @@ class RunPool {
   }
 
  private:
+  void Start(const BatchInputs& in, const std::vector<int>& runs, bool traces) {
+    threads_.emplace_back([this, &in, &runs, traces]() {
+      for (;;) {
+        const std::size_t k = next_.fetch_add(1);
+        if (k >= runs.size() || stop_) return;
+        RunRecord r = FlyRun(in.base, in.c, PlanRun(in.c, runs[k]), traces);
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          results_[k] = std::move(r);
+        }
+        cv_.notify_all();
+      }
+    });
+  }
+
   std::vector<std::optional<RunRecord>> results_;
   std::mutex mu_;
   std::condition_variable cv_;
@@ -311,7 +337,7 @@ void WriteRunsInOrder(const BatchOptions& o, const BatchInputs& in, const std::v
     std::string row, trace;
     if (const int owner = static_cast<int>(k % size); owner == 0) {
       RunRecord r = pool.Take(k / size);
-      row = CsvRow(r, in.radii);
+      row = CsvRow(r);
       trace = std::move(r.trace_csv);
     } else {
       const std::string msg = comm.Receive(owner);
@@ -332,10 +358,10 @@ void WriteRunsInOrder(const BatchOptions& o, const BatchInputs& in, const std::v
 }
 
 // The other ranks: sends each run of `share` to rank 0 as it finishes, in order.
-void SendRuns(const BatchInputs& in, const std::vector<int>& share, RunPool& pool, BatchComm& comm) {
+void SendRuns(const std::vector<int>& share, RunPool& pool, BatchComm& comm) {
   for (std::size_t j = 0; j < share.size(); ++j) {
     RunRecord r = pool.Take(j, [&] { comm.Progress(); });
-    comm.Post(Packer().Int(share[j]).Str(CsvRow(r, in.radii)).Str(r.trace_csv).take());
+    comm.Post(Packer().Int(share[j]).Str(CsvRow(r)).Str(r.trace_csv).take());
   }
   comm.Drain();
 }
@@ -433,7 +459,7 @@ CampaignSummary RunBatchOn(const BatchOptions& o, BatchComm& comm) {
     {
       RunPool pool(*in, share, jobs, o.traces);
       if (rank == 0) WriteRunsInOrder(o, *in, pending, pool, comm, csv);
-      else SendRuns(*in, share, pool, comm);
+      else SendRuns(share, pool, comm);
     }
     if (rank == 0) {
       csv.close();
@@ -479,6 +505,9 @@ RunRecord FlyRun(const Scenario& base, const CampaignSpec& c, const RunSpec& spe
     // One run's failure is recorded; the campaign goes on.
     rec.termination = "run_error";
     rec.message = e.what();
+  } catch (...) {
+    rec.termination = "run_error";
+    rec.message = "unknown exception";
   }
   return rec;
 }

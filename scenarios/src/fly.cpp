@@ -8,6 +8,7 @@
 
 #include "isim/scenarios/intercept.hpp"
 #include "isim/scenarios/output.hpp"
+#include "isim/scenarios/run_metrics.hpp"
 #include "isim/sim/scripted_commands.hpp"
 
 namespace isim::scenarios {
@@ -21,67 +22,18 @@ std::vector<sim::ScriptStep> MakeScript(const Scenario& s) {
 
 namespace {
 
-// Convergence is judged while the target is at least this deep: closer in, p̄ = offset / depth
-// grows for any finite miss, however good the run.
-constexpr double kConvergenceMinDepth_m = 3.0;
-
 // The per-run figures of issue "Runs and metrics" from the policy trace, the camera track and
-// the closest approach.
+// the closest approach (run_metrics.hpp).
 void FillMetrics(const Scenario& s, const PolicyCommandSource& cmd, const CameraObserver& cam,
                  const InterceptObserver& icpt, InterceptSummary* out) {
-  // Impact point in the target plane (normal: the relative velocity at closest approach).
-  const Eigen::Vector3d n = icpt.relative_velocity_at_closest().normalized();
-  Eigen::Vector3d e_h = Eigen::Vector3d::UnitZ().cross(n);
-  e_h = e_h.norm() > 1e-9 ? e_h.normalized() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e_v = n.cross(e_h);
-  out->impact_h_m = icpt.offset_at_closest().dot(e_h);
-  out->impact_v_m = icpt.offset_at_closest().dot(e_v);
-
-  const auto& tr = cmd.trace();
-  const double t_cpa = icpt.time_to_closest_s();
-  double conv_t = std::nan("");
-  int d_pos = 0, d_n = 0;
-  double last_err = std::nan("");
-  for (std::size_t i = 0; i < tr.size(); ++i) {
-    const auto& e = tr[i];
-    if (e.obs.t_s > t_cpa) break;
-    if (!e.obs.target_valid) continue;
-    const double err = e.obs.p_bar.norm();
-    last_err = err;
-    if (e.c_z_true_m >= kConvergenceMinDepth_m) {
-      if (err >= 0.05) conv_t = std::nan("");
-      else if (std::isnan(conv_t)) conv_t = e.obs.t_s;
-    }
-    const double c = e.c_z_true_m;
-    if (c > 0) {
-      const double px = e.obs.p_bar.x(), py = e.obs.p_bar.y();
-      const double vx = e.act.v_G_mps.x(), vy = e.act.v_G_mps.y(), vz = e.act.v_G_mps.z(),
-                   w = e.act.yaw_rate_radps;
-      const double D = px * (-vx / c + vz * px / c - (1 + px * px) * w) +
-                       py * (-vy / c + vz * py / c - px * py * w);
-      d_pos += D > 0;
-      ++d_n;
-    }
-  }
-  out->image_error_at_closest = last_err;
-  if (!std::isnan(conv_t)) {
-    out->convergence_time_s = conv_t - s.policy.start_s;
-    double sum = 0;
-    int k = 0;
-    for (const auto& e : tr)
-      if (e.obs.target_valid && e.obs.t_s >= conv_t && e.obs.t_s <= t_cpa && e.c_z_true_m >= kConvergenceMinDepth_m)
-        sum += e.obs.p_bar.norm(), ++k;
-    out->steady_image_error = k ? sum / k : std::nan("");
-  }
-  out->lyapunov_violation_fraction = d_n ? static_cast<double>(d_pos) / d_n : std::nan("");
-  for (std::size_t i = 1; i < tr.size(); ++i) {
-    const double dt = tr[i].obs.t_s - tr[i - 1].obs.t_s;
-    if (dt <= 0) continue;
-    const Eigen::Vector3d a = (tr[i].obs.v_W_mps - tr[i - 1].obs.v_W_mps) / dt;
-    const Eigen::Vector3d v = tr[i].obs.v_W_mps;
-    const Eigen::Vector3d lat = v.norm() > 0.5 ? a - a.dot(v.normalized()) * v.normalized() : a;
-    out->peak_lateral_accel_mps2 = std::max(out->peak_lateral_accel_mps2, lat.norm());
-  }
+  const Eigen::Vector2d impact = ImpactPoint(icpt.offset_at_closest(), icpt.relative_velocity_at_closest());
+  out->impact_h_m = impact.x();
+  out->impact_v_m = impact.y();
+  const TraceFigures f = TraceMetrics(cmd.trace(), s.policy.start_s, icpt.time_to_closest_s());
+  out->image_error_at_closest = f.image_error_at_closest;
+  out->convergence_time_s = f.convergence_time_s;
+  out->steady_image_error = f.steady_image_error;
+  out->lyapunov_violation_fraction = f.lyapunov_violation_fraction;
   long last_frame = -1;
   for (const auto& o : cam.track())
     if (o.has_frame && o.frame_index != last_frame && o.capture_time_s >= s.policy.start_s) {
@@ -132,6 +84,8 @@ sim::RunResult FlyScenario(const Scenario& s, std::uint64_t seed, const FlyRecor
     intercept->time_to_closest_s = icpt->time_to_closest_s();
     intercept->speed_at_closest_mps = icpt->speed_at_closest_mps();
     intercept->hit = icpt->hit();
+    intercept->hit_radius_m = icpt->hit_radius_m();
+    intercept->peak_lateral_accel_mps2 = icpt->peak_lateral_accel_mps2();
   }
   return r;
 }
@@ -184,8 +138,8 @@ void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunRe
     j["miss_distance_m"] = intercept.miss_distance_m;
     j["time_to_closest_s"] = intercept.time_to_closest_s;
     j["speed_at_closest_mps"] = intercept.speed_at_closest_mps;
-    j["impact_point_m"] = {intercept.impact_h_m, intercept.impact_v_m};
     auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["impact_point_m"] = {num(intercept.impact_h_m), num(intercept.impact_v_m)};
     j["image_error_at_closest"] = num(intercept.image_error_at_closest);
     j["convergence_time_s"] = num(intercept.convergence_time_s);
     j["steady_image_error"] = num(intercept.steady_image_error);

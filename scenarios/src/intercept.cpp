@@ -156,6 +156,11 @@ InterceptObserver::InterceptObserver(const Scenario& s, const RunWorld& world)
 
 std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, const sim::PlantState& x0,
                                                                  double t1, const sim::PlantState& x1) {
+  if (t1 > t0) {
+    const Eigen::Vector3d a = (x1.v_W_mps - x0.v_W_mps) / (t1 - t0);
+    const Eigen::Vector3d v = 0.5 * (x0.v_W_mps + x1.v_W_mps);
+    if (v.norm() >= 0.5) peak_lat_ = std::max(peak_lat_, (a - a.dot(v.normalized()) * v.normalized()).norm());
+  }
   // Closest approach of the relative motion, linear over the interval.
   const Eigen::Vector3d r0 = x0.p_W_m - target_.Position(t0), r1 = x1.p_W_m - target_.Position(t1);
   const Eigen::Vector3d d = r1 - r0;
@@ -182,8 +187,11 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
   // Contact with the target (swept only when the analytic closest approach comes near): the
   // balloon is hit and the run ends. The closest approach of the centres is then that of the
   // straight line the vehicle is on (it would pass within the next few cm).
+  // For two spheres the analytic closest approach is exact; Bullet's convex cast agrees to its
+  // ~1 mm tolerance (tests CollisionWorld.*), either counts.
   if (dist <= hit_radius_ + 0.05)
-    hit_ = collision_.SweepTarget(x0.p_W_m, x1.p_W_m, target_.Position(t0), target_.Position(t1)).has_value();
+    hit_ = dist <= hit_radius_ ||
+           collision_.SweepTarget(x0.p_W_m, x1.p_W_m, target_.Position(t0), target_.Position(t1)).has_value();
   if (hit_) {
     const Eigen::Vector3d v = x1.v_W_mps - target_.Velocity(t1);  // relative velocity
     const double vv = v.squaredNorm();

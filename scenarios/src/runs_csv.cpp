@@ -57,14 +57,14 @@ std::string CsvHeader(const CampaignSpec& c) {
   return h + ",message\n";
 }
 
-std::string CsvRow(const RunRecord& r, double radii) {
+std::string CsvRow(const RunRecord& r) {
   const auto Num = ExactNumber;
   std::string row = std::to_string(r.spec.index) + "," + std::to_string(r.spec.cell) + "," +
                     std::to_string(r.spec.seed) + "," + r.termination + "," +
                     (r.intercept.hit ? "1" : "0") + ",";
   const bool m = r.intercept.measured;
   row += (m ? Num(r.intercept.miss_distance_m) : "") + ",";
-  row += (m ? Num(r.intercept.miss_distance_m - radii) : "") + ",";
+  row += (m ? Num(r.intercept.miss_distance_m - r.intercept.hit_radius_m) : "") + ",";
   row += (m ? Num(r.intercept.time_to_closest_s) : "") + ",";
   row += (m ? Num(r.intercept.speed_at_closest_mps) : "") + ",";
   auto opt = [&](double v) { return (m && std::isfinite(v) ? Num(v) : std::string()) + ","; };

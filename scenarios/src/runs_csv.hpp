@@ -16,8 +16,8 @@ std::string ExactNumber(double v);
 // The header line (with '\n') of a campaign's runs.csv: fixed columns, one per vary path, message.
 std::string CsvHeader(const CampaignSpec& c);
 
-// One run's row (with '\n'); `radii` = target radius + vehicle collision radius (m).
-std::string CsvRow(const RunRecord& r, double radii);
+// One run's row (with '\n'); miss_minus_radii_m uses the run's own radii (they may be varied).
+std::string CsvRow(const RunRecord& r);
 
 // The fields of one line (without its '\n'), quotes removed.
 std::vector<std::string> CsvSplit(const std::string& line);

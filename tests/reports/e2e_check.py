@@ -7,9 +7,11 @@ usage: e2e_check.py CAMPAIGN_DIR
 - every <img>/<video> reference of report.html resolves to a non-empty file inside the folder,
   and the campaign, per-run (best, median, worst) and method figures are all there;
 - the summary numbers printed match runs.csv (computed here);
-- the six videos are H.264 with the frame counts and sizes videos/index.json lists;
+- the six videos are H.264 with the sizes videos/index.json lists and one frame per camera
+  capture of their run (t_end from runs.csv, ± 1);
 - headless Chromium loads the page: no broken image, every video has a duration > 0.
 """
+import csv
 import json
 import os
 import re
@@ -49,7 +51,12 @@ def main(folder):
     want_runs = rt.selected_runs(folder)
     rt.check([v["run"] for v in index] == want_runs, "video runs %s, runs.csv gives %s" % ([v["run"] for v in index], want_runs))
     shown = {src for tag, src in page.links if tag in ("video", "source")}
+
+    t_end = {int(r["run"]): float(r["t_end_s"]) for r in csv.DictReader(open(os.path.join(folder, "runs.csv")))}
     for v in index:
+        # One frame per camera capture of the run (played at the camera rate: no --video-fps).
+        want = int(t_end[v["run"]] * v["fps"] + 1e-9) + 1
+        rt.check(abs(v["frames"] - want) <= 1, "run %d: %d frames, %d captures in %.3f s" % (v["run"], v["frames"], want, t_end[v["run"]]))
         for key, (w, h) in (("onboard", (v["width"], v["height"])), ("chase", (v["chase_width"], v["chase_height"]))):
             rt.check(v[key] in shown, "%s not embedded in report.html" % v[key])
             s = probe(os.path.join(folder, v[key]))

@@ -1,4 +1,4 @@
-add_executable(test_scenarios yaml_archive_test.cpp scenario_test.cpp intercept_observer_test.cpp)
+add_executable(test_scenarios yaml_archive_test.cpp scenario_test.cpp intercept_observer_test.cpp run_metrics_test.cpp)
 target_link_libraries(test_scenarios PRIVATE isim_scenarios GTest::gtest_main)
 target_compile_definitions(test_scenarios PRIVATE ISIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(test_scenarios PROPERTIES LABELS unit)

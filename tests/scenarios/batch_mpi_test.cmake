@@ -118,6 +118,7 @@ elseif(MODE STREQUAL "resume")
   string(SUBSTRING "${csv}" ${pos} 20 cut_row)
   file(MAKE_DIRECTORY ${WORK}/cut/traces)
   file(WRITE ${WORK}/cut/runs.csv "${kept}${cut_row}")
+  file(COPY ${WORK}/ref/scenario.resolved.yaml DESTINATION ${WORK}/cut)  # written before runs.csv
   foreach(i 0 1 2)
     file(COPY ${WORK}/ref/traces/run_0000${i}.csv DESTINATION ${WORK}/cut/traces)
   endforeach()

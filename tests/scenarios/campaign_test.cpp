@@ -116,6 +116,7 @@ TEST(Batch, ResumeAfterInterruptionGivesTheSameRunsCsv) {
   for (int i = 0; i < 4; ++i) pos = csv.find('\n', pos) + 1;
   const std::size_t next = csv.find('\n', pos);
   fs::create_directories(cut);
+  fs::copy_file(full + "/scenario.resolved.yaml", cut + "/scenario.resolved.yaml");  // written first
   {
     std::ofstream f(cut + "/runs.csv", std::ios::binary);
     f << csv.substr(0, pos) << csv.substr(pos, (next - pos) / 2);
@@ -126,6 +127,22 @@ TEST(Batch, ResumeAfterInterruptionGivesTheSameRunsCsv) {
   ASSERT_EQ(Cli("batch " + kPaper + " --runs 8 --jobs 2 --resume --no-progress --out " + cut), 0);
   EXPECT_EQ(Slurp(cut + "/runs.csv"), csv);
   EXPECT_EQ(Slurp(cut + "/summary.json"), Slurp(full + "/summary.json"));
+}
+
+TEST(Batch, ResumeRefusesAnotherCampaign) {
+  const std::string d = Fresh("other");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 3 --jobs 2 --no-progress --out " + d), 0);
+  const std::string csv = Slurp(d + "/runs.csv");
+  // Different --runs: the rows would belong to another plan.
+  std::string out;
+  EXPECT_EQ(Cli("batch " + kPaper + " --runs 4 --resume --no-progress --out " + d, &out), 2) << out;
+  EXPECT_NE(out.find("scenario.resolved.yaml: differs"), std::string::npos) << out;
+  EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
+  // Without the resolved scenario there is nothing to check against.
+  fs::remove(d + "/scenario.resolved.yaml");
+  EXPECT_EQ(Cli("batch " + kPaper + " --runs 3 --resume --no-progress --out " + d, &out), 2) << out;
+  EXPECT_NE(out.find("scenario.resolved.yaml: missing"), std::string::npos) << out;
+  EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
 }
 
 TEST(Batch, SummaryMatchesRunsCsv) {

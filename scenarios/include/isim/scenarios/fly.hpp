@@ -30,19 +30,22 @@ struct InterceptSummary {
   double miss_distance_m = 0.0;      // closest approach, vehicle centre to target centre
   double time_to_closest_s = 0.0;
   double speed_at_closest_mps = 0.0;
-  bool hit = false;                  // miss distance <= target radius + vehicle radius
-  // Closest-approach offset (vehicle - target) in the target plane normal to the relative
-  // velocity: horizontal (right of the approach) and vertical (down) components, m.
-  double impact_h_m = 0.0, impact_v_m = 0.0;
-  // Image and convergence figures along the policy ticks (NaN where not defined).
+  bool hit = false;                  // contact with the target (see InterceptObserver)
+  double hit_radius_m = 0.0;         // target radius + vehicle collision radius of this run
+  // Figures of scenarios/run_metrics.hpp (NaN where not defined):
+  // closest-approach offset (vehicle - target) in the target plane normal to the relative
+  // velocity, right of and below the approach, m (NaN if the run ended before the pass);
+  double impact_h_m = std::nan(""), impact_v_m = std::nan("");
   double image_error_at_closest = std::nan("");   // |p̄| of the last detection before closest approach
-  // |p̄| enters and stays within 0.05 while the target is >= 3 m deep (closer, p̄ = offset/depth
-  // grows for any finite miss), from policy.start_s; and the mean |p̄| over that stay.
+  // |p̄| enters and stays within 0.05 while the target is >= 3 m deep, from policy.start_s; and
+  // the mean |p̄| over that stay.
   double convergence_time_s = std::nan("");
   double steady_image_error = std::nan("");
   double lyapunov_violation_fraction = std::nan("");  // ticks with D_x + D_y > 0 (true c_z)
-  double peak_lateral_accel_mps2 = 0.0;           // |acceleration normal to the velocity|, max
-  int detection_dropouts = 0;                     // camera frames after start_s without detection
+  // max |acceleration normal to the velocity| over the integration intervals (mean acceleration
+  // of each interval), m/s^2
+  double peak_lateral_accel_mps2 = 0.0;
+  int detection_dropouts = 0;  // camera frames from policy.start_s on without a detection (out of view too)
 };
 
 // Runs the scenario once (scripted commands, or the policy with the camera in the loop when

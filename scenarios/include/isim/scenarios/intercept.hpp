@@ -76,12 +76,15 @@ class InterceptObserver final : public sim::RunObserver {
   const Eigen::Vector3d& offset_at_closest() const { return rel_min_; }
   const Eigen::Vector3d& relative_velocity_at_closest() const { return vrel_min_; }
   double hit_radius_m() const { return hit_radius_; }
+  // max |mean acceleration of an interval, normal to the velocity| (speeds >= 0.5 m/s), m/s^2.
+  double peak_lateral_accel_mps2() const { return peak_lat_; }
 
  private:
   const sim::TargetMotion& target_;
   double hit_radius_;
   sim::CollisionWorld collision_;
   bool hit_ = false, first_interval_ = true;
+  double peak_lat_ = 0.0;
   double min_dist_ = std::numeric_limits<double>::infinity();
   double t_min_ = 0, speed_min_ = 0;
   Eigen::Vector3d rel_min_ = Eigen::Vector3d::Zero(), vrel_min_ = Eigen::Vector3d::UnitX();
