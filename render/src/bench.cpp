@@ -56,7 +56,8 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
   const std::vector<std::string> backends =
       options.backends.empty() ? AvailableGlBackends() : options.backends;
   SceneConfig scene;
-  if (options.plain_ground) scene.ground.pattern = "plain";
+  scene.ground.pattern = options.ground_pattern;
+  ValidateSceneConfig(scene);
   const int n = std::max(1, options.frames);
   for (const std::string& name : backends) {
     BackendBenchmark b;

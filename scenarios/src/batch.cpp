@@ -28,6 +28,7 @@
 #include "isim/scenarios/output.hpp"
 #include "isim/scenarios/yaml_archive.hpp"
 #include "isim/sim/errors.hpp"
+#include "renderer_cache.hpp"
 #include "runs_csv.hpp"
 
 namespace isim::scenarios {
@@ -248,6 +249,7 @@ class RunPool {
  private:
   void Start(const BatchInputs& in, const std::vector<int>& runs, bool traces) {
     threads_.emplace_back([this, &in, &runs, traces]() {
+      const RendererCacheScope reuse_renderers;  // rendered-sensor runs share this thread's renderer
       for (;;) {
         const std::size_t k = next_.fetch_add(1);
         if (k >= runs.size() || stop_) return;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "renderer_cache.hpp"
+
 namespace isim::scenarios {
 
 RunWorld MakeRunWorld(const Scenario& s, std::uint64_t seed) {
@@ -24,7 +26,9 @@ render::WorldSample MakeWorldSample(const Scenario& s, const RunWorld& world, do
 CameraObserver::CameraObserver(const Scenario& s, const RunWorld& world, std::uint64_t seed)
     : s_(s),
       world_(world),
-      sensor_(std::make_unique<render::CameraSensor>(s.camera, s.sensor, s.scene)),
+      sensor_(std::make_unique<render::CameraSensor>(
+          s.camera, s.sensor, s.scene,
+          s.sensor.source == "render" ? CameraRenderer(s.sensor.render, s.camera, s.scene) : nullptr)),
       rng_(seed),
       rate_hz_(static_cast<int>(std::lround(s.camera.rate_hz))) {}
 

@@ -129,6 +129,17 @@ TEST(Batch, ResumeAfterInterruptionGivesTheSameRunsCsv) {
   EXPECT_EQ(Slurp(cut + "/summary.json"), Slurp(full + "/summary.json"));
 }
 
+TEST(Batch, RenderedRunsDoNotDependOnRendererReuse) {
+  // One thread flies all three runs on one reused renderer; three threads fly one each on
+  // renderers of their own: the same rows.
+  const std::string scn = std::string(ISIM_TEST_DATA) + "/paper_rendered.yaml";
+  const std::string a = Fresh("reuse1"), b = Fresh("reuse3");
+  ASSERT_EQ(Cli("batch " + scn + " --runs 3 --jobs 1 --no-progress --out " + a), 0);
+  ASSERT_EQ(Cli("batch " + scn + " --runs 3 --jobs 3 --no-progress --out " + b), 0);
+  EXPECT_EQ(Slurp(a + "/runs.csv"), Slurp(b + "/runs.csv"));
+  EXPECT_EQ(Slurp(a + "/traces/run_00002.csv"), Slurp(b + "/traces/run_00002.csv"));
+}
+
 TEST(Batch, ResumeRefusesAnotherCampaign) {
   const std::string d = Fresh("other");
   ASSERT_EQ(Cli("batch " + kPaper + " --runs 3 --jobs 2 --no-progress --out " + d), 0);

@@ -20,6 +20,7 @@ struct BenchOptions {
   int repeats = 3;
   bool no_render = false;
   int frames = 300;
+  std::string ground_pattern = "field";
 };
 
 struct Measure {
@@ -49,6 +50,9 @@ isim::cli::Registrar reg{
       app->add_option("--repeats", o->repeats, "Repetitions; the fastest counts")->capture_default_str()
           ->check(CLI::Range(1, 100));
       app->add_flag("--no-render", o->no_render, "Skip the rendering and detection figures");
+      app->add_option("--ground-pattern", o->ground_pattern, "scene.ground.pattern of the rendering figures")
+          ->check(CLI::IsMember({"field", "plain"}))
+          ->capture_default_str();
       app->add_option("--frames", o->frames, "Timed frames per rendering figure")
           ->capture_default_str()
           ->check(CLI::Range(10, 100000));
@@ -93,6 +97,7 @@ isim::cli::Registrar reg{
         if (!o->no_render) {
           isim::render::RenderBenchmarkOptions ro;
           ro.frames = o->frames;
+          ro.ground_pattern = o->ground_pattern;
           const auto rb = isim::render::RunRenderBenchmark(ro);
           for (const auto& [key, value] : isim::render::BenchmarkFigures(rb)) j[key] = value;
           for (const auto& b : rb.backends) j["gl_renderer_" + b.backend] = b.description;

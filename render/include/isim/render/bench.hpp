@@ -11,7 +11,7 @@ struct RenderBenchmarkOptions {
   int frames = 300;                   // timed frames per figure
   int warmup_frames = 20;             // untimed frames first (shader compilation, caches)
   std::vector<std::string> backends;  // empty: every GL back-end that initialises here
-  bool plain_ground = false;          // ground.pattern = "plain" instead of the field
+  std::string ground_pattern = "field";  // scene.ground.pattern of the benchmark scene
 };
 
 struct BackendBenchmark {
