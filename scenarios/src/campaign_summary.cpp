@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 
@@ -46,24 +45,17 @@ void WilsonInterval(int k, int n, double* lo, double* hi) {
 
 CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario& base, const CampaignSpec& c,
                                      double radii) {
-  std::ifstream in((fs::path(out_dir) / "runs.csv").string());
-  if (!in) throw std::runtime_error(out_dir + "/runs.csv: cannot read");
-  std::string line;
-  std::getline(in, line);
-  const auto cols = CsvSplit(line);
-  auto col = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
-  };
-  const std::size_t c_ih = col("impact_h_m"), c_iv = col("impact_v_m");
+  const RunsTable t = ReadRunsCsv((fs::path(out_dir) / "runs.csv").string());
+  const std::size_t c_ih = t.Column("impact_h_m"), c_iv = t.Column("impact_v_m");
   std::vector<double> radial;
-  const std::size_t c_term = col("termination"), c_hit = col("hit"), c_miss = col("miss_distance_m"),
-                    c_ttc = col("time_to_closest_s"), c_spd = col("speed_at_closest_mps"), c_cell = col("cell");
+  const std::size_t c_term = t.Column("termination"), c_hit = t.Column("hit"), c_miss = t.Column("miss_distance_m"),
+                    c_ttc = t.Column("time_to_closest_s"), c_spd = t.Column("speed_at_closest_mps"),
+                    c_cell = t.Column("cell");
   CampaignSummary sum;
   std::vector<double> miss, ttc, spd;
   std::map<std::string, int> reasons;
   std::map<int, std::pair<int, int>> cell_hits;  // cell -> (runs, hits)
-  while (std::getline(in, line)) {
-    const auto f = CsvSplit(line);
+  for (const auto& f : t.rows) {
     ++sum.runs;
     const bool hit = f[c_hit] == "1";
     sum.hits += hit;

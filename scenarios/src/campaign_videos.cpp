@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -28,23 +27,11 @@ struct Measured {
 
 // Runs of runs.csv with a miss distance, sorted by it (ties: run number).
 std::vector<Measured> ReadMisses(const std::string& csv_path) {
-  std::ifstream in(csv_path);
-  if (!in) throw InputError(csv_path + ": cannot read (run the campaign first)");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(csv_path + ": empty");
-  const auto cols = CsvSplit(line);
-  const auto col = [&](const std::string& name) {
-    const auto it = std::find(cols.begin(), cols.end(), name);
-    if (it == cols.end()) throw InputError(csv_path + ": no column '" + name + "'");
-    return static_cast<std::size_t>(it - cols.begin());
-  };
-  const std::size_t c_run = col("run"), c_miss = col("miss_distance_m");
+  const RunsTable t = ReadRunsCsv(csv_path);
+  const std::size_t c_run = t.Column("run"), c_miss = t.Column("miss_distance_m");
   std::vector<Measured> m;
-  while (std::getline(in, line)) {
-    const auto f = CsvSplit(line);
-    if (f.size() != cols.size() || f[c_miss].empty()) continue;
-    m.push_back({std::stoi(f[c_run]), std::stod(f[c_miss])});
-  }
+  for (const auto& f : t.rows)
+    if (!f[c_miss].empty()) m.push_back({std::stoi(f[c_run]), std::stod(f[c_miss])});
   std::sort(m.begin(), m.end(), [](const Measured& a, const Measured& b) {
     return a.miss != b.miss ? a.miss < b.miss : a.run < b.run;
   });

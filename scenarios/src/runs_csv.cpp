@@ -1,7 +1,11 @@
 #include "runs_csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+
+#include "isim/sim/errors.hpp"
 
 namespace isim::scenarios {
 
@@ -76,6 +80,27 @@ std::string CsvRow(const RunRecord& r) {
   row += Num(r.t_end_s) + "," + Num(r.max_tilt_deg);
   for (double v : r.spec.values) row += "," + Num(v);
   return row + "," + CsvQuote(r.message) + "\n";
+}
+
+std::size_t RunsTable::Column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw InputError(path + ": no column '" + name + "'");
+  return static_cast<std::size_t>(it - columns.begin());
+}
+
+RunsTable ReadRunsCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read (run the campaign first)");
+  RunsTable t;
+  t.path = path;
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path + ": empty");
+  t.columns = CsvSplit(line);
+  while (std::getline(in, line)) {
+    auto f = CsvSplit(line);
+    if (f.size() == t.columns.size()) t.rows.push_back(std::move(f));
+  }
+  return t;
 }
 
 }  // namespace isim::scenarios

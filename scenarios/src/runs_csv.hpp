@@ -22,4 +22,15 @@ std::string CsvRow(const RunRecord& r);
 // The fields of one line (without its '\n'), quotes removed.
 std::vector<std::string> CsvSplit(const std::string& line);
 
+// A runs.csv read back: the header's columns and the rows with as many fields (others skipped).
+struct RunsTable {
+  std::string path;
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  // Index of column `name`; throws InputError naming the file if there is none.
+  std::size_t Column(const std::string& name) const;
+};
+// Throws InputError naming the file if it cannot be read or is empty.
+RunsTable ReadRunsCsv(const std::string& path);
+
 }  // namespace isim::scenarios
