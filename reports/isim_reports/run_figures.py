@@ -127,35 +127,32 @@ def trajectory(trace, label, rec, path):
     norm = Normalize(float(np.nanmin(speed)), max(float(np.nanmax(speed)), float(np.nanmin(speed)) + 1e-6))
     fig, axes = plt.subplots(1, 2, figsize=(11.5, 5.2), layout="constrained",
                              gridspec_kw={"width_ratios": [1, 1.5]})
+    moving = np.ptp(tn) + np.ptp(te) + np.ptp(tup) > 1e-6
+
+    def target_and_axes(ax, tx, ty, xlabel, ylabel, title):
+        """The target (path if it moves, position at closest approach) and the view's labels."""
+        if moving:
+            ax.plot(tx, ty, color="#d1495b", ls="--", lw=1, label="target path")
+        ax.plot(tx[k], ty[k], "*", color="#d1495b", ms=14, label="target at closest approach")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=9)
+        ax.autoscale_view()
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+
     ax = axes[0]
     lc = _coloured(ax, e, n, speed, norm)
-    moving = np.ptp(tn) + np.ptp(te) + np.ptp(tup) > 1e-6
-    if moving:
-        ax.plot(te, tn, color="#d1495b", ls="--", lw=1, label="target path")
-    ax.plot(te[k], tn[k], "*", color="#d1495b", ms=14, label="target at closest approach")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("east (m)")
-    ax.set_ylabel("north (m)")
-    ax.set_title("Top view", fontsize=9)
-    ax.autoscale_view()
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    target_and_axes(ax, te, tn, "east (m)", "north (m)", "Top view")
     # Side view: horizontal distance along the line from the first position to the target.
     d = np.array([tn[k] - n[0], te[k] - e[0]])
     u = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-9 else np.array([1.0, 0.0])
     along = (n - n[0]) * u[0] + (e - e[0]) * u[1]
     t_along = (tn - n[0]) * u[0] + (te - e[0]) * u[1]
-    ax = axes[1]
-    _coloured(ax, along, up, speed, norm)
-    if moving:
-        ax.plot(t_along, tup, color="#d1495b", ls="--", lw=1, label="target path")
-    ax.plot(t_along[k], tup[k], "*", color="#d1495b", ms=14, label="target at closest approach")
-    ax.set_xlabel("distance along the start-to-target line (m)")
-    ax.set_ylabel("altitude, up (m)")
-    ax.set_title("Side view (axes not to scale)", fontsize=9)
-    ax.autoscale_view()
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    _coloured(axes[1], along, up, speed, norm)
+    target_and_axes(axes[1], t_along, tup, "distance along the start-to-target line (m)", "altitude, up (m)",
+                    "Side view (axes not to scale)")
     fig.colorbar(lc, ax=list(axes), label="speed (m/s)", shrink=0.9)
     fig.suptitle("Trajectory: " + run_title(label, rec), fontsize=9)
     return _save(fig, path)
