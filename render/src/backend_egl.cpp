@@ -103,6 +103,10 @@ class EglRenderer final : public Renderer {
     MakeCurrent();
     drawer_->Draw(state, pose, bgr);
   }
+  void RenderBgra(const SceneState& state, const CameraPose& pose, cv::Mat* bgra) override {
+    MakeCurrent();
+    drawer_->Draw(state, pose, bgra, /*bgra=*/true);
+  }
   std::string backend() const override { return "egl"; }
   std::string description() const override {
     const_cast<EglRenderer*>(this)->MakeCurrent();

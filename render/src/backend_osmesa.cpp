@@ -43,6 +43,10 @@ class OsmesaRenderer final : public Renderer {
     MakeCurrent();
     drawer_->Draw(state, pose, bgr);
   }
+  void RenderBgra(const SceneState& state, const CameraPose& pose, cv::Mat* bgra) override {
+    MakeCurrent();
+    drawer_->Draw(state, pose, bgra, /*bgra=*/true);
+  }
   std::string backend() const override { return "osmesa"; }
   std::string description() const override {
     const_cast<OsmesaRenderer*>(this)->MakeCurrent();

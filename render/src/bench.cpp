@@ -88,10 +88,12 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
       const CameraConfig cam = BenchCamera(1280, 720);
       auto r = CreateRenderer(rc, cam, scene);
       RedBalloonDetector detector;
+      cv::Mat bgra;
       for (int i = 0; i < options.warmup_frames; ++i) {
         ScriptedFrame(i, cam, &pose, &state);
         r->Render(state, pose, &frame);
-        detector.Detect(frame);
+        r->RenderBgra(state, pose, &bgra);
+        detector.Detect(bgra);
       }
       auto t0 = Clock::now();
       double c0 = CpuSeconds();
@@ -102,10 +104,11 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
       b.render_fps_1280x720 = n / Seconds(t0, Clock::now());
       b.render_cpu_ms_1280x720 = 1e3 * (CpuSeconds() - c0) / n;
 
-      std::vector<cv::Mat> stored;
+      // Detection as in the loop: on the BGRA read-back (CameraSensor::Capture).
+      std::vector<cv::Mat> stored(16);
       for (int i = 0; i < 16; ++i) {
         ScriptedFrame(i * std::max(1, n / 16), cam, &pose, &state);
-        stored.push_back(r->Render(state, pose));
+        r->RenderBgra(state, pose, &stored[i]);
       }
       int hits = 0;
       t0 = Clock::now();
@@ -118,8 +121,8 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
       t0 = Clock::now();
       for (int i = 0; i < n; ++i) {
         ScriptedFrame(i, cam, &pose, &state);
-        r->Render(state, pose, &frame);
-        hits += detector.Detect(frame).detected;
+        r->RenderBgra(state, pose, &bgra);
+        hits += detector.Detect(bgra).detected;
       }
       b.render_detect_fps_1280x720 = n / Seconds(t0, Clock::now());
     }

@@ -159,4 +159,22 @@ SphereImage ProjectSphere(const Intrinsics& K, const CameraPose& pose,
   return out;
 }
 
+PixelRect SphereScreenBounds(const Intrinsics& K, const CameraPose& pose,
+                             const Eigen::Vector3d& centre_W, double radius_m, double near_m) {
+  const Eigen::Vector3d c = pose.R_WC.transpose() * (centre_W - pose.p_WC_W);
+  if (!(c.z() + radius_m >= near_m)) return {};
+  const PixelRect image{0, 0, K.width_px, K.height_px};
+  const SphereImage img = ProjectSphere(K, pose, centre_W, radius_m);
+  if (!img.valid) return image;  // reaches the camera plane
+  // Pixel centres in the box, plus 2 px either side.
+  const double lo = -1e6, hi = 1e6;  // keep the casts in range
+  PixelRect r;
+  r.u0 = std::max(0, static_cast<int>(std::floor(std::clamp(img.bbox_px(0), lo, hi))) - 2);
+  r.v0 = std::max(0, static_cast<int>(std::floor(std::clamp(img.bbox_px(1), lo, hi))) - 2);
+  r.u1 = std::min(K.width_px, static_cast<int>(std::ceil(std::clamp(img.bbox_px(2), lo, hi))) + 3);
+  r.v1 = std::min(K.height_px, static_cast<int>(std::ceil(std::clamp(img.bbox_px(3), lo, hi))) + 3);
+  if (r.empty()) return {};
+  return r;
+}
+
 }  // namespace isim::render

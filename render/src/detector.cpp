@@ -44,14 +44,15 @@ struct RedTest {
   }
 };
 
-// Writes 255 into `mask` where `bgr` is red, for tile rows [tr0, tr1); sets tiles[ty * tw + tx]
-// for every tile holding a red pixel. Pixels already 0 stay untouched elsewhere (the caller
-// keeps the mask zero outside flagged tiles).
-void MaskRows(const cv::Mat& bgr, const RedTest& test, int tr0, int tr1, cv::Mat* mask,
+// Writes 255 into `mask` where `image` (N = 3: BGR, N = 4: BGRA, alpha ignored) is red, for
+// tile rows [tr0, tr1); sets tiles[ty * tw + tx] for every tile holding a red pixel. Pixels
+// already 0 stay untouched elsewhere (the caller keeps the mask zero outside flagged tiles).
+template <int N>
+void MaskRows(const cv::Mat& image, const RedTest& test, int tr0, int tr1, cv::Mat* mask,
               unsigned char* tiles, int tiles_w) {
-  const int W = bgr.cols;
-  for (int y = tr0 * kTile; y < std::min(bgr.rows, tr1 * kTile); ++y) {
-    const uchar* src = bgr.ptr<uchar>(y);
+  const int W = image.cols;
+  for (int y = tr0 * kTile; y < std::min(image.rows, tr1 * kTile); ++y) {
+    const uchar* src = image.ptr<uchar>(y);
     uchar* dst = mask->ptr<uchar>(y);
     unsigned char* tile_row = tiles + (y / kTile) * tiles_w;
     int x = 0;
@@ -59,14 +60,17 @@ void MaskRows(const cv::Mat& bgr, const RedTest& test, int tr0, int tr1, cv::Mat
     const cv::v_uint8x16 vmin = cv::v_setall_u8(static_cast<uchar>(test.v_min));
     const cv::v_uint8x16 vk = cv::v_setall_u8(static_cast<uchar>(test.k));
     for (; x + 16 <= W; x += 16) {
-      cv::v_uint8x16 b, g, r;
-      cv::v_load_deinterleave(src + 3 * x, b, g, r);
+      cv::v_uint8x16 b, g, r, a;
+      if constexpr (N == 3)
+        cv::v_load_deinterleave(src + 3 * x, b, g, r);
+      else
+        cv::v_load_deinterleave(src + 4 * x, b, g, r, a);
       // Saturating differences: R - G >= k and R - B >= k and R >= v_min (a superset).
       const cv::v_uint8x16 cand = (r >= vmin) & ((r - g) >= vk) & ((r - b) >= vk);
       if (!cv::v_check_any(cand)) continue;
       bool any = false;
       for (int i = x; i < x + 16; ++i) {
-        if (test(src[3 * i], src[3 * i + 1], src[3 * i + 2])) {
+        if (test(src[N * i], src[N * i + 1], src[N * i + 2])) {
           dst[i] = 255;
           any = true;
         }
@@ -75,12 +79,25 @@ void MaskRows(const cv::Mat& bgr, const RedTest& test, int tr0, int tr1, cv::Mat
     }
 #endif
     for (; x < W; ++x) {
-      if (test(src[3 * x], src[3 * x + 1], src[3 * x + 2])) {
+      if (test(src[N * x], src[N * x + 1], src[N * x + 2])) {
         dst[x] = 255;
         tile_row[x / kTile] = 1;
       }
     }
   }
+}
+
+void MaskRowsOf(const cv::Mat& image, const RedTest& test, int tr0, int tr1, cv::Mat* mask,
+                unsigned char* tiles, int tiles_w) {
+  if (image.type() == CV_8UC4)
+    MaskRows<4>(image, test, tr0, tr1, mask, tiles, tiles_w);
+  else
+    MaskRows<3>(image, test, tr0, tr1, mask, tiles, tiles_w);
+}
+
+void CheckImage(const cv::Mat& image, const char* who) {
+  if (image.type() != CV_8UC3 && image.type() != CV_8UC4)
+    throw InvariantError(std::string(who) + ": expected an 8-bit BGR or BGRA image");
 }
 
 struct Blob {
@@ -136,12 +153,12 @@ void ValidateDetectorConfig(const DetectorConfig& c) {
 }
 
 cv::Mat RedMask(const cv::Mat& bgr, const DetectorConfig& config) {
-  CV_Assert(bgr.type() == CV_8UC3);
+  CheckImage(bgr, "RedMask");
   const RedTest test(config);
   cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8U);
   const int tw = (bgr.cols + kTile - 1) / kTile, th = (bgr.rows + kTile - 1) / kTile;
   std::vector<unsigned char> tiles(static_cast<std::size_t>(tw) * th, 0);
-  MaskRows(bgr, test, 0, th, &mask, tiles.data(), tw);
+  MaskRowsOf(bgr, test, 0, th, &mask, tiles.data(), tw);
   return mask;
 }
 
@@ -163,7 +180,7 @@ RedBalloonDetector::RedBalloonDetector(DetectorConfig config) : config_(config) 
 }
 
 Detection RedBalloonDetector::Detect(const cv::Mat& bgr) {
-  CV_Assert(bgr.type() == CV_8UC3);
+  CheckImage(bgr, "RedBalloonDetector::Detect");
   const RedTest test(config_);
   const int W = bgr.cols, H = bgr.rows;
   const int tw = (W + kTile - 1) / kTile, th = (H + kTile - 1) / kTile;
@@ -175,7 +192,7 @@ Detection RedBalloonDetector::Detect(const cv::Mat& bgr) {
   // 1. HSV test over the frame, in bands of tile rows on OpenCV's thread pool.
   cv::parallel_for_(
       cv::Range(0, th),
-      [&](const cv::Range& r) { MaskRows(bgr, test, r.start, r.end, &mask_, tiles_.data(), tw); },
+      [&](const cv::Range& r) { MaskRowsOf(bgr, test, r.start, r.end, &mask_, tiles_.data(), tw); },
       std::min(th, 8));
 
   // 2. Connected groups of red tiles (8-neighbourhood) → one region of interest each.

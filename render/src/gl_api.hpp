@@ -15,6 +15,7 @@ namespace isim::render::gl {
   X(const GLubyte*, GetString, (GLenum))                                                      \
   X(GLenum, GetError, (void))                                                                 \
   X(void, Viewport, (GLint, GLint, GLsizei, GLsizei))                                         \
+  X(void, Scissor, (GLint, GLint, GLsizei, GLsizei))                                          \
   X(void, ClearColor, (GLfloat, GLfloat, GLfloat, GLfloat))                                   \
   X(void, ClearDepth, (GLdouble))                                                             \
   X(void, Clear, (GLbitfield))                                                                \

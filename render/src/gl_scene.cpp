@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -29,9 +31,10 @@ namespace {
 // projection maps image row v to framebuffer row v, so glReadPixels returns rows top first.
 
 // Sky and ground, drawn first without a depth test (objects are drawn over them). The image is
-// split at the horizon on the CPU into a sky polygon and a ground polygon, so every pixel runs
-// just one of the two (llvmpipe pays ~0.1 ms per shader instruction per 1280x720 frame, so
-// both are kept lean). Corners come in NDC through u_poly; the ray direction is affine in the
+// cut on the CPU along lines where the ray's down component d_z = r3 . (x̄, ȳ, 1), which is affine
+// in the image, takes fixed values, so every pixel runs just one lean shader: llvmpipe pays
+// about 0.1 ms per shader instruction per 1280x720 frame, and an interpolated value costs about
+// as little as a constant. Corners come in NDC through u_poly; the ray direction is affine in the
 // image, so it is computed per vertex and interpolated without perspective.
 // All fragment shaders write (b, g, r, 1): reading the RGBA8 buffer as GL_RGBA then gives BGRA
 // bytes, the cheapest read-back on llvmpipe.
@@ -41,26 +44,32 @@ uniform mat3 u_R_WC;      // camera -> NED
 uniform vec4 u_intr;      // f, cx, cy (pixels), unused
 uniform vec2 u_size;      // width, height (pixels)
 uniform vec2 u_scale_xy;  // scale of the ray's north/east components (1 / grid spacing)
+uniform vec3 u_horizon;   // sky: bgr at d_z >= 0
+uniform vec3 u_delta;     // sky: (zenith - horizon) bgr
+uniform float u_k;        // sky: the zenith colour is reached at d_z = -1 / u_k
 noperspective out vec3 v_d;
 void main() {
   vec2 p = u_poly[gl_VertexID];
   vec2 uv = (0.5 * p + 0.5) * u_size - 0.5;
   vec3 d = u_R_WC * vec3((uv.x - u_intr.y) / u_intr.x, (uv.y - u_intr.z) / u_intr.x, 1.0);
+#ifdef ISIM_SKY
+  // The sky polygons are cut at d_z = 0 and d_z = -1 / u_k, so the colour is affine inside each
+  // and interpolating it is exact.
+  v_d = u_horizon + u_delta * clamp(-u_k * d.z, 0.0, 1.0);
+#else
   v_d = vec3(d.xy * u_scale_xy, d.z);
+#endif
   gl_Position = vec4(p, 1.0, 1.0);
 }
 )";
 
 // Sky: horizon colour blending to the zenith colour with the ray's (unnormalised) down
-// component, which is affine in the image.
+// component; the vertex shader computes it.
 constexpr const char* kSkyFs = R"(#version 330 core
-uniform vec3 u_horizon;   // bgr
-uniform vec3 u_delta;     // (zenith - horizon) bgr
-uniform float u_k;        // gradient steepness
 noperspective in vec3 v_d;
 layout(location = 0) out vec4 o_colour;
 void main() {
-  o_colour = vec4(u_horizon + u_delta * clamp(-u_k * v_d.z, 0.0, 1.0), 1.0);
+  o_colour = vec4(v_d, 1.0);
 }
 )";
 
@@ -68,6 +77,9 @@ void main() {
 // line width, fading to its mean as the pixel footprint grows) and mown stripes along north
 // (centred box filter, fading to the 50 % mean), then distance fog. The footprint is the
 // radial one, t² / (f h) metres at hit distance t: no aliasing, some blur of far radial lines.
+// ISIM_GROUND_FOG is defined only for the band beyond fog_start; nearer, the fog is zero.
+// ISIM_STRIPE_ON_GRID: the stripe period is the grid period (grid spacing = 2 stripe widths, the
+// default), so the stripe phase is the grid's north phase and reuses its fract().
 constexpr const char* kGroundFs = R"(#version 330 core
 uniform vec4 u_g;         // h (m), footprint coefficient (periods / t^2), half line width, line width (periods)
 uniform vec3 u_ne;        // camera north, east mod grid (periods); camera north mod 2 stripes (stripe periods)
@@ -75,7 +87,7 @@ uniform float u_stripe;   // stripe periods per grid period
 uniform vec2 u_fog;       // fog = clamp(t * x - y)
 uniform vec3 u_grass;     // bgr
 uniform vec3 u_dstripe;   // (alternate - grass) bgr
-uniform vec3 u_line;      // bgr
+uniform vec3 u_dline;     // (line - grass) bgr
 uniform vec3 u_horizon;   // bgr
 noperspective in vec3 v_d;
 layout(location = 0) out vec4 o_colour;
@@ -89,12 +101,18 @@ void main() {
   vec2 a = abs(fract(gp) - 0.5);
   float dl = 0.5 - max(a.x, a.y);
   float lines = clamp((u_g.z + 0.5 * fw - dl) / fw, 0.0, min(1.0, u_g.w / fw));
+#ifdef ISIM_STRIPE_ON_GRID
+  float stripe = clamp((a.x - 0.25) / fw + 0.5, 0.0, 1.0);
+#else
   float sp = u_ne.z + t * v_d.x * u_stripe;
   float stripe = clamp((abs(fract(sp) - 0.5) - 0.25) / (fw * u_stripe) + 0.5, 0.0, 1.0);
-  vec3 c = u_grass + u_dstripe * stripe;
-  c += (u_line - c) * lines;
 #endif
+  // mix(grass + dstripe * stripe, line, lines), with two multiply-adds per channel
+  vec3 c = u_grass + u_dstripe * (stripe - stripe * lines) + u_dline * lines;
+#endif
+#ifdef ISIM_GROUND_FOG
   c += (u_horizon - c) * clamp(t * u_fog.x - u_fog.y, 0.0, 1.0);
+#endif
   o_colour = vec4(c, 1.0);
 }
 )";
@@ -252,6 +270,64 @@ Eigen::Matrix4d ProjectionMatrix(const Intrinsics& K, double n, double f) {
   return P;
 }
 
+// Union of the pixel rectangles that bounding spheres can cover (window rows = image rows).
+class ObjectScreenBounds {
+ public:
+  ObjectScreenBounds(const Intrinsics& K, const CameraPose& pose, double near_m)
+      : K_(K), pose_(pose), near_m_(near_m) {}
+
+  // Adds a sphere (SphereScreenBounds); false if no part of it can be drawn.
+  bool Add(const Eigen::Vector3d& centre_W, double radius_m) {
+    const PixelRect p = SphereScreenBounds(K_, pose_, centre_W, radius_m, near_m_);
+    if (p.empty()) return false;
+    const cv::Rect r(p.u0, p.v0, p.u1 - p.u0, p.v1 - p.v0);
+    rect_ = rect_.area() > 0 ? (rect_ | r) : r;
+    return true;
+  }
+  cv::Rect rect() const { return rect_; }
+
+ private:
+  const Intrinsics& K_;
+  const CameraPose& pose_;
+  double near_m_;
+  cv::Rect rect_;
+};
+
+// A point of the image rectangle's boundary (NDC) with its value of the cut function.
+struct BandPoint {
+  Eigen::Vector2d ndc;
+  double value;
+};
+
+// The boundary of the NDC rectangle, counter-clockwise from (-1, -1), with the crossings of
+// value(ndc) = c inserted for every cut c; value must be affine. A crossing carries c itself,
+// so neighbouring bands select exactly the same crossing points.
+std::vector<BandPoint> CutRectangle(const std::function<double(const Eigen::Vector2d&)>& value,
+                                    const std::vector<double>& cuts) {
+  const Eigen::Vector2d rect[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  std::vector<BandPoint> out;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d& a = rect[i];
+    const Eigen::Vector2d& b = rect[(i + 1) % 4];
+    const double fa = value(a), fb = value(b);
+    out.push_back({a, fa});
+    std::vector<std::pair<double, double>> crossings;  // (edge parameter, cut)
+    for (const double c : cuts)
+      if ((fa < c && c < fb) || (fb < c && c < fa)) crossings.emplace_back((c - fa) / (fb - fa), c);
+    std::sort(crossings.begin(), crossings.end());
+    for (const auto& [s, c] : crossings) out.push_back({a + s * (b - a), c});
+  }
+  return out;
+}
+
+// The convex polygon of the rectangle where lo <= value <= hi, in boundary order.
+std::vector<Eigen::Vector2d> Band(const std::vector<BandPoint>& boundary, double lo, double hi) {
+  std::vector<Eigen::Vector2d> poly;
+  for (const BandPoint& p : boundary)
+    if (lo <= p.value && p.value <= hi) poly.push_back(p.ndc);
+  return poly;
+}
+
 }  // namespace
 
 GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
@@ -274,11 +350,22 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
     throw std::runtime_error("render: framebuffer incomplete (status " + std::to_string(status) +
                              ")");
 
-  prog_sky_ = BuildProgram(kBackgroundVs, kSkyFs, "sky");
-  std::string ground_fs = kGroundFs;
-  if (scene_.ground.pattern == "plain")  // after the #version line
-    ground_fs.insert(ground_fs.find('\n') + 1, "#define ISIM_PLAIN_GROUND 1\n");
-  prog_ground_ = BuildProgram(kBackgroundVs, ground_fs.c_str(), "ground");
+  auto with = [](const char* src, std::initializer_list<const char*> defines) {
+    std::string out = src;
+    for (const char* d : defines)  // after the #version line
+      out.insert(out.find('\n') + 1, std::string("#define ") + d + " 1\n");
+    return out;
+  };
+  prog_sky_ = BuildProgram(with(kBackgroundVs, {"ISIM_SKY"}).c_str(), kSkyFs, "sky");
+  const bool plain = scene_.ground.pattern == "plain";
+  const char* pattern = plain ? "ISIM_PLAIN_GROUND"
+                        : scene_.ground.grid_spacing_m == 2.0 * scene_.ground.stripe_width_m
+                            ? "ISIM_STRIPE_ON_GRID"
+                            : "ISIM_FIELD_GROUND";
+  const std::string ground_near = with(kGroundFs, {pattern});
+  const std::string ground_far = with(kGroundFs, {pattern, "ISIM_GROUND_FOG"});
+  prog_ground_ = BuildProgram(kBackgroundVs, ground_near.c_str(), "ground");
+  prog_ground_fog_ = BuildProgram(kBackgroundVs, ground_far.c_str(), "ground (fog)");
   prog_mesh_ = BuildProgram(kMeshVs, kMeshFs, "mesh");
   prog_balloon_ = BuildProgram(kBalloonVs, kBalloonFs, "balloon");
 
@@ -306,6 +393,8 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
       o.translation_W = d.base_W_m;
       o.scale = {d.radius_m, d.radius_m, d.height_m};
       o.rgb = ToF(d.kind == "tree" ? d.trunk_rgb : d.rgb);
+      o.bound_centre_W = o.translation_W - Eigen::Vector3d(0, 0, 0.5 * o.scale.z());
+      o.bound_radius_m = std::hypot(o.scale.x(), 0.5 * o.scale.z());
       objects_.push_back(o);
     }
     if (d.kind == "tree") {
@@ -314,6 +403,8 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
       o.translation_W = d.base_W_m - Eigen::Vector3d(0, 0, 0.3 * d.height_m);
       o.scale = {d.canopy_radius_m, d.canopy_radius_m, 0.7 * d.height_m};
       o.rgb = ToF(d.rgb);
+      o.bound_centre_W = o.translation_W - Eigen::Vector3d(0, 0, 0.5 * o.scale.z());
+      o.bound_radius_m = std::hypot(o.scale.x(), 0.5 * o.scale.z());
       objects_.push_back(o);
     }
     if (d.kind == "sphere") {
@@ -322,6 +413,8 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
       o.translation_W = d.base_W_m - Eigen::Vector3d(0, 0, d.height_m - d.radius_m);
       o.scale = Eigen::Vector3d::Constant(d.radius_m);
       o.rgb = ToF(d.rgb);
+      o.bound_centre_W = o.translation_W;
+      o.bound_radius_m = d.radius_m;
       objects_.push_back(o);
     }
   }
@@ -344,6 +437,7 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
 GlSceneDrawer::~GlSceneDrawer() {
   gl_->DeleteProgram(prog_sky_);
   gl_->DeleteProgram(prog_ground_);
+  gl_->DeleteProgram(prog_ground_fog_);
   gl_->DeleteProgram(prog_mesh_);
   gl_->DeleteProgram(prog_balloon_);
   gl_->DeleteBuffers(1, &vbo_mesh_);
@@ -402,7 +496,8 @@ unsigned GlSceneDrawer::BuildProgram(const char* vs, const char* fs, const char*
   return p;
 }
 
-void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Mat* bgr) {
+void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Mat* image,
+                         bool bgra) {
   const Eigen::Matrix3d R_CW = pose.R_WC.transpose();
   const double n = camera_.near_m, f = camera_.far_m;
   const Eigen::Matrix4d P = ProjectionMatrix(K_, n, f);
@@ -420,170 +515,201 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
   gl_->Viewport(0, 0, K_.width_px, K_.height_px);
   gl_->DepthMask(GL_TRUE);
   gl_->ClearDepth(1.0);
-  // Colour needs no clear: sky and ground cover every pixel no object covers.
-  gl_->Clear(GL_DEPTH_BUFFER_BIT);
+  // Colour needs no clear: sky and ground cover every pixel no object covers. Depth is needed
+  // only where objects and the balloon can land: the union of their bounding spheres' images
+  // (clearing all of it costs llvmpipe about 0.4 ms a frame at 1280x720). Objects whose sphere
+  // is out of view are not drawn.
+  ObjectScreenBounds bounds(K_, pose, camera_.near_m);
+  std::vector<char> object_visible(objects_.size(), 0);
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+    object_visible[i] = bounds.Add(objects_[i].bound_centre_W, objects_[i].bound_radius_m);
+  for (const SceneMarker& m : state.markers) bounds.Add(m.centre_W_m, m.half_size_m.norm());
+  if (state.target_present && state.target_radius_m > 0.0)
+    bounds.Add(state.p_WT_W, state.target_radius_m);
+  const cv::Rect depth_rect = bounds.rect();
 
   // Sky and ground first, with no depth test (cheaper on llvmpipe than testing every pixel;
-  // the few pixels objects cover are then shaded twice): the image rectangle split by the line
-  // where the ray's down component equals eps (d_z = r3 . (x̄, ȳ, 1) is affine in the image).
-  // Beyond eps the ground is fully fogged, i.e. the horizon colour the sky starts with.
+  // the few pixels objects cover are then shaded twice). The image rectangle is cut into bands
+  // of the ray's down component d_z = r3 . (x̄, ȳ, 1), which is affine in the image:
+  //   sky:    d_z <= -1/k (zenith colour), -1/k..0 (gradient), 0..eps (horizon colour);
+  //   ground: eps..h/fog_start (fog band), >= h/fog_start (no fog: t <= fog_start).
+  // Beyond eps = h/fog_end the ground is fully fogged, i.e. the horizon colour. The bands
+  // share their cut points exactly, so they tile the image with no gap or overlap (the colour
+  // buffer is never cleared).
   {
     const GroundConfig& g = scene_.ground;
     const double h = g.ground_down_m - pose.p_WC_W.z();
-    const double eps = h > 0.0 ? h / sky.fog_end_m : 1e300;
+    constexpr double kSkyK = 1.1;  // the gradient reaches the zenith colour at d_z = -1/k
     const Eigen::Vector3d r3 = pose.R_WC.row(2).transpose();
     const double W = K_.width_px, H = K_.height_px;
     auto dz = [&](const Eigen::Vector2d& ndc) {
       const double u = 0.5 * (ndc.x() + 1.0) * W - 0.5, v = 0.5 * (ndc.y() + 1.0) * H - 0.5;
       return r3.dot(Eigen::Vector3d((u - K_.cx_px) / K_.focal_px, (v - K_.cy_px) / K_.focal_px, 1));
     };
-    const Eigen::Vector2d rect[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    // One Sutherland-Hodgman step per side of the line.
-    auto clip = [&](double sign, std::vector<Eigen::Vector2d>* out) {
-      out->clear();
-      for (int i = 0; i < 4; ++i) {
-        const Eigen::Vector2d& a = rect[i];
-        const Eigen::Vector2d& b = rect[(i + 1) % 4];
-        const double fa = sign * (dz(a) - eps), fb = sign * (dz(b) - eps);
-        if (fa >= 0) out->push_back(a);
-        if ((fa >= 0) != (fb >= 0)) out->push_back(a + (b - a) * (fa / (fa - fb)));
-      }
-    };
-    std::vector<Eigen::Vector2d> sky_poly, ground_poly;
-    clip(-1.0, &sky_poly);
-    clip(+1.0, &ground_poly);
+    std::vector<double> cuts = {-1.0 / kSkyK, 0.0};
+    if (h > 0.0) {
+      cuts.push_back(h / sky.fog_end_m);
+      cuts.push_back(h / sky.fog_start_m);
+    }
+    const std::vector<BandPoint> boundary = CutRectangle(dz, cuts);
+    const double inf = std::numeric_limits<double>::infinity();
     gl_->Disable(GL_DEPTH_TEST);
     gl_->BindVertexArray(vao_empty_);
     const Eigen::Matrix3f R = pose.R_WC.cast<float>();
-    auto common = [&](unsigned p, const std::vector<Eigen::Vector2d>& poly, double scale_xy) {
+    auto common = [&](unsigned p, double scale_xy) {
       gl_->UseProgram(p);
-      float corners[16] = {0};
-      for (std::size_t i = 0; i < poly.size() && i < 8; ++i) {
-        corners[2 * i] = float(poly[i].x());
-        corners[2 * i + 1] = float(poly[i].y());
-      }
-      gl_->Uniform2fv(loc(p, "u_poly"), 8, corners);
       gl_->UniformMatrix3fv(loc(p, "u_R_WC"), 1, GL_FALSE, R.data());
       gl_->Uniform4f(loc(p, "u_intr"), float(K_.focal_px), float(K_.cx_px), float(K_.cy_px), 0.f);
       gl_->Uniform2f(loc(p, "u_size"), float(W), float(H));
       gl_->Uniform2f(loc(p, "u_scale_xy"), float(scale_xy), float(scale_xy));
     };
+    auto fan = [&](unsigned p, double lo, double hi) {
+      const std::vector<Eigen::Vector2d> poly = Band(boundary, lo, hi);
+      if (poly.size() < 3) return;
+      float corners[16] = {0};
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        corners[2 * i] = float(poly[i].x());
+        corners[2 * i + 1] = float(poly[i].y());
+      }
+      gl_->Uniform2fv(loc(p, "u_poly"), 8, corners);
+      gl_->DrawArrays(GL_TRIANGLE_FAN, 0, static_cast<GLsizei>(poly.size()));
+    };
     auto bgr3 = [&](unsigned p, const char* name, const Eigen::Vector3d& rgb) {
       gl_->Uniform3f(loc(p, name), float(rgb.z()), float(rgb.y()), float(rgb.x()));
     };
-    if (sky_poly.size() >= 3) {
+    {
       const unsigned p = prog_sky_;
-      common(p, sky_poly, 1.0);
+      common(p, 1.0);
       bgr3(p, "u_horizon", sky.horizon_rgb);
       bgr3(p, "u_delta", sky.zenith_rgb - sky.horizon_rgb);
-      gl_->Uniform1f(loc(p, "u_k"), 1.1f);
-      gl_->DrawArrays(GL_TRIANGLE_FAN, 0, static_cast<GLsizei>(sky_poly.size()));
+      gl_->Uniform1f(loc(p, "u_k"), float(kSkyK));
+      const double sky_end = h > 0.0 ? cuts[2] : inf;
+      fan(p, -inf, cuts[0]);
+      fan(p, cuts[0], cuts[1]);
+      fan(p, cuts[1], sky_end);
     }
-    if (ground_poly.size() >= 3) {
-      const unsigned p = prog_ground_;
+    if (h > 0.0) {
       const double inv_grid = 1.0 / g.grid_spacing_m;
-      common(p, ground_poly, inv_grid);
       const double line_w = g.line_width_m * inv_grid;
-      gl_->Uniform4f(loc(p, "u_g"), float(h), float(inv_grid / (K_.focal_px * h)),
-                     float(0.5 * line_w), float(line_w));
       // Camera offsets reduced modulo the pattern periods in double, so the float maths in the
       // shader stays precise far from the origin.
       const double stripes_per_grid = g.grid_spacing_m / (2.0 * g.stripe_width_m);
       const double ne_n = pose.p_WC_W.x() * inv_grid, ne_e = pose.p_WC_W.y() * inv_grid;
       const double ns = pose.p_WC_W.x() / (2.0 * g.stripe_width_m);
-      gl_->Uniform3f(loc(p, "u_ne"), float(ne_n - std::floor(ne_n)), float(ne_e - std::floor(ne_e)),
-                     float(ns - std::floor(ns)));
-      gl_->Uniform1f(loc(p, "u_stripe"), float(stripes_per_grid));
       const double span = sky.fog_end_m - sky.fog_start_m;
-      gl_->Uniform2f(loc(p, "u_fog"), float(1.0 / span), float(sky.fog_start_m / span));
-      bgr3(p, "u_grass", g.grass_rgb);
-      bgr3(p, "u_dstripe", g.grass_alt_rgb - g.grass_rgb);
-      bgr3(p, "u_line", g.line_rgb);
-      bgr3(p, "u_horizon", sky.horizon_rgb);
-      gl_->DrawArrays(GL_TRIANGLE_FAN, 0, static_cast<GLsizei>(ground_poly.size()));
+      for (const unsigned p : {prog_ground_fog_, prog_ground_}) {
+        common(p, inv_grid);
+        gl_->Uniform4f(loc(p, "u_g"), float(h), float(inv_grid / (K_.focal_px * h)),
+                       float(0.5 * line_w), float(line_w));
+        gl_->Uniform3f(loc(p, "u_ne"), float(ne_n - std::floor(ne_n)),
+                       float(ne_e - std::floor(ne_e)), float(ns - std::floor(ns)));
+        gl_->Uniform1f(loc(p, "u_stripe"), float(stripes_per_grid));
+        gl_->Uniform2f(loc(p, "u_fog"), float(1.0 / span), float(sky.fog_start_m / span));
+        bgr3(p, "u_grass", g.grass_rgb);
+        bgr3(p, "u_dstripe", g.grass_alt_rgb - g.grass_rgb);
+        bgr3(p, "u_dline", g.line_rgb - g.grass_rgb);
+        bgr3(p, "u_horizon", sky.horizon_rgb);
+        if (p == prog_ground_fog_)
+          fan(p, cuts[2], cuts[3]);
+        else
+          fan(p, cuts[3], inf);
+      }
     }
   }
 
-  // Distractors and balloon, depth-tested against each other.
-  gl_->Enable(GL_DEPTH_TEST);
-  gl_->DepthFunc(GL_LESS);
-  if (!objects_.empty() || !state.markers.empty()) {
-    gl_->UseProgram(prog_mesh_);
-    gl_->UniformMatrix4fv(loc(prog_mesh_, "u_vp"), 1, GL_FALSE, VP.data());
-    const Eigen::Vector3f sun = ToF(sun_W);
-    gl_->Uniform3f(loc(prog_mesh_, "u_sun"), sun.x(), sun.y(), sun.z());
-    gl_->Uniform1f(loc(prog_mesh_, "u_ambient"), static_cast<float>(sky.ambient));
-    gl_->Uniform2f(loc(prog_mesh_, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
-    gl_->Uniform3f(loc(prog_mesh_, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
-    const GLint l_scale = loc(prog_mesh_, "u_scale"), l_offset = loc(prog_mesh_, "u_offset"),
-                l_rgb = loc(prog_mesh_, "u_rgb");
-    gl_->BindVertexArray(vao_mesh_);
-    for (const Object& o : objects_) {
-      const Eigen::Vector3f off = ToF(o.translation_W - pose.p_WC_W);
-      const Eigen::Vector3f sc = ToF(o.scale);
-      gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
-      gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
-      gl_->Uniform3f(l_rgb, o.rgb.x(), o.rgb.y(), o.rgb.z());
-      gl_->DrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
+  // Distractors and balloon, depth-tested against each other, inside depth_rect.
+  if (depth_rect.area() > 0) {
+    const bool scissor = depth_rect.area() < K_.width_px * K_.height_px;
+    if (scissor) {
+      gl_->Enable(GL_SCISSOR_TEST);
+      gl_->Scissor(depth_rect.x, depth_rect.y, depth_rect.width, depth_rect.height);
     }
-    for (const SceneMarker& m : state.markers) {
-      const bool disc = m.shape == SceneMarker::Shape::kDisc;
-      // The cylinder mesh stands on its base; the sphere mesh is centred.
-      const Eigen::Vector3d base = disc ? m.centre_W_m + Eigen::Vector3d(0, 0, m.half_size_m.z()) : m.centre_W_m;
-      const Eigen::Vector3f off = ToF(base - pose.p_WC_W);
-      const Eigen::Vector3f sc = ToF(disc ? Eigen::Vector3d(m.half_size_m.x(), m.half_size_m.y(), 2 * m.half_size_m.z())
-                                          : m.half_size_m);
-      const Eigen::Vector3f rgb = ToF(m.rgb);
-      gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
-      gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
-      gl_->Uniform3f(l_rgb, rgb.x(), rgb.y(), rgb.z());
-      gl_->DrawArrays(GL_TRIANGLES, disc ? cyl_first_ : sph_first_, disc ? cyl_count_ : sph_count_);
+    gl_->Clear(GL_DEPTH_BUFFER_BIT);
+    gl_->Enable(GL_DEPTH_TEST);
+    gl_->DepthFunc(GL_LESS);
+    if (!objects_.empty() || !state.markers.empty()) {
+      gl_->UseProgram(prog_mesh_);
+      gl_->UniformMatrix4fv(loc(prog_mesh_, "u_vp"), 1, GL_FALSE, VP.data());
+      const Eigen::Vector3f sun = ToF(sun_W);
+      gl_->Uniform3f(loc(prog_mesh_, "u_sun"), sun.x(), sun.y(), sun.z());
+      gl_->Uniform1f(loc(prog_mesh_, "u_ambient"), static_cast<float>(sky.ambient));
+      gl_->Uniform2f(loc(prog_mesh_, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
+      gl_->Uniform3f(loc(prog_mesh_, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
+      const GLint l_scale = loc(prog_mesh_, "u_scale"), l_offset = loc(prog_mesh_, "u_offset"),
+                  l_rgb = loc(prog_mesh_, "u_rgb");
+      gl_->BindVertexArray(vao_mesh_);
+      for (std::size_t i = 0; i < objects_.size(); ++i) {
+        if (!object_visible[i]) continue;
+        const Object& o = objects_[i];
+        const Eigen::Vector3f off = ToF(o.translation_W - pose.p_WC_W);
+        const Eigen::Vector3f sc = ToF(o.scale);
+        gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
+        gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
+        gl_->Uniform3f(l_rgb, o.rgb.x(), o.rgb.y(), o.rgb.z());
+        gl_->DrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
+      }
+      for (const SceneMarker& m : state.markers) {
+        const bool disc = m.shape == SceneMarker::Shape::kDisc;
+        // The cylinder mesh stands on its base; the sphere mesh is centred.
+        const Eigen::Vector3d base = disc ? m.centre_W_m + Eigen::Vector3d(0, 0, m.half_size_m.z()) : m.centre_W_m;
+        const Eigen::Vector3f off = ToF(base - pose.p_WC_W);
+        const Eigen::Vector3f sc = ToF(disc ? Eigen::Vector3d(m.half_size_m.x(), m.half_size_m.y(), 2 * m.half_size_m.z())
+                                            : m.half_size_m);
+        const Eigen::Vector3f rgb = ToF(m.rgb);
+        gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
+        gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
+        gl_->Uniform3f(l_rgb, rgb.x(), rgb.y(), rgb.z());
+        gl_->DrawArrays(GL_TRIANGLES, disc ? cyl_first_ : sph_first_, disc ? cyl_count_ : sph_count_);
+      }
     }
-  }
 
-  // Balloon: ray-cast inside a rectangle around its image (whole screen if it crosses the
-  // camera plane).
-  if (state.target_present && state.target_radius_m > 0.0) {
-    const Eigen::Vector3d c = R_CW * (state.p_WT_W - pose.p_WC_W);
-    const double r = state.target_radius_m;
-    if (c.z() > -r && c.norm() > r) {
-      double x0 = -1, y0 = -1, x1 = 1, y1 = 1;
-      const SphereImage img = ProjectSphere(K_, pose, state.p_WT_W, r);
-      if (img.valid) {
-        const double W = K_.width_px, H = K_.height_px;
-        x0 = std::max(-1.0, 2.0 * (img.bbox_px(0) - 1.5) / W - 1.0);
-        y0 = std::max(-1.0, 2.0 * (img.bbox_px(1) - 1.5) / H - 1.0);
-        x1 = std::min(1.0, 2.0 * (img.bbox_px(2) + 2.5) / W - 1.0);
-        y1 = std::min(1.0, 2.0 * (img.bbox_px(3) + 2.5) / H - 1.0);
-      }
-      if (x1 > x0 && y1 > y0) {
-        const unsigned p = prog_balloon_;
-        gl_->UseProgram(p);
-        gl_->Uniform4f(loc(p, "u_rect"), float(x0), float(y0), float(x1), float(y1));
-        gl_->Uniform3f(loc(p, "u_intr"), float(K_.focal_px), float(K_.cx_px), float(K_.cy_px));
-        gl_->Uniform3f(loc(p, "u_centre"), float(c.x()), float(c.y()), float(c.z()));
-        gl_->Uniform1f(loc(p, "u_radius"), float(r));
-        gl_->Uniform3f(loc(p, "u_depth"), float(n), float(P(2, 2)), float(P(2, 3)));
-        const Eigen::Vector3f sun_C = ToF(R_CW * sun_W);
-        gl_->Uniform3f(loc(p, "u_sun"), sun_C.x(), sun_C.y(), sun_C.z());
-        const Eigen::Vector3f rgb = ToF(scene_.balloon.rgb);
-        gl_->Uniform3f(loc(p, "u_rgb"), rgb.x(), rgb.y(), rgb.z());
-        gl_->Uniform1f(loc(p, "u_ambient"), float(sky.ambient));
-        gl_->Uniform1f(loc(p, "u_specular"), float(scene_.balloon.specular));
-        gl_->Uniform2f(loc(p, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
-        gl_->Uniform3f(loc(p, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
-        gl_->BindVertexArray(vao_empty_);
-        gl_->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    // Balloon: ray-cast inside a rectangle around its image (whole screen if it crosses the
+    // camera plane).
+    if (state.target_present && state.target_radius_m > 0.0) {
+      const Eigen::Vector3d c = R_CW * (state.p_WT_W - pose.p_WC_W);
+      const double r = state.target_radius_m;
+      if (c.z() > -r && c.norm() > r) {
+        double x0 = -1, y0 = -1, x1 = 1, y1 = 1;
+        const SphereImage img = ProjectSphere(K_, pose, state.p_WT_W, r);
+        if (img.valid) {
+          const double W = K_.width_px, H = K_.height_px;
+          x0 = std::max(-1.0, 2.0 * (img.bbox_px(0) - 1.5) / W - 1.0);
+          y0 = std::max(-1.0, 2.0 * (img.bbox_px(1) - 1.5) / H - 1.0);
+          x1 = std::min(1.0, 2.0 * (img.bbox_px(2) + 2.5) / W - 1.0);
+          y1 = std::min(1.0, 2.0 * (img.bbox_px(3) + 2.5) / H - 1.0);
+        }
+        if (x1 > x0 && y1 > y0) {
+          const unsigned p = prog_balloon_;
+          gl_->UseProgram(p);
+          gl_->Uniform4f(loc(p, "u_rect"), float(x0), float(y0), float(x1), float(y1));
+          gl_->Uniform3f(loc(p, "u_intr"), float(K_.focal_px), float(K_.cx_px), float(K_.cy_px));
+          gl_->Uniform3f(loc(p, "u_centre"), float(c.x()), float(c.y()), float(c.z()));
+          gl_->Uniform1f(loc(p, "u_radius"), float(r));
+          gl_->Uniform3f(loc(p, "u_depth"), float(n), float(P(2, 2)), float(P(2, 3)));
+          const Eigen::Vector3f sun_C = ToF(R_CW * sun_W);
+          gl_->Uniform3f(loc(p, "u_sun"), sun_C.x(), sun_C.y(), sun_C.z());
+          const Eigen::Vector3f rgb = ToF(scene_.balloon.rgb);
+          gl_->Uniform3f(loc(p, "u_rgb"), rgb.x(), rgb.y(), rgb.z());
+          gl_->Uniform1f(loc(p, "u_ambient"), float(sky.ambient));
+          gl_->Uniform1f(loc(p, "u_specular"), float(scene_.balloon.specular));
+          gl_->Uniform2f(loc(p, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
+          gl_->Uniform3f(loc(p, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
+          gl_->BindVertexArray(vao_empty_);
+          gl_->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        }
       }
     }
+    if (scissor) gl_->Disable(GL_SCISSOR_TEST);
   }
 
   // Read back: the shaders wrote BGRA bytes; rows come top first (see ProjectionMatrix).
-  bgra_.create(K_.height_px, K_.width_px, CV_8UC4);
+  cv::Mat* target = bgra ? image : &bgra_;
+  if (!target->isContinuous()) target->release();  // a view into a bigger image
+  target->create(K_.height_px, K_.width_px, CV_8UC4);
   gl_->PixelStorei(GL_PACK_ALIGNMENT, 4);
   gl_->ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl_->ReadPixels(0, 0, K_.width_px, K_.height_px, GL_RGBA, GL_UNSIGNED_BYTE, bgra_.data);
-  cv::cvtColor(bgra_, *bgr, cv::COLOR_BGRA2BGR);
+  gl_->ReadPixels(0, 0, K_.width_px, K_.height_px, GL_RGBA, GL_UNSIGNED_BYTE, target->data);
+  if (!bgra) cv::cvtColor(bgra_, *image, cv::COLOR_BGRA2BGR);
   CheckGl("draw");
 }
 

@@ -26,7 +26,8 @@ class GlSceneDrawer {
   GlSceneDrawer(const GlSceneDrawer&) = delete;
   GlSceneDrawer& operator=(const GlSceneDrawer&) = delete;
 
-  void Draw(const SceneState& state, const CameraPose& pose, cv::Mat* bgr);
+  // Draws and reads back into *image: BGR (CV_8UC3), or with `bgra` BGRA (CV_8UC4).
+  void Draw(const SceneState& state, const CameraPose& pose, cv::Mat* image, bool bgra = false);
   std::string Description() const;
 
  private:
@@ -36,6 +37,8 @@ class GlSceneDrawer {
     Eigen::Vector3d translation_W = Eigen::Vector3d::Zero();  // NED, m
     Eigen::Vector3d scale = Eigen::Vector3d::Ones();          // per axis
     Eigen::Vector3f rgb = Eigen::Vector3f::Ones();
+    Eigen::Vector3d bound_centre_W = Eigen::Vector3d::Zero();  // bounding sphere, NED, m
+    double bound_radius_m = 0.0;
   };
   unsigned BuildProgram(const char* vs, const char* fs, const char* name);
   void CheckGl(const char* where) const;
@@ -48,7 +51,7 @@ class GlSceneDrawer {
   int cyl_first_ = 0, cyl_count_ = 0, sph_first_ = 0, sph_count_ = 0;  // unit meshes for markers
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
   unsigned vao_mesh_ = 0, vbo_mesh_ = 0, vao_empty_ = 0;
-  unsigned prog_sky_ = 0, prog_ground_ = 0, prog_mesh_ = 0, prog_balloon_ = 0;
+  unsigned prog_sky_ = 0, prog_ground_ = 0, prog_ground_fog_ = 0, prog_mesh_ = 0, prog_balloon_ = 0;
   cv::Mat bgra_;  // read-back buffer
 };
 

@@ -32,6 +32,12 @@ std::unique_ptr<Renderer> CreateEglRenderer(const CameraConfig&, const SceneConf
 }
 #endif
 
+void Renderer::RenderBgra(const SceneState& state, const CameraPose& pose, cv::Mat* bgra) {
+  cv::Mat bgr;
+  Render(state, pose, &bgr);
+  cv::cvtColor(bgr, *bgra, cv::COLOR_BGR2BGRA);
+}
+
 namespace {
 
 // No GL: flat sky and ground split at the horizon, and the balloon's exact image.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "isim/sim/errors.hpp"
 
 namespace isim::render {
@@ -81,9 +83,9 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
   if (config_.source == "oracle") {
     out.strapdown = OracleDetect(config_.oracle, K_, pose, state, rng);
   } else {
-    renderer_->Render(state, pose, &frame_);
+    renderer_->RenderBgra(state, pose, &frame_);
     out.strapdown = detector_->Detect(frame_);
-    if (config_.keep_frames) frame_.copyTo(last_frame_);
+    if (config_.keep_frames) cv::cvtColor(frame_, last_frame_, cv::COLOR_BGRA2BGR);
   }
   out.p_bar_s = PixelToNormalised(K_, out.strapdown.centre_px);
   // Ground truth in the gimbal frame at capture time.

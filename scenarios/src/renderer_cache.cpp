@@ -23,6 +23,10 @@ class Shared final : public render::Renderer {
   void Render(const render::SceneState& state, const render::CameraPose& pose, cv::Mat* bgr) override {
     r_->Render(state, pose, bgr);
   }
+  void RenderBgra(const render::SceneState& state, const render::CameraPose& pose,
+                  cv::Mat* bgra) override {
+    r_->RenderBgra(state, pose, bgra);
+  }
   std::string backend() const override { return r_->backend(); }
   std::string description() const override { return r_->description(); }
 

@@ -1,5 +1,7 @@
 // Projection of points and spheres, against hand-computed values.
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -192,6 +194,78 @@ TEST(SphereImage, SphereCrossingCameraPlaneIsNotAnEllipse) {
   const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
   EXPECT_FALSE(ProjectSphere(K, pose, pose.R_WC * Eigen::Vector3d(0.5, 0, 0.1), 0.15).valid);
   EXPECT_FALSE(ProjectSphere(K, pose, pose.R_WC * Eigen::Vector3d(0, 0, -3), 0.15).valid);
+}
+
+// SphereScreenBounds must hold every pixel anything inside the sphere can land on (the GL
+// renderer clears depth and draws objects only there), and be close to tight.
+TEST(SphereScreenBounds, HoldsEveryVisiblePointOfTheSphereAndIsTight) {
+  const CameraConfig c;
+  const Intrinsics K = IntrinsicsOf(c);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int partial = 0, tight_checked = 0;
+  for (int k = 0; k < 400; ++k) {
+    const CameraPose pose = StrapdownPose(
+        c, Eigen::Quaterniond(RotationFromRpy(0.5 * u(rng), 0.5 * u(rng), M_PI * u(rng))),
+        Eigen::Vector3d(10 * u(rng), 10 * u(rng), -10 + 5 * u(rng)));
+    const double radius = 0.05 + 3.0 * (0.5 + 0.5 * u(rng));
+    const double dist = 0.3 + 60.0 * std::pow(0.5 + 0.5 * u(rng), 2);
+    const Eigen::Vector3d dir_C(0.9 * u(rng), 0.6 * u(rng), 1.0);
+    const Eigen::Vector3d centre = pose.p_WC_W + pose.R_WC * (dist * dir_C.normalized());
+    const double near = 0.05;
+    const PixelRect r = SphereScreenBounds(K, pose, centre, radius, near);
+    int u_min = K.width_px, v_min = K.height_px, u_max = -1, v_max = -1;
+    // The ball's image is its surface's: uniform points on the sphere, dense at the limb.
+    for (int i = 0; i < 20000; ++i) {
+      Eigen::Vector3d d(g(rng), g(rng), g(rng));
+      const Eigen::Vector3d p = centre + radius * d.normalized();
+      const Eigen::Vector3d pc = pose.R_WC.transpose() * (p - pose.p_WC_W);
+      if (pc.z() < near) continue;
+      const Eigen::Vector2d px = NormalisedToPixel(K, pc.head<2>() / pc.z());
+      const int pu = static_cast<int>(std::lround(px.x())), pv = static_cast<int>(std::lround(px.y()));
+      if (pu < 0 || pv < 0 || pu >= K.width_px || pv >= K.height_px) continue;
+      ASSERT_FALSE(r.empty()) << "case " << k;
+      ASSERT_TRUE(pu >= r.u0 && pu < r.u1 && pv >= r.v0 && pv < r.v1)
+          << "case " << k << ": pixel (" << pu << ", " << pv << ") outside [" << r.u0 << ", "
+          << r.u1 << ") x [" << r.v0 << ", " << r.v1 << ")";
+      u_min = std::min(u_min, pu), u_max = std::max(u_max, pu);
+      v_min = std::min(v_min, pv), v_max = std::max(v_max, pv);
+    }
+    const double zc = (pose.R_WC.transpose() * (centre - pose.p_WC_W)).z();
+    if (!r.empty() && r.area() < long(K.width_px) * K.height_px) ++partial;
+    // Wholly in view and well in front: the box is the sampled extent plus a few pixels.
+    if (zc > 2 * radius && u_max >= 0 && r.u0 > 0 && r.v0 > 0 && r.u1 < K.width_px &&
+        r.v1 < K.height_px && radius * K.focal_px / zc > 20) {
+      ++tight_checked;
+      EXPECT_LE(u_min - r.u0, 4) << "case " << k;
+      EXPECT_LE(r.u1 - 1 - u_max, 4) << "case " << k;
+      EXPECT_LE(v_min - r.v0, 4) << "case " << k;
+      EXPECT_LE(r.v1 - 1 - v_max, 4) << "case " << k;
+    }
+  }
+  EXPECT_GE(partial, 100);
+  EXPECT_GE(tight_checked, 30);
+}
+
+TEST(SphereScreenBounds, InvisibleAndEnclosingCases) {
+  const CameraConfig c;
+  const Intrinsics K = IntrinsicsOf(c);
+  const CameraPose pose = StrapdownPose(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  auto at = [&](double x, double y, double z) {
+    return Eigen::Vector3d(pose.p_WC_W + pose.R_WC * Eigen::Vector3d(x, y, z));
+  };
+  EXPECT_TRUE(SphereScreenBounds(K, pose, at(0, 0, -5), 1.0, 0.05).empty());    // behind
+  EXPECT_TRUE(SphereScreenBounds(K, pose, at(0, 0, 0.02), 0.01, 0.05).empty()); // before near
+  EXPECT_TRUE(SphereScreenBounds(K, pose, at(80, 0, 10), 1.0, 0.05).empty());   // off to the side
+  const PixelRect all = SphereScreenBounds(K, pose, at(0.2, 0, 0.1), 0.5, 0.05);  // camera inside
+  EXPECT_EQ(all.u0, 0);
+  EXPECT_EQ(all.v0, 0);
+  EXPECT_EQ(all.u1, K.width_px);
+  EXPECT_EQ(all.v1, K.height_px);
+  const PixelRect centre = SphereScreenBounds(K, pose, at(0, 0, 20), 0.5, 0.05);  // ±16 px
+  EXPECT_NEAR(0.5 * (centre.u0 + centre.u1 - 1), K.cx_px, 1.0);
+  EXPECT_NEAR(centre.u1 - centre.u0, 2 * 640.0 * 0.5 / std::sqrt(400.0 - 0.25) + 5, 2.0);
 }
 
 TEST(Rotation, RpyRoundTrip) {

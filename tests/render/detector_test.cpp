@@ -95,6 +95,44 @@ TEST(Detector, FindsDiscWithSubPixelCentreAndArea) {
   }
 }
 
+// The camera sensor hands the detector the renderer's BGRA read-back: the alpha channel must
+// change nothing, down to the last bit of every field and of the mask.
+TEST(Detector, BgraInputGivesTheSameDetectionAsBgr) {
+  RedBalloonDetector det_bgr, det_bgra;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> frac(0.0, 1.0);
+  int detected = 0;
+  for (int k = 0; k < 30; ++k) {
+    cv::Mat img = Background();
+    const int n = k % 3;  // 0, 1 or 2 balloons, one reddish-brown decoy
+    for (int i = 0; i < n; ++i)
+      PaintDisc(&img, 20 + 1240 * frac(rng), 20 + 680 * frac(rng), 1.5 + 30 * frac(rng), kRed,
+                i == 0);
+    PaintDisc(&img, 20 + 1240 * frac(rng), 400 + 300 * frac(rng), 12, kReddishBrown);
+    cv::Mat bgra;
+    cv::cvtColor(img, bgra, cv::COLOR_BGR2BGRA);
+    // Any alpha: the read-back's is 255, but nothing may depend on it.
+    bgra.forEach<cv::Vec4b>([](cv::Vec4b& p, const int* pos) { p[3] = uchar(pos[0] * 7 + pos[1]); });
+    const Detection a = det_bgr.Detect(img), b = det_bgra.Detect(bgra);
+    ASSERT_EQ(a.detected, b.detected) << "frame " << k;
+    detected += a.detected;
+    EXPECT_EQ(a.centre_px, b.centre_px) << "frame " << k;
+    EXPECT_EQ(a.bbox_px, b.bbox_px) << "frame " << k;
+    EXPECT_EQ(a.area_px2, b.area_px2) << "frame " << k;
+    EXPECT_EQ(a.confidence, b.confidence) << "frame " << k;
+    cv::Mat diff;
+    cv::absdiff(RedMask(img, DetectorConfig{}), RedMask(bgra, DetectorConfig{}), diff);
+    EXPECT_EQ(cv::countNonZero(diff), 0) << "frame " << k;
+  }
+  EXPECT_GE(detected, 15);
+}
+
+TEST(Detector, OtherImageTypesAreRejected) {
+  RedBalloonDetector det;
+  EXPECT_THROW(det.Detect(cv::Mat(72, 128, CV_8UC1, cv::Scalar(0))), InvariantError);
+  EXPECT_THROW(det.Detect(cv::Mat(72, 128, CV_32FC3, cv::Scalar(0))), InvariantError);
+}
+
 TEST(Detector, BothHueEndsCountAsRed) {
   RedBalloonDetector det;
   cv::Mat img = Background();

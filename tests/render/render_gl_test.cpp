@@ -191,6 +191,110 @@ TEST_P(RenderBackend, SkyAboveGroundBelow) {
   EXPECT_GT(below[1], below[0]);
 }
 
+// Views that put each of the background's bands (zenith, sky gradient, horizon, fog band, near
+// ground) and their cut lines in different places, objects close enough to reach the camera
+// plane, and a camera below the ground plane.
+std::vector<std::pair<SceneState, CameraPose>> AssortedViews() {
+  const CameraConfig cam;
+  std::vector<std::pair<SceneState, CameraPose>> out;
+  SceneState s;
+  s.p_WT_W = {20, 1, -10.5};
+  auto add = [&](double roll, double pitch, double yaw, const Eigen::Vector3d& p) {
+    out.emplace_back(s, StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(roll, pitch, yaw)), p));
+  };
+  add(0.1, -0.1, 0.05, {0, 0, -10});
+  add(0.0, 1.2, 0.0, {0, 0, -10});     // looking up: zenith colour
+  add(0.3, -1.3, 0.4, {5, 3, -2});     // looking down at the grass
+  add(-0.6, -0.2, 2.5, {100, -40, -60});
+  add(1.2, 0.1, -1.0, {-30, 20, -0.5});  // rolled, just above the ground: cut lines steep
+  add(0.0, 0.0, 0.0, {0, 0, 3});       // below the ground plane: all sky
+  const SceneConfig scene;
+  for (const DistractorConfig& d : scene.distractors) {  // a distractor filling the view
+    const Eigen::Vector3d base = d.base_W_m;
+    out.emplace_back(s, LookAt(base + Eigen::Vector3d(1.2 * d.radius_m + 0.3, 0.1, -2.0),
+                               base + Eigen::Vector3d(0, 0, -2.0)));
+  }
+  s.target_present = true;  // the balloon close in, and next to the camera
+  s.p_WT_W = {1.0, 0.05, -10.1};
+  add(0.0, 0.0, 0.0, {0, 0, -10});
+  s.p_WT_W = {0.1, 0.05, -10.0};
+  add(0.0, 0.0, 0.0, {0, 0, -10});
+  return out;
+}
+
+// The colour buffer is never cleared and depth is cleared only where objects can land, so a
+// frame must not depend on what the renderer drew before: render each view after a different
+// view, and compare with a fresh renderer's first frame.
+TEST_P(RenderBackend, FrameDoesNotDependOnThePreviousFrame) {
+  SKIP_IF_UNAVAILABLE(GetParam());
+  const CameraConfig cam;
+  const auto views = AssortedViews();
+  auto reused = CreateRenderer(RenderConfig{GetParam()}, cam, SceneConfig{});
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const auto& [prev_state, prev_pose] = views[(i + 3) % views.size()];
+    reused->Render(prev_state, prev_pose);
+    const cv::Mat again = reused->Render(views[i].first, views[i].second);
+    auto fresh = CreateRenderer(RenderConfig{GetParam()}, cam, SceneConfig{});
+    const cv::Mat first = fresh->Render(views[i].first, views[i].second);
+    cv::Mat diff;
+    cv::absdiff(again, first, diff);
+    EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "view " << i;
+  }
+}
+
+TEST_P(RenderBackend, RenderBgraIsRenderWithOpaqueAlpha) {
+  SKIP_IF_UNAVAILABLE(GetParam());
+  const CameraConfig cam;
+  auto renderer = CreateRenderer(RenderConfig{GetParam()}, cam, SceneConfig{});
+  int k = 0;
+  for (const auto& [state, pose] : AssortedViews()) {
+    const cv::Mat bgr = renderer->Render(state, pose);
+    cv::Mat bgra;
+    renderer->RenderBgra(state, pose, &bgra);
+    ASSERT_EQ(bgra.type(), CV_8UC4);
+    ASSERT_EQ(bgra.size(), bgr.size());
+    std::vector<cv::Mat> ch;
+    cv::split(bgra, ch);
+    EXPECT_EQ(cv::countNonZero(ch[3] != 255), 0) << "view " << k;
+    cv::Mat b3, diff;
+    cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, b3);
+    cv::absdiff(b3, bgr, diff);
+    EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "view " << k;
+    ++k;
+  }
+}
+
+// A stripe period that is not the grid period takes the ground shader's general stripe path.
+TEST(RenderBackends, StripesOffTheGridPeriodStillDrawAField) {
+  const std::vector<std::string> backends = AvailableGlBackends();
+  if (backends.empty()) GTEST_SKIP() << "no GL back-end initialises here";
+  const CameraConfig cam;
+  SceneConfig on_grid, off_grid;
+  off_grid.ground.stripe_width_m = 3.0;  // grid 10 m, stripe period 6 m
+  SceneState none;
+  none.target_present = false;
+  const CameraPose pose = StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(0, -0.6, 0.3)),
+                                        {3, 2, -8});
+  for (const std::string& backend : backends) {
+    auto a = CreateRenderer(RenderConfig{backend}, cam, on_grid);
+    auto b = CreateRenderer(RenderConfig{backend}, cam, off_grid);
+    const cv::Mat ia = a->Render(none, pose), ib = b->Render(none, pose);
+    // The lower part is ground either way; the stripes differ, the mean colour does not.
+    const cv::Rect low(0, 420, 1280, 300);
+    cv::Mat diff;
+    cv::absdiff(ia(low), ib(low), diff);
+    const int differing = cv::countNonZero(diff.reshape(1) > 8);
+    EXPECT_GT(differing, 3 * 1280 * 300 / 20) << backend;  // stripes moved over much of it
+    const cv::Scalar mean_a = cv::mean(ia(low)), mean_b = cv::mean(ib(low));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_a[c], mean_b[c], 6.0) << backend << " channel " << c;
+    for (const cv::Mat& img : {ia, ib}) {
+      const cv::Vec3b g = img.at<cv::Vec3b>(700, 640);
+      EXPECT_GT(g[1], g[2]) << backend;
+      EXPECT_GT(g[1], g[0]) << backend;
+    }
+  }
+}
+
 TEST_P(RenderBackend, SensorTrackMatchesOracleOnScriptedFlight) {
   // A scripted pass at 15 m/s by a balloon, swaying: the rendered detection track, converted to
   // gimbal coordinates, matches the oracle's within the detector tolerance.

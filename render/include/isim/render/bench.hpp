@@ -19,8 +19,10 @@ struct BackendBenchmark {
   std::string description;                // GL_RENDERER / GL_VERSION
   double render_fps_640x480 = 0.0;        // frames/s, rendered and read back into a cv::Mat
   double render_fps_1280x720 = 0.0;
-  double detect_fps_1280x720 = 0.0;       // detector alone on rendered 1280x720 frames
-  double render_detect_fps_1280x720 = 0.0;// render + detect, one after the other
+  double detect_fps_1280x720 = 0.0;       // detector alone on rendered 1280x720 BGRA frames
+  // Render + detect, one after the other, as the camera sensor does in the loop: the BGRA
+  // read-back (Renderer::RenderBgra) goes straight to the detector.
+  double render_detect_fps_1280x720 = 0.0;
   // CPU time per frame over all threads (llvmpipe's and OpenCV's included), ms: the figure
   // that does not depend on what else the machine is running. With n idle cores the frame
   // rate can reach about n * 1000 / (render_cpu_ms + detect_cpu_ms).

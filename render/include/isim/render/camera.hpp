@@ -134,6 +134,20 @@ struct SphereImage {
 SphereImage ProjectSphere(const Intrinsics& K, const CameraPose& pose,
                           const Eigen::Vector3d& centre_W, double radius_m);
 
+// Pixels [u0, u1) x [v0, v1), inside the image.
+struct PixelRect {
+  int u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+  bool empty() const { return u1 <= u0 || v1 <= v0; }
+  long area() const { return empty() ? 0L : long(u1 - u0) * (v1 - v0); }
+};
+
+// The pixels anything inside the sphere can cover when drawn with near plane near_m: the
+// ellipse image's bounding box with 2 px to spare for rasterisation, clipped to the image;
+// empty if nothing of it can be seen (wholly nearer than the near plane, behind the camera or
+// outside the image); the whole image if the sphere reaches the camera plane (z <= 0).
+PixelRect SphereScreenBounds(const Intrinsics& K, const CameraPose& pose,
+                             const Eigen::Vector3d& centre_W, double radius_m, double near_m);
+
 // Rotation matrix from roll, pitch, yaw (radians), aerospace Z-Y-X: Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d RotationFromRpy(double roll_rad, double pitch_rad, double yaw_rad);
 // Inverse of RotationFromRpy (pitch in [-π/2, π/2]).

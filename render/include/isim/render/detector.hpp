@@ -59,7 +59,7 @@ struct DetectorConfig {
 // Throws InputError for even kernel sizes.
 void ValidateDetectorConfig(const DetectorConfig& config);
 
-// Red mask (255 where red) with the fused HSV test.
+// Red mask (255 where red) with the fused HSV test; BGR or BGRA.
 cv::Mat RedMask(const cv::Mat& bgr, const DetectorConfig& config);
 // The same with cv::cvtColor(COLOR_BGR2HSV) on float pixels + cv::inRange (reference for tests).
 cv::Mat ReferenceRedMask(const cv::Mat& bgr, const DetectorConfig& config);
@@ -68,7 +68,8 @@ cv::Mat ReferenceRedMask(const cv::Mat& bgr, const DetectorConfig& config);
 class RedBalloonDetector {
  public:
   explicit RedBalloonDetector(DetectorConfig config = {});
-  // bgr: CV_8UC3. Returns detected = false when no blob passes the tests.
+  // bgr: CV_8UC3 (BGR) or CV_8UC4 (BGRA, alpha ignored); InvariantError otherwise. Returns
+  // detected = false when no blob passes the tests.
   Detection Detect(const cv::Mat& bgr);
   const DetectorConfig& config() const { return config_; }
 

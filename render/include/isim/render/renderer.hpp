@@ -45,6 +45,10 @@ class Renderer {
     Render(state, pose, &out);
     return out;
   }
+  // The same view as BGRA (alpha 255) into *bgra, CV_8UC4. The GL back-ends hand over their
+  // read-back as is, skipping the BGR conversion; the camera sensor feeds this to the detector.
+  // The default converts Render()'s image.
+  virtual void RenderBgra(const SceneState& state, const CameraPose& pose, cv::Mat* bgra);
   // "osmesa", "egl" or "null".
   virtual std::string backend() const = 0;
   // GL_RENDERER and GL_VERSION strings ("none" for null).

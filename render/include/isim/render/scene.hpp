@@ -12,7 +12,7 @@
 namespace isim::render {
 
 struct GroundConfig {
-  // "field": mown stripes and grid lines; "plain": flat grass with fog only (about 2 ms less
+  // "field": mown stripes and grid lines; "plain": flat grass with fog only (about 1 ms less
   // CPU per 1280x720 frame on llvmpipe, for throughput runs).
   std::string pattern = "field";
   double ground_down_m = 0.0;     // NED down coordinate of the ground plane, m

@@ -108,7 +108,7 @@ class CameraSensor {
   // Newest frame available at t (capture + latency <= t); has_frame = false if none yet.
   SensorOutput Latest(double t_s);
 
-  // The last rendered frame (empty unless keep_frames and source = "render").
+  // The last rendered frame, BGR (empty unless keep_frames and source = "render").
   const cv::Mat& last_frame() const { return last_frame_; }
   const Intrinsics& intrinsics() const { return K_; }
   // The renderer (null for the oracle source).
@@ -124,7 +124,7 @@ class CameraSensor {
   ConversionMode mode_ = ConversionMode::kPaper;
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<RedBalloonDetector> detector_;
-  cv::Mat frame_;
+  cv::Mat frame_;  // BGRA, as the renderer reads it back
   cv::Mat last_frame_;
   std::deque<std::pair<double, Eigen::Quaterniond>> attitudes_;
   std::deque<SensorOutput> pending_;  // captured, not yet available
