@@ -1,6 +1,8 @@
 // The batch runner: validation, --resume, the runs on J worker threads (on each MPI rank), the
 // in-order writer of runs.csv and the traces, and the protocol between the ranks.
+#include <fcntl.h>
 #include <sched.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -142,6 +144,28 @@ std::string ResolvedCampaignYaml(const BatchInputs& in) {
   wrap["campaign"] = camp;
   return ResolvedScenarioYaml(in.base) + EmitYaml(wrap);
 }
+
+// An exclusive lock on the output directory for one batch (flock on the directory itself; the
+// kernel drops it when the process ends, however it ends). A second batch on the same DIR,
+// --resume or not, stops with InputError instead of mixing its rows into the first's.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::string& dir) {
+    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error(dir + ": cannot open to lock it");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(dir + ": another interceptsim batch is writing here; wait for it or "
+                             "choose another --out");
+    }
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 Previous ReadPrevious(const BatchOptions& o, const BatchInputs& in) {
   const std::string csv_path = (fs::path(o.out_dir) / "runs.csv").string();
@@ -376,10 +400,15 @@ CampaignSummary RunBatchOn(const BatchOptions& o, BatchComm& comm) {
   // written; the other ranks wait for its word.
   std::optional<BatchInputs> in;
   Previous prev;
+  std::optional<DirectoryLock> lock;  // rank 0, the only writer, for the whole batch
   std::exception_ptr error;
   if (rank == 0) {
     try {
       in = LoadInputs(o);
+      // The inputs are valid: DIR may be created now. runs.csv is read under the lock, so a
+      // batch that finished meanwhile is seen (and never overwritten).
+      EnsureDirectory(o.out_dir);
+      lock.emplace(o.out_dir);
       prev = ReadPrevious(o, *in);
     } catch (...) {
       error = std::current_exception();

@@ -1,6 +1,9 @@
 // Monte-Carlo campaigns: sampling, thread-count independence, resume, summary statistics,
 // bad distributions.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -153,6 +156,27 @@ TEST(Batch, ResumeRefusesAnotherCampaign) {
   fs::remove(d + "/scenario.resolved.yaml");
   EXPECT_EQ(Cli("batch " + kPaper + " --runs 3 --resume --no-progress --out " + d, &out), 2) << out;
   EXPECT_NE(out.find("scenario.resolved.yaml: missing"), std::string::npos) << out;
+  EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
+}
+
+// While one batch writes DIR, a second one (as if started twice, with or without --resume) must
+// stop without touching it; once the first is gone the second can resume.
+TEST(Batch, SecondBatchOnABusyDirectoryStops) {
+  const std::string d = Fresh("busy");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 3 --jobs 2 --no-progress --out " + d), 0);
+  const std::string csv = Slurp(d + "/runs.csv");
+  const int fd = ::open(d.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // what a running batch holds
+  for (const char* extra : {" --resume", ""}) {
+    std::string out;
+    EXPECT_EQ(Cli("batch " + kPaper + " --runs 3 --no-progress --out " + d + extra, &out), 2) << out;
+    EXPECT_NE(out.find("another interceptsim batch is writing here"), std::string::npos) << out;
+    EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
+  }
+  ::close(fd);
+  std::string out;
+  EXPECT_EQ(Cli("batch " + kPaper + " --runs 3 --resume --no-progress --out " + d, &out), 0) << out;
   EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
 }
 
