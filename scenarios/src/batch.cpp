@@ -11,7 +11,9 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -147,19 +149,27 @@ std::string ResolvedCampaignYaml(const BatchInputs& in) {
 
 // An exclusive lock on the output directory for one batch (flock on the directory itself; the
 // kernel drops it when the process ends, however it ends). A second batch on the same DIR,
-// --resume or not, stops with InputError instead of mixing its rows into the first's.
+// --resume or not, stops with InputError instead of mixing its rows into the first's. Where the
+// file system cannot lock (some network file systems), the batch goes on unguarded, saying so.
 class DirectoryLock {
  public:
   explicit DirectoryLock(const std::string& dir) {
     fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd_ < 0) throw std::runtime_error(dir + ": cannot open to lock it");
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
       ::close(fd_);
-      throw InputError(dir + ": another interceptsim batch is writing here; wait for it or "
-                             "choose another --out");
+      fd_ = -1;
+      if (err == EWOULDBLOCK)
+        throw InputError(dir + ": another interceptsim batch is writing here; wait for it or "
+                               "choose another --out");
+      std::cerr << "batch: warning: " << dir << ": cannot lock (" << std::strerror(err)
+                << "); a second batch on this directory would not be stopped\n";
     }
   }
-  ~DirectoryLock() { ::close(fd_); }
+  ~DirectoryLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
   DirectoryLock(const DirectoryLock&) = delete;
   DirectoryLock& operator=(const DirectoryLock&) = delete;
 
