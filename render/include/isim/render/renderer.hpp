@@ -8,9 +8,9 @@
 // of egl, osmesa that initialises; it never falls back to "null".
 //
 // A Renderer owns its GL context; use one instance from one thread at a time (a thread may
-// switch between instances). Images are BGR 8-bit, rows top to bottom, and follow the pixel
-// convention of camera.hpp: the GL projection is built from the same Intrinsics, so a world
-// point lands on the pixel ProjectPoint() reports.
+// switch between instances). Images are BGR 8-bit (BGRA from RenderBgra), rows top to bottom,
+// and follow the pixel convention of camera.hpp: the GL projection is built from the same
+// Intrinsics, so a world point lands on the pixel ProjectPoint() reports.
 #pragma once
 
 #include <memory>
