@@ -278,7 +278,9 @@ class ObjectScreenBounds {
 
   // Adds a sphere (SphereScreenBounds); false if no part of it can be drawn.
   bool Add(const Eigen::Vector3d& centre_W, double radius_m) {
-    const PixelRect p = SphereScreenBounds(K_, pose_, centre_W, radius_m, near_m_);
+    return Add(SphereScreenBounds(K_, pose_, centre_W, radius_m, near_m_));
+  }
+  bool Add(const PixelRect& p) {
     if (p.empty()) return false;
     const cv::Rect r(p.u0, p.v0, p.u1 - p.u0, p.v1 - p.v0);
     rect_ = rect_.area() > 0 ? (rect_ | r) : r;
@@ -524,8 +526,11 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
   for (std::size_t i = 0; i < objects_.size(); ++i)
     object_visible[i] = bounds.Add(objects_[i].bound_centre_W, objects_[i].bound_radius_m);
   for (const SceneMarker& m : state.markers) bounds.Add(m.centre_W_m, m.half_size_m.norm());
-  if (state.target_present && state.target_radius_m > 0.0)
-    bounds.Add(state.p_WT_W, state.target_radius_m);
+  PixelRect balloon_px;
+  if (state.target_present && state.target_radius_m > 0.0) {
+    balloon_px = SphereScreenBounds(K_, pose, state.p_WT_W, state.target_radius_m, camera_.near_m);
+    bounds.Add(balloon_px);
+  }
   const cv::Rect depth_rect = bounds.rect();
 
   // Sky and ground first, with no depth test (cheaper on llvmpipe than testing every pixel;
@@ -663,40 +668,32 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       }
     }
 
-    // Balloon: ray-cast inside a rectangle around its image (whole screen if it crosses the
-    // camera plane).
-    if (state.target_present && state.target_radius_m > 0.0) {
+    // Balloon: ray-cast inside balloon_px (the whole image if it reaches the camera plane);
+    // nothing to draw with the camera inside it.
+    if (!balloon_px.empty()) {
       const Eigen::Vector3d c = R_CW * (state.p_WT_W - pose.p_WC_W);
       const double r = state.target_radius_m;
-      if (c.z() > -r && c.norm() > r) {
-        double x0 = -1, y0 = -1, x1 = 1, y1 = 1;
-        const SphereImage img = ProjectSphere(K_, pose, state.p_WT_W, r);
-        if (img.valid) {
-          const double W = K_.width_px, H = K_.height_px;
-          x0 = std::max(-1.0, 2.0 * (img.bbox_px(0) - 1.5) / W - 1.0);
-          y0 = std::max(-1.0, 2.0 * (img.bbox_px(1) - 1.5) / H - 1.0);
-          x1 = std::min(1.0, 2.0 * (img.bbox_px(2) + 2.5) / W - 1.0);
-          y1 = std::min(1.0, 2.0 * (img.bbox_px(3) + 2.5) / H - 1.0);
-        }
-        if (x1 > x0 && y1 > y0) {
-          const unsigned p = prog_balloon_;
-          gl_->UseProgram(p);
-          gl_->Uniform4f(loc(p, "u_rect"), float(x0), float(y0), float(x1), float(y1));
-          gl_->Uniform3f(loc(p, "u_intr"), float(K_.focal_px), float(K_.cx_px), float(K_.cy_px));
-          gl_->Uniform3f(loc(p, "u_centre"), float(c.x()), float(c.y()), float(c.z()));
-          gl_->Uniform1f(loc(p, "u_radius"), float(r));
-          gl_->Uniform3f(loc(p, "u_depth"), float(n), float(P(2, 2)), float(P(2, 3)));
-          const Eigen::Vector3f sun_C = ToF(R_CW * sun_W);
-          gl_->Uniform3f(loc(p, "u_sun"), sun_C.x(), sun_C.y(), sun_C.z());
-          const Eigen::Vector3f rgb = ToF(scene_.balloon.rgb);
-          gl_->Uniform3f(loc(p, "u_rgb"), rgb.x(), rgb.y(), rgb.z());
-          gl_->Uniform1f(loc(p, "u_ambient"), float(sky.ambient));
-          gl_->Uniform1f(loc(p, "u_specular"), float(scene_.balloon.specular));
-          gl_->Uniform2f(loc(p, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
-          gl_->Uniform3f(loc(p, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
-          gl_->BindVertexArray(vao_empty_);
-          gl_->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        }
+      if (c.norm() > r) {
+        const double W = K_.width_px, H = K_.height_px;
+        const double x0 = 2.0 * balloon_px.u0 / W - 1.0, y0 = 2.0 * balloon_px.v0 / H - 1.0;
+        const double x1 = 2.0 * balloon_px.u1 / W - 1.0, y1 = 2.0 * balloon_px.v1 / H - 1.0;
+        const unsigned p = prog_balloon_;
+        gl_->UseProgram(p);
+        gl_->Uniform4f(loc(p, "u_rect"), float(x0), float(y0), float(x1), float(y1));
+        gl_->Uniform3f(loc(p, "u_intr"), float(K_.focal_px), float(K_.cx_px), float(K_.cy_px));
+        gl_->Uniform3f(loc(p, "u_centre"), float(c.x()), float(c.y()), float(c.z()));
+        gl_->Uniform1f(loc(p, "u_radius"), float(r));
+        gl_->Uniform3f(loc(p, "u_depth"), float(n), float(P(2, 2)), float(P(2, 3)));
+        const Eigen::Vector3f sun_C = ToF(R_CW * sun_W);
+        gl_->Uniform3f(loc(p, "u_sun"), sun_C.x(), sun_C.y(), sun_C.z());
+        const Eigen::Vector3f rgb = ToF(scene_.balloon.rgb);
+        gl_->Uniform3f(loc(p, "u_rgb"), rgb.x(), rgb.y(), rgb.z());
+        gl_->Uniform1f(loc(p, "u_ambient"), float(sky.ambient));
+        gl_->Uniform1f(loc(p, "u_specular"), float(scene_.balloon.specular));
+        gl_->Uniform2f(loc(p, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
+        gl_->Uniform3f(loc(p, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
+        gl_->BindVertexArray(vao_empty_);
+        gl_->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
       }
     }
     if (scissor) gl_->Disable(GL_SCISSOR_TEST);
