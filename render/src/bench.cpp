@@ -47,6 +47,23 @@ double CpuSeconds() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
+// Wall and CPU seconds of the fastest (by wall time) of `repeats` calls of `pass`.
+struct Timing {
+  double wall_s = 0.0, cpu_s = 0.0;
+};
+template <class Pass>
+Timing Fastest(int repeats, Pass pass) {
+  Timing best;
+  for (int k = 0; k < std::max(1, repeats); ++k) {
+    const auto t0 = Clock::now();
+    const double c0 = CpuSeconds();
+    pass();
+    const Timing t{Seconds(t0, Clock::now()), CpuSeconds() - c0};
+    if (k == 0 || t.wall_s < best.wall_s) best = t;
+  }
+  return best;
+}
+
 }  // namespace
 
 RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) {
@@ -76,12 +93,12 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
         ScriptedFrame(i, cam, &pose, &state);
         r->Render(state, pose, &frame);
       }
-      const auto t0 = Clock::now();
-      for (int i = 0; i < n; ++i) {
-        ScriptedFrame(i, cam, &pose, &state);
-        r->Render(state, pose, &frame);
-      }
-      b.render_fps_640x480 = n / Seconds(t0, Clock::now());
+      b.render_fps_640x480 = n / Fastest(options.repeats, [&] {
+                                   for (int i = 0; i < n; ++i) {
+                                     ScriptedFrame(i, cam, &pose, &state);
+                                     r->Render(state, pose, &frame);
+                                   }
+                                 }).wall_s;
     }
     // 1280x720: render only; detect only (on stored frames); render + detect.
     {
@@ -95,14 +112,14 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
         r->RenderBgra(state, pose, &bgra);
         detector.Detect(bgra);
       }
-      auto t0 = Clock::now();
-      double c0 = CpuSeconds();
-      for (int i = 0; i < n; ++i) {
-        ScriptedFrame(i, cam, &pose, &state);
-        r->Render(state, pose, &frame);
-      }
-      b.render_fps_1280x720 = n / Seconds(t0, Clock::now());
-      b.render_cpu_ms_1280x720 = 1e3 * (CpuSeconds() - c0) / n;
+      const Timing render = Fastest(options.repeats, [&] {
+        for (int i = 0; i < n; ++i) {
+          ScriptedFrame(i, cam, &pose, &state);
+          r->Render(state, pose, &frame);
+        }
+      });
+      b.render_fps_1280x720 = n / render.wall_s;
+      b.render_cpu_ms_1280x720 = 1e3 * render.cpu_s / n;
 
       // Detection as in the loop: on the BGRA read-back (CameraSensor::Capture).
       std::vector<cv::Mat> stored(16);
@@ -111,20 +128,20 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
         r->RenderBgra(state, pose, &stored[i]);
       }
       int hits = 0;
-      t0 = Clock::now();
-      c0 = CpuSeconds();
-      for (int i = 0; i < n; ++i) hits += detector.Detect(stored[i % stored.size()]).detected;
-      b.detect_fps_1280x720 = n / Seconds(t0, Clock::now());
-      b.detect_cpu_ms_1280x720 = 1e3 * (CpuSeconds() - c0) / n;
-      (void)hits;
+      const Timing detect = Fastest(options.repeats, [&] {
+        for (int i = 0; i < n; ++i) hits += detector.Detect(stored[i % stored.size()]).detected;
+      });
+      b.detect_fps_1280x720 = n / detect.wall_s;
+      b.detect_cpu_ms_1280x720 = 1e3 * detect.cpu_s / n;
 
-      t0 = Clock::now();
-      for (int i = 0; i < n; ++i) {
-        ScriptedFrame(i, cam, &pose, &state);
-        r->RenderBgra(state, pose, &bgra);
-        hits += detector.Detect(bgra).detected;
-      }
-      b.render_detect_fps_1280x720 = n / Seconds(t0, Clock::now());
+      b.render_detect_fps_1280x720 = n / Fastest(options.repeats, [&] {
+                                           for (int i = 0; i < n; ++i) {
+                                             ScriptedFrame(i, cam, &pose, &state);
+                                             r->RenderBgra(state, pose, &bgra);
+                                             hits += detector.Detect(bgra).detected;
+                                           }
+                                         }).wall_s;
+      (void)hits;
     }
     result.backends.push_back(b);
   }

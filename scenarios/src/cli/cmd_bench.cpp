@@ -47,7 +47,9 @@ isim::cli::Registrar reg{
       auto o = std::make_shared<BenchOptions>();
       app->add_flag("--json", o->json, "Print one JSON object");
       app->add_option("--scenario", o->scenario, "Scenario to fly")->capture_default_str();
-      app->add_option("--repeats", o->repeats, "Repetitions; the fastest counts")->capture_default_str()
+      app->add_option("--repeats", o->repeats,
+                      "Repetitions of the flight and of each rendering loop; the fastest counts")
+          ->capture_default_str()
           ->check(CLI::Range(1, 100));
       app->add_flag("--no-render", o->no_render, "Skip the rendering and detection figures");
       app->add_option("--ground-pattern", o->ground_pattern, "scene.ground.pattern of the rendering figures")
@@ -97,6 +99,7 @@ isim::cli::Registrar reg{
         if (!o->no_render) {
           isim::render::RenderBenchmarkOptions ro;
           ro.frames = o->frames;
+          ro.repeats = o->repeats;
           ro.ground_pattern = o->ground_pattern;
           const auto rb = isim::render::RunRenderBenchmark(ro);
           for (const auto& [key, value] : isim::render::BenchmarkFigures(rb)) j[key] = value;

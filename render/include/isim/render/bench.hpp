@@ -9,6 +9,7 @@ namespace isim::render {
 
 struct RenderBenchmarkOptions {
   int frames = 300;                   // timed frames per figure
+  int repeats = 1;                    // timed passes per figure; the fastest counts
   int warmup_frames = 20;             // untimed frames first (shader compilation, caches)
   std::vector<std::string> backends;  // empty: every GL back-end that initialises here
   std::string ground_pattern = "field";  // scene.ground.pattern of the benchmark scene
