@@ -22,12 +22,23 @@ option(ISIM_BUILD_TESTS "Build the test suite" ON)
 
 include(cmake/Dependencies.cmake)
 
-add_subdirectory(sim)
-add_subdirectory(render)
-add_subdirectory(policy)
-add_subdirectory(scenarios)
-add_subdirectory(reports)
+# The floors, bottom up (arrows point down only; README "Architecture"):
+add_subdirectory(base)       # errors, archives, seeds and random numbers, atomic files, units
+add_subdirectory(sim)        # plant, integrators, PX4-like controller, collision, runner
+add_subdirectory(render)     # camera model, image kinematics, renderers, detector, sensors
+add_subdirectory(policy)     # Policy interface, built-ins, plug-ins, the paper's method
+add_subdirectory(scenarios)  # what a scenario file is: schema, loading, campaign distributions
+add_subdirectory(flight)     # the closed loop of one run: sim + sensor + policy + observers
+add_subdirectory(campaign)   # Monte-Carlo campaigns: threads, MPI, runs.csv, summary, videos
+add_subdirectory(cli)        # the interceptsim command (thin)
+add_subdirectory(reports)    # Python: figures and the HTML report from result files
 if(ISIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The link closure of every library, for the layering test (tests/base/link_deps_test.cmake).
+include(cmake/LinkClosure.cmake)
+isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
+  isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
+  isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign)

@@ -1,33 +1,33 @@
-# policy/: Policy interface, built-in policies, plug-in loaders, the paper's method.
+# policy/: Policy interface, built-in policies, plug-in loaders, the paper's method. Depends on
+# base/ (and render/'s image kinematics), never on sim/.
 #
 # The paper's method (src/method/, include/isim/policy/method/):
-#   isim_nn      - Eigen MLP evaluator + JSON policy-file loader. No LibTorch: the simulator's
-#                  hot path links this one. Sources: src/method/nn_*.cpp.
-#   isim_method  - the whole method: problem, dataset search, LibTorch training, verification,
-#                  particle simulation, the case study. Links torch.
-#                  Built from isim_method_core (everything that does not need LibTorch)
-#                  plus the training sources (src/method/train*.cpp, *_train.cpp). Code that
-#                  only verifies or simulates may link isim_method_core and skip loading
-#                  LibTorch (~0.5 s per process: libtorch's CMake config forces it in with
-#                  --no-as-needed).
-# (The Policy interface and plug-in loaders of a later issue get their own sources/targets.)
-
-file(GLOB ISIM_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/method/nn_*.cpp)
-add_library(isim_nn ${ISIM_NN_SOURCES})
+#   isim_nn           - Eigen MLP evaluator + JSON policy-file loader. No LibTorch: the
+#                       simulator's hot path links this one.
+#   isim_method_core  - problem, dataset search, verification, particle simulation, the case
+#                       study (everything that does not need LibTorch). Code that only verifies
+#                       or simulates may link it and skip loading LibTorch (~0.5 s per process:
+#                       libtorch's CMake config forces it in with --no-as-needed).
+#   isim_method       - isim_method_core + LibTorch training.
+add_library(isim_nn
+  src/method/nn_mlp.cpp
+  src/method/nn_policy_file.cpp)
 target_include_directories(isim_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(isim_nn PUBLIC isim_sim Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(isim_nn PUBLIC isim_base Eigen3::Eigen nlohmann_json::nlohmann_json)
 
-file(GLOB ISIM_METHOD_ALL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/method/*.cpp)
-set(ISIM_METHOD_CORE_SOURCES ${ISIM_METHOD_ALL_SOURCES})
-list(FILTER ISIM_METHOD_CORE_SOURCES EXCLUDE REGEX "/(nn_[^/]*|train[^/]*|[^/]*_train)\\.cpp$")
-set(ISIM_METHOD_TRAIN_SOURCES ${ISIM_METHOD_ALL_SOURCES})
-list(FILTER ISIM_METHOD_TRAIN_SOURCES INCLUDE REGEX "/(train[^/]*|[^/]*_train)\\.cpp$")
-
-add_library(isim_method_core ${ISIM_METHOD_CORE_SOURCES})
+add_library(isim_method_core
+  src/method/dataset.cpp
+  src/method/paper_ibvs.cpp
+  src/method/particle.cpp
+  src/method/problem.cpp
+  src/method/solver.cpp
+  src/method/verification.cpp)
 target_include_directories(isim_method_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(isim_method_core PUBLIC isim_nn PRIVATE Threads::Threads)
+target_link_libraries(isim_method_core PUBLIC isim_nn isim_image_kinematics PRIVATE Threads::Threads)
 
-add_library(isim_method ${ISIM_METHOD_TRAIN_SOURCES})
+add_library(isim_method
+  src/method/paper_ibvs_train.cpp
+  src/method/training.cpp)
 target_link_libraries(isim_method PUBLIC isim_method_core PRIVATE torch Threads::Threads)
 # LibTorch's headers are not -Wextra clean; keep our warnings, silence theirs.
 get_target_property(_torch_inc torch INTERFACE_INCLUDE_DIRECTORIES)
@@ -35,5 +35,37 @@ if(_torch_inc)
   target_include_directories(isim_method SYSTEM PRIVATE ${_torch_inc})
 endif()
 
-# The Policy interface, built-in policies and plug-in loaders (policy plug-in issue).
-include(${CMAKE_CURRENT_SOURCE_DIR}/policies.cmake)
+# isim_policy: the Policy interface and the built-in policies (paper_nn, ibvs, pn, pursuit).
+# No LibTorch here; TorchScript and shared-library plug-ins are below.
+add_library(isim_policy
+  src/builtin/builtin_policies.cpp
+  src/builtin/frames.cpp)
+target_include_directories(isim_policy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics Eigen3::Eigen)
+# Relative policy files (e.g. policy/networks/paper_ibvs.json) resolve against the source tree.
+target_compile_definitions(isim_policy PRIVATE ISIM_POLICY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Policy plug-ins:
+#   isim_policy_plugin   - loads shared-library policies (C ABI of plugin_abi.h) with dlopen.
+#                          No LibTorch.
+#   isim_policy_torch    - TorchScript policies. Links torch (loading LibTorch costs ~0.5 s per
+#                          process), so only link it where TorchScript policies are wanted.
+#   isim_example_plugin  - the example plug-in (policy/examples/example_plugin.c), a MODULE in
+#                          ${CMAKE_BINARY_DIR}/lib; tests load it.
+add_library(isim_policy_plugin src/plugins/plugin_policy.cpp)
+target_link_libraries(isim_policy_plugin PUBLIC isim_policy PRIVATE ${CMAKE_DL_LIBS})
+
+add_library(isim_policy_torch src/plugins/torchscript_policy.cpp)
+target_link_libraries(isim_policy_torch PUBLIC isim_policy PRIVATE torch)
+if(_torch_inc)
+  target_include_directories(isim_policy_torch SYSTEM PRIVATE ${_torch_inc})
+endif()
+
+# A plain C shared object, built exactly as README-plugins.md tells users to build theirs.
+add_library(isim_example_plugin MODULE examples/example_plugin.c)
+target_include_directories(isim_example_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(isim_example_plugin PROPERTIES
+  C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+  C_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+target_link_libraries(isim_example_plugin PRIVATE m)

@@ -1,11 +1,18 @@
-# render/: camera model, strapdown->gimbal conversion, image Jacobian, off-screen renderers
+# render/: camera model, strapdown->gimbal conversion, image kinematics, off-screen renderers
 # (OSMesa, EGL, null), red-balloon detector, oracle sensor, the camera sensor in the loop and the
-# render benchmark, the video HUD and the MP4 writer. OSMesa and EGL are optional at build time: a missing one is left out and
-# asking for it at run time throws a message naming the package to install.
+# render benchmark, the video HUD and the MP4 writer. OSMesa and EGL are optional at build time:
+# a missing one is left out and asking for it at run time throws a message naming the package to
+# install. Depends on base/ only (no CVODE, no Bullet).
+
+# The image kinematics (projection, L_s, L_s', the case study's D) alone: Eigen only, so the
+# paper's method and the policies use it without linking OpenCV or GL.
+add_library(isim_image_kinematics src/image_kinematics.cpp)
+target_include_directories(isim_image_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(isim_image_kinematics PUBLIC Eigen3::Eigen)
+
 add_library(isim_render
   src/camera.cpp
   src/gimbal.cpp
-  src/image_jacobian.cpp
   src/scene.cpp
   src/renderer.cpp
   src/detector.cpp
@@ -17,7 +24,7 @@ add_library(isim_render
 target_include_directories(isim_render
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(isim_render PUBLIC isim_sim Eigen3::Eigen ${OpenCV_LIBS})
+target_link_libraries(isim_render PUBLIC isim_base isim_image_kinematics Eigen3::Eigen ${OpenCV_LIBS})
 
 # The GL drawing code loads its entry points through the back-end, so nothing links libGL.
 set(ISIM_RENDER_BACKENDS "null")
@@ -34,6 +41,12 @@ if(TARGET PkgConfig::EGL)
   list(APPEND ISIM_RENDER_BACKENDS "egl")
 endif()
 if(TARGET PkgConfig::OSMESA OR TARGET PkgConfig::EGL)
-  target_sources(isim_render PRIVATE src/gl_scene.cpp)
+  target_sources(isim_render PRIVATE
+    src/gl_api.cpp
+    src/gl_meshes.cpp
+    src/gl_projection.cpp
+    src/gl_renderer.cpp
+    src/gl_scene.cpp
+    src/gl_shaders.cpp)
 endif()
 message(STATUS "isim_render back-ends: ${ISIM_RENDER_BACKENDS}")

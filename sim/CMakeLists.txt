@@ -1,8 +1,15 @@
-# sim/: the world, no I/O. Plant, integrators, closed-loop runner, metrics.
+# sim/: the world, no I/O. Plant, integrators, the multi-rate runner, wind and target motion,
+# Bullet collision; the PX4-like controller in control/.
 add_subdirectory(control)
-file(GLOB ISIM_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(isim_sim ${ISIM_SIM_SOURCES})
-target_include_directories(isim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(isim_sim
+  src/collision_world.cpp
+  src/environment.cpp
+  src/integrator_cvode.cpp
+  src/integrator_rk4.cpp
+  src/plant.cpp
+  src/runner.cpp
+  src/scripted_commands.cpp)
+target_include_directories(isim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isim_sim
-  PUBLIC Eigen3::Eigen isim_control
+  PUBLIC isim_base isim_control Eigen3::Eigen
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared PkgConfig::BULLET64)

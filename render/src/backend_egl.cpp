@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "backends.hpp"
-#include "gl_scene.hpp"
+#include "gl_renderer.hpp"
 
 namespace isim::render {
 
@@ -82,7 +82,7 @@ EGLDisplay OpenDisplay(std::string* platform) {
                            "); Mesa's EGL (libegl-mesa0) with llvmpipe is needed");
 }
 
-class EglRenderer final : public Renderer {
+class EglRenderer final : public GlRenderer {
  public:
   EglRenderer(const CameraConfig& camera, const SceneConfig& scene) {
     {
@@ -99,21 +99,11 @@ class EglRenderer final : public Renderer {
   }
   ~EglRenderer() override { Destroy(); }
 
-  void Render(const SceneState& state, const CameraPose& pose, cv::Mat* bgr) override {
-    MakeCurrent();
-    drawer_->Draw(state, pose, bgr);
-  }
-  void RenderBgra(const SceneState& state, const CameraPose& pose, cv::Mat* bgra) override {
-    MakeCurrent();
-    drawer_->Draw(state, pose, bgra, /*bgra=*/true);
-  }
   std::string backend() const override { return "egl"; }
-  std::string description() const override {
-    const_cast<EglRenderer*>(this)->MakeCurrent();
-    return drawer_->Description() + " (EGL " + platform_ + ")";
-  }
 
  private:
+  std::string DescriptionSuffix() const override { return " (EGL " + platform_ + ")"; }
+
   void Create(const CameraConfig& camera, const SceneConfig& scene) {
     if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error(EglError("eglBindAPI(OpenGL)"));
     const char* ext = eglQueryString(display_, EGL_EXTENSIONS);
@@ -141,12 +131,10 @@ class EglRenderer final : public Renderer {
       surface_ = eglCreatePbufferSurface(display_, config, pbuffer_attribs);
       if (surface_ == EGL_NO_SURFACE) throw std::runtime_error(EglError("eglCreatePbufferSurface"));
     }
-    MakeCurrent();
-    gl::LoadApi(&EglProc, "egl", &api_);
-    drawer_ = std::make_unique<GlSceneDrawer>(&api_, camera, scene);
+    CreateDrawer(&EglProc, "egl", camera, scene);
   }
 
-  void MakeCurrent() {
+  void MakeCurrent() override {
     if (CurrentGlOwner() == this && eglGetCurrentContext() == context_) return;
     // Another back-end may have re-pointed Mesa's dispatch behind EGL's back: release first so
     // the make-current below is not skipped as a no-op.
@@ -160,10 +148,7 @@ class EglRenderer final : public Renderer {
   void Destroy() {
     if (display_ == EGL_NO_DISPLAY) return;
     if (context_ != EGL_NO_CONTEXT) {
-      if (drawer_) {
-        MakeCurrent();
-        drawer_.reset();
-      }
+      DestroyDrawer();
       if (eglGetCurrentContext() == context_)
         eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(display_, context_);
@@ -184,8 +169,6 @@ class EglRenderer final : public Renderer {
   EGLContext context_ = EGL_NO_CONTEXT;
   EGLSurface surface_ = EGL_NO_SURFACE;
   std::string platform_;
-  gl::Api api_;
-  std::unique_ptr<GlSceneDrawer> drawer_;
 };
 
 }  // namespace

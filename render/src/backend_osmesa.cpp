@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "backends.hpp"
-#include "gl_scene.hpp"
+#include "gl_renderer.hpp"
 
 namespace isim::render {
 
@@ -14,7 +14,7 @@ namespace {
 
 void* OsmesaProc(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
 
-class OsmesaRenderer final : public Renderer {
+class OsmesaRenderer final : public GlRenderer {
  public:
   OsmesaRenderer(const CameraConfig& camera, const SceneConfig& scene) : buffer_(16 * 16 * 4) {
     const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
@@ -29,9 +29,7 @@ class OsmesaRenderer final : public Renderer {
     if (context_ == nullptr)
       throw std::runtime_error("osmesa: cannot create an OpenGL 3.3 core context");
     try {
-      MakeCurrent();
-      gl::LoadApi(&OsmesaProc, "osmesa", &api_);
-      drawer_ = std::make_unique<GlSceneDrawer>(&api_, camera, scene);
+      CreateDrawer(&OsmesaProc, "osmesa", camera, scene);
     } catch (...) {
       Destroy();
       throw;
@@ -39,22 +37,10 @@ class OsmesaRenderer final : public Renderer {
   }
   ~OsmesaRenderer() override { Destroy(); }
 
-  void Render(const SceneState& state, const CameraPose& pose, cv::Mat* bgr) override {
-    MakeCurrent();
-    drawer_->Draw(state, pose, bgr);
-  }
-  void RenderBgra(const SceneState& state, const CameraPose& pose, cv::Mat* bgra) override {
-    MakeCurrent();
-    drawer_->Draw(state, pose, bgra, /*bgra=*/true);
-  }
   std::string backend() const override { return "osmesa"; }
-  std::string description() const override {
-    const_cast<OsmesaRenderer*>(this)->MakeCurrent();
-    return drawer_->Description();
-  }
 
  private:
-  void MakeCurrent() {
+  void MakeCurrent() override {
     if (CurrentGlOwner() == this && OSMesaGetCurrentContext() == context_) return;
     if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, 16, 16))
       throw std::runtime_error("osmesa: OSMesaMakeCurrent failed");
@@ -62,10 +48,7 @@ class OsmesaRenderer final : public Renderer {
   }
   void Destroy() {
     if (context_ == nullptr) return;
-    if (drawer_) {
-      MakeCurrent();
-      drawer_.reset();
-    }
+    DestroyDrawer();
     if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     if (CurrentGlOwner() == this) CurrentGlOwner() = nullptr;
     OSMesaDestroyContext(context_);
@@ -74,8 +57,6 @@ class OsmesaRenderer final : public Renderer {
 
   OSMesaContext context_ = nullptr;
   std::vector<unsigned char> buffer_;
-  gl::Api api_;
-  std::unique_ptr<GlSceneDrawer> drawer_;
 };
 
 }  // namespace

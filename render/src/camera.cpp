@@ -6,12 +6,13 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/base/units.hpp"
+#include "isim/render/image_kinematics.hpp"
 
 namespace isim::render {
 
 namespace {
-constexpr double kDegToRad = M_PI / 180.0;
 }  // namespace
 
 void ValidateCameraConfig(const CameraConfig& c) {
@@ -116,7 +117,7 @@ PointProjection ProjectPoint(const Intrinsics& K, const CameraPose& pose,
   out.depth_m = out.p_C_m.z();
   out.in_front = out.depth_m > 0.0;
   if (!out.in_front) return out;
-  out.p_bar = out.p_C_m.head<2>() / out.depth_m;
+  out.p_bar = NormalisedImagePoint(out.p_C_m);
   out.pixel_px = NormalisedToPixel(K, out.p_bar);
   out.in_image = InsideImage(K, out.pixel_px);
   return out;

@@ -1,5 +1,7 @@
-// Private: the GL drawing code shared by the OSMesa and EGL back-ends. Everything here needs a
-// current OpenGL 3.3 core context whose entry points are in `api`.
+// Private: the GL drawing code shared by the OSMesa and EGL back-ends (through GlRenderer,
+// gl_renderer.hpp). Everything here needs a current OpenGL 3.3 core context whose entry points
+// are in `api`. Its pieces: gl_shaders (programs), gl_meshes (static meshes), gl_projection
+// (screen geometry).
 #pragma once
 
 #include <memory>
@@ -10,6 +12,8 @@
 #include <opencv2/core.hpp>
 
 #include "gl_api.hpp"
+#include "gl_meshes.hpp"
+#include "gl_shaders.hpp"
 #include "isim/render/camera.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/scene.hpp"
@@ -31,27 +35,17 @@ class GlSceneDrawer {
   std::string Description() const;
 
  private:
-  struct Object {
-    int first_vertex = 0;
-    int vertex_count = 0;
-    Eigen::Vector3d translation_W = Eigen::Vector3d::Zero();  // NED, m
-    Eigen::Vector3d scale = Eigen::Vector3d::Ones();          // per axis
-    Eigen::Vector3f rgb = Eigen::Vector3f::Ones();
-    Eigen::Vector3d bound_centre_W = Eigen::Vector3d::Zero();  // bounding sphere, NED, m
-    double bound_radius_m = 0.0;
-  };
-  unsigned BuildProgram(const char* vs, const char* fs, const char* name);
   void CheckGl(const char* where) const;
 
   const gl::Api* gl_;
   CameraConfig camera_;
   Intrinsics K_;
   SceneConfig scene_;
-  std::vector<Object> objects_;
+  std::vector<gl::MeshObject> objects_;
   int cyl_first_ = 0, cyl_count_ = 0, sph_first_ = 0, sph_count_ = 0;  // unit meshes for markers
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
   unsigned vao_mesh_ = 0, vbo_mesh_ = 0, vao_empty_ = 0;
-  unsigned prog_sky_ = 0, prog_ground_ = 0, prog_ground_fog_ = 0, prog_mesh_ = 0, prog_balloon_ = 0;
+  gl::ScenePrograms prog_;
   cv::Mat bgra_;  // read-back buffer
 };
 

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "backends.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::render {
 

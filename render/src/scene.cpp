@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::render {
 

@@ -5,7 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::render {
 

@@ -1,5 +1,5 @@
 """Campaign statistics recomputed from runs.csv, with the definitions that
-scenarios/src/campaign_summary.cpp uses for summary.json (so the two can be cross-checked).
+campaign/src/campaign_summary.cpp and campaign/src/statistics.cpp uses for summary.json (so the two can be cross-checked).
 
   quantile      -- linear interpolation between order statistics at q (n - 1)
   wilson        -- Wilson score interval, z = 1.959963984540054 (95 %)

@@ -1,5 +1,5 @@
 """The report's numbers: summary.json's statistics recomputed from the runs.csv rows (with the
-definitions of scenarios/src/campaign_summary.cpp, see campaign_stats), the cross-check against
+definitions of campaign/src/campaign_summary.cpp and campaign/src/statistics.cpp, see campaign_stats), the cross-check against
 summary.json, and the rows of the summary and sweep-cell tables.
 """
 

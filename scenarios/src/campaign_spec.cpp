@@ -1,28 +1,22 @@
 // The campaign section of a scenario: reading and validating the distributions, the plan of
 // each run from (seed, run index) alone, and the scenario of one run.
-#include "isim/scenarios/campaign.hpp"
+#include "isim/scenarios/campaign_spec.hpp"
 
 #include <optional>
 #include <random>
 #include <regex>
 #include <sstream>
 
-#include "isim/scenarios/yaml_archive.hpp"
-#include "isim/sim/errors.hpp"
-#include "runs_csv.hpp"
+#include "isim/base/yaml_archive.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/base/format.hpp"
+#include "isim/base/random.hpp"
 
 namespace isim::scenarios {
 
 namespace {
 
 const auto Num = ExactNumber;
-
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 struct Segment {
   std::string key;
@@ -155,7 +149,7 @@ RunSpec PlanRun(const CampaignSpec& c, int index) {
   RunSpec r;
   r.index = index;
   r.cell = index / c.runs;
-  r.seed = SplitMix64(c.seed ^ SplitMix64(static_cast<std::uint64_t>(index) + 1));
+  r.seed = SplitMix64Mix(c.seed ^ SplitMix64Mix(static_cast<std::uint64_t>(index) + 1));
   std::mt19937_64 rng(r.seed);
   // Grid coordinates of the cell, first grid varying slowest.
   int rem = r.cell, stride = c.cells();

@@ -3,8 +3,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "isim/scenarios/yaml_archive.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/yaml_archive.hpp"
+#include "isim/base/units.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::scenarios {
 
@@ -12,7 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 // Finds a vehicle file named in a scenario: relative to the scenario's folder first, then to
 // the source tree's scenarios/ folder (so `vehicles/paper_quad.yaml` works from anywhere).
@@ -131,11 +131,11 @@ sim::RunConfig Scenario::MakeRunConfig() const {
 }
 
 sim::PlantState Scenario::MakeInitialState() const {
-  const Eigen::Vector3d rpy = initial.attitude_rpy_deg * kDeg;
+  const Eigen::Vector3d rpy = initial.attitude_rpy_deg * kDegToRad;
   sim::PlantState x = sim::HoverState(vehicle.params, initial.position_ned_m, rpy.z());
   x.q_WB = sim::QuatFromRPY(rpy.x(), rpy.y(), rpy.z());
   x.v_W_mps = initial.velocity_ned_mps;
-  x.w_B_radps = initial.body_rates_degps * kDeg;
+  x.w_B_radps = initial.body_rates_degps * kDegToRad;
   if (!initial.rotors_at_hover) x.rotor.fill(0.0);
   return x;
 }

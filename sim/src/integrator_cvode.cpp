@@ -14,7 +14,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "integrators.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::sim {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::sim {
 

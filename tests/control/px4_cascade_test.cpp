@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "isim/control/px4_cascade.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::control {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "isim/policy/method/dataset.hpp"
 #include "isim/policy/method/paper_ibvs.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 #include "toy_problems.hpp"
 
 namespace isim::policy::method {

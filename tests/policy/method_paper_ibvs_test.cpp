@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "isim/policy/method/json_archive.hpp"
+#include "isim/base/json_archive.hpp"
 #include "isim/policy/method/paper_ibvs.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 namespace {

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "isim/policy/method/particle.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "isim/policy/method/paper_ibvs.hpp"
 #include "isim/policy/method/solver.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 #include "toy_problems.hpp"
 
 namespace isim::policy::method {

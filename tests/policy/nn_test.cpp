@@ -8,7 +8,7 @@
 
 #include "isim/policy/method/mlp.hpp"
 #include "isim/policy/method/policy_file.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 namespace {

@@ -9,8 +9,9 @@
 
 #include "isim/policy/method/paper_ibvs.hpp"
 #include "isim/policy/method/training.hpp"
-#include "isim/policy/method/util.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/atomic_file.hpp"
+#include "isim/base/random.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 namespace {

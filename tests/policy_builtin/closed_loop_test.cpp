@@ -2,9 +2,11 @@
 // static balloon 40 m ahead, 5 m to the side and 3 m up, at a final speed >= 14 m/s.
 #include <gtest/gtest.h>
 
-#include "isim/scenarios/fly.hpp"
+#include "isim/flight/fly.hpp"
 
-namespace isim::scenarios {
+namespace isim::flight {
+using scenarios::LoadScenario;
+using scenarios::Scenario;
 namespace {
 
 class ClosedLoop : public ::testing::TestWithParam<std::string> {};
@@ -35,4 +37,4 @@ TEST(ClosedLoopErrors, ExcessiveActionIsAPolicyError) {
 }
 
 }  // namespace
-}  // namespace isim::scenarios
+}  // namespace isim::flight

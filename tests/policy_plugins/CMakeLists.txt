@@ -1,4 +1,4 @@
-# Tests of the policy plug-ins (policy/plugins.cmake).
+# Tests of the policy plug-ins (policy/CMakeLists.txt: isim_policy_plugin, isim_policy_torch).
 #   test_policy_plugins      - shared-library plug-ins: example plug-in actions, loader errors.
 #                              No LibTorch.
 #   test_policy_torchscript  - TorchScript policies, cross-checked against the example plug-in.
@@ -55,7 +55,7 @@ endif()
 # Acceptance: the example .so and a TorchScript module fly paper_balloon_15ms through the
 # plug-in path of the scenario.
 add_executable(test_policy_plugin_flight plugin_flight_test.cpp)
-target_link_libraries(test_policy_plugin_flight PRIVATE isim_scenarios torch GTest::gtest_main)
+target_link_libraries(test_policy_plugin_flight PRIVATE isim_flight torch GTest::gtest_main)
 if(_isim_torch_inc)
   target_include_directories(test_policy_plugin_flight SYSTEM PRIVATE ${_isim_torch_inc})
 endif()

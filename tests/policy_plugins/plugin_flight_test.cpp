@@ -3,11 +3,13 @@
 // with reason policy_error and its message.
 #include <gtest/gtest.h>
 
-#include "isim/scenarios/fly.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/flight/fly.hpp"
+#include "isim/base/errors.hpp"
 #include "tiny_modules.hpp"
 
-namespace isim::scenarios {
+namespace isim::flight {
+using scenarios::LoadScenario;
+using scenarios::Scenario;
 namespace {
 
 Scenario Paper() {
@@ -60,4 +62,4 @@ TEST(PluginFlight, BadPluginPathIsInputErrorNamingIt) {
 }
 
 }  // namespace
-}  // namespace isim::scenarios
+}  // namespace isim::flight

@@ -9,7 +9,8 @@
 #include <string>
 
 #include "isim/policy/plugin_policy.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
+#include "../support/message_of.hpp"
 
 namespace isim::policy {
 namespace {
@@ -29,17 +30,7 @@ std::unique_ptr<Policy> Example(const std::string& config = "") {
   return MakePluginPolicy({ISIM_EXAMPLE_PLUGIN, config}, "");
 }
 
-// Runs f, expects an exception of type E, returns its message.
-template <class E, class F>
-std::string MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no exception of the expected type";
-  return "";
-}
+using isim::testing::MessageOf;
 
 TEST(ExamplePlugin, CentredTargetGivesZeroLateral) {
   const Action a = Example()->Act(Seen(0, 0));

@@ -11,7 +11,8 @@
 
 #include "isim/policy/plugin_policy.hpp"
 #include "isim/policy/torchscript_policy.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
+#include "../support/message_of.hpp"
 #include "tiny_modules.hpp"
 
 namespace isim::policy {
@@ -45,16 +46,7 @@ Observation RandomObservation(std::mt19937_64* rng) {
   return o;
 }
 
-template <class E, class F>
-std::string MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no exception of the expected type";
-  return "";
-}
+using isim::testing::MessageOf;
 
 TEST(ObservationVector, LayoutAndNonFiniteReplacements) {
   Observation o;

@@ -2,5 +2,5 @@
 # shipped paper scenario (oracle sensor) for the paper's policy and the baselines, a reduced
 # offset sweep, and 10 runs with the rendered camera and the detector in the loop.
 add_executable(test_regression success_rate_test.cpp)
-target_link_libraries(test_regression PRIVATE isim_scenarios GTest::gtest_main)
+target_link_libraries(test_regression PRIVATE isim_campaign GTest::gtest_main)
 gtest_discover_tests(test_regression PROPERTIES LABELS regression TIMEOUT 600)

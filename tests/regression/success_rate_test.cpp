@@ -12,10 +12,15 @@
 
 #include <gtest/gtest.h>
 
-#include "isim/scenarios/campaign.hpp"
-#include "isim/scenarios/yaml_archive.hpp"
+#include "isim/campaign/campaign.hpp"
+#include "isim/base/yaml_archive.hpp"
 
-namespace isim::scenarios {
+namespace isim::campaign {
+using scenarios::LoadScenario;
+using scenarios::Scenario;
+using scenarios::LoadScenarioFromNode;
+using scenarios::LoadCampaign;
+using scenarios::PlanRun;
 namespace {
 
 struct Figures {
@@ -111,4 +116,4 @@ TEST(SuccessRate, RenderedSensorPaperNn) {
 }
 
 }  // namespace
-}  // namespace isim::scenarios
+}  // namespace isim::campaign

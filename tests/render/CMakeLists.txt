@@ -3,7 +3,7 @@
 add_executable(test_render
   camera_test.cpp
   gimbal_test.cpp
-  image_jacobian_test.cpp
+  image_kinematics_test.cpp
   detector_test.cpp
   oracle_test.cpp
   sensor_test.cpp)

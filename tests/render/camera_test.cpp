@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "isim/render/camera.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::render {
 namespace {

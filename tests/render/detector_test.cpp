@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "isim/render/detector.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::render {
 namespace {

@@ -12,7 +12,7 @@
 #include "isim/render/detector.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/sensor.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::render {
 namespace {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "isim/render/sensor.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::render {
 namespace {

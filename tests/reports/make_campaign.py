@@ -3,7 +3,7 @@
 videos/index.json with tiny H.264 files, verify/ and particle/ outputs).
 
 The miss distances are fixed by a seeded generator; summary.json is computed here with the
-definitions of scenarios/src/campaign_summary.cpp so that it agrees with runs.csv (unless `corrupt`).
+definitions of campaign/src/campaign_summary.cpp and campaign/src/statistics.cpp so that it agrees with runs.csv (unless `corrupt`).
 """
 
 import csv

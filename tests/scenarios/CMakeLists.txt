@@ -1,49 +1,6 @@
-add_executable(test_scenarios yaml_archive_test.cpp scenario_test.cpp intercept_observer_test.cpp run_metrics_test.cpp)
+# The scenario schema, loading and resolution. Test data (scenario files, good and bad) in data/,
+# shared with the flight/, campaign/ and cli/ tests.
+add_executable(test_scenarios scenario_test.cpp)
 target_link_libraries(test_scenarios PRIVATE isim_scenarios GTest::gtest_main)
 target_compile_definitions(test_scenarios PRIVATE ISIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(test_scenarios PROPERTIES LABELS unit)
-
-# Closed loop on the shipped velocity_step scenario and the CLI end to end.
-add_executable(test_cli cli_test.cpp velocity_step_test.cpp camera_loop_test.cpp campaign_test.cpp)
-target_link_libraries(test_cli PRIVATE isim_scenarios GTest::gtest_main)
-target_compile_definitions(test_cli PRIVATE
-  ISIM_CLI="$<TARGET_FILE:interceptsim>" ISIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-add_dependencies(test_cli interceptsim)
-gtest_discover_tests(test_cli PROPERTIES LABELS integration)
-
-# Every shipped scenario is also a short smoke test (conventions #12).
-file(GLOB ISIM_SHIPPED_SCENARIOS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
-foreach(scn ${ISIM_SHIPPED_SCENARIOS})
-  get_filename_component(name ${scn} NAME_WE)
-  add_test(NAME smoke_${name}
-    COMMAND interceptsim fly ${scn} --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_${name})
-  set_tests_properties(smoke_${name} PROPERTIES LABELS smoke TIMEOUT 120)
-endforeach()
-
-# Videos (issue 7): fly the paper scenario with --video, then ffprobe both files.
-set(_vid ${CMAKE_CURRENT_BINARY_DIR}/video_paper)
-add_test(NAME video.FlyWritesVideos
-  COMMAND interceptsim fly ${PROJECT_SOURCE_DIR}/scenarios/paper_balloon_15ms.yaml --out ${_vid} --video ${_vid}/run.mp4)
-add_test(NAME video.H264FrameCountAndSize
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_video.py ${_vid} ${_vid}/run.mp4 10 1280 720 960 540)
-set_tests_properties(video.FlyWritesVideos PROPERTIES LABELS integration FIXTURES_SETUP video_paper TIMEOUT 300)
-set_tests_properties(video.H264FrameCountAndSize PROPERTIES LABELS integration FIXTURES_REQUIRED video_paper)
-add_test(NAME video.RejectsNonMp4Name
-  COMMAND sh ${PROJECT_SOURCE_DIR}/tests/policy/expect_exit.sh 2 "--video .*must name a .mp4 file"
-          $<TARGET_FILE:interceptsim> fly ${PROJECT_SOURCE_DIR}/scenarios/paper_balloon_15ms.yaml
-          --out ${CMAKE_CURRENT_BINARY_DIR}/video_bad --video ${CMAKE_CURRENT_BINARY_DIR}/video_bad/run.avi)
-set_tests_properties(video.RejectsNonMp4Name PROPERTIES LABELS integration)
-
-# MPI scale-out of the batch runner (built with MPI only): the same results without mpirun, on
-# one rank and on two; --resume on two ranks; input errors on two ranks (issue 6, acceptance 2).
-if(ISIM_MPI)
-  foreach(mode ranks resume errors)
-    add_test(NAME batch_mpi_${mode}
-      COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:interceptsim> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-              -DNP_FLAG=${MPIEXEC_NUMPROC_FLAG} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/paper_balloon_15ms.yaml
-              -DBAD=${CMAKE_CURRENT_SOURCE_DIR}/data/bad_uniform.yaml
-              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/batch_mpi_${mode} -DMODE=${mode}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_mpi_test.cmake)
-    set_tests_properties(batch_mpi_${mode} PROPERTIES LABELS integration TIMEOUT 300 PROCESSORS 2)
-  endforeach()
-endif()

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "isim/scenarios/scenario.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::scenarios {
 namespace {

@@ -4,7 +4,8 @@
 
 #include "isim/policy/builtin.hpp"
 #include "isim/policy/method/policy_file.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/render/image_kinematics.hpp"
 
 namespace isim::policy {
 
@@ -52,7 +53,7 @@ class IbvsPolicy final : public Policy {
     const double w = YawLaw(p_.yaw_gain_radps_per_px, o);
     const double lambda = p_.adaptive ? AdaptiveGain(p_, e.norm()) : p_.lambda;
     // L_s' columns: v_x, v_y -> -I/c_z; v_z -> e/c_z; ω_y -> (-(1+px²), -px py).
-    const Eigen::Vector2d L_w(-(1 + e.x() * e.x()), -e.x() * e.y());
+    const Eigen::Vector2d L_w = render::ReducedImageJacobian(e, cz).col(3);
     // Solve -I/c_z v_lat = -λ e - (e/c_z) v_z - L_w ω for v_lat.
     Eigen::Vector2d v_lat = cz * lambda * e + e * vz + cz * L_w * w;
     const double n = v_lat.norm();

@@ -6,8 +6,9 @@
 #include <sstream>
 #include <thread>
 
-#include "isim/policy/method/util.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/format.hpp"
+#include "isim/base/random.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "isim/policy/method/mlp.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 

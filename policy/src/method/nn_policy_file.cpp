@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "isim/policy/method/policy_file.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 

@@ -2,15 +2,16 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
-#include "isim/policy/method/json_archive.hpp"
-#include "isim/policy/method/util.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/json_archive.hpp"
+#include "isim/base/format.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/base/stopwatch.hpp"
+#include "isim/render/image_kinematics.hpp"
 
 namespace isim::policy::method {
 
@@ -44,17 +45,6 @@ void CheckCounts(const std::vector<int>& c, std::size_t n, const std::string& ke
     BadKey(key, "needs " + std::to_string(n) + " counts, got " + std::to_string(c.size()));
 }
 
-double Elapsed(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
 
 }  // namespace
 
@@ -120,7 +110,7 @@ Problem MakePaperIbvsProblem(const PaperIbvsProblemConfig& cfg, Axis axis) {
     // Eq. imageJacobianMatrix_small, first row; c_z' = -v_z; v_z and omega_y held.
     p.f = [](const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd* xd) {
       const double px = x(0), vz = x(1), cz = x(2), wy = x(3);
-      (*xd)(0) = -u(0) / cz + vz * px / cz - (1 + px * px) * wy;
+      (*xd)(0) = render::ImageRateX(px, u(0), vz, cz, wy);
       (*xd)(1) = 0;
       (*xd)(2) = -vz;
       (*xd)(3) = 0;
@@ -138,7 +128,7 @@ Problem MakePaperIbvsProblem(const PaperIbvsProblemConfig& cfg, Axis axis) {
     // Second row; pbar_x is exogenous here (driven by the x policy), its rate does not enter D_y.
     p.f = [](const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd* xd) {
       const double py = x(0), vz = x(1), cz = x(2), wy = x(3), px = x(4);
-      (*xd)(0) = -u(0) / cz + vz * py / cz - px * py * wy;
+      (*xd)(0) = render::ImageRateY(px, py, u(0), vz, cz, wy);
       (*xd)(1) = 0;
       (*xd)(2) = -vz;
       (*xd)(3) = 0;
@@ -306,13 +296,12 @@ void CheckNetwork(const MlpSpec& net, const Problem& p) {
 
 }  // namespace
 
-nlohmann::json VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cfg,
-                               const std::string& out_dir, const LogFn& log) {
+MethodOutput VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cfg, const LogFn& log) {
   Validate(cfg);
   const auto t0 = std::chrono::steady_clock::now();
-  std::filesystem::create_directories(out_dir);
   const auto& vc = cfg.verify;
-  nlohmann::json doc;
+  MethodOutput out;
+  nlohmann::json& doc = out.doc;
   doc["policy"] = file.source;
   doc["violation_fraction_scope"] =
       "RoI plane (pbar, c_z_m) at v_z_mps=" + FormatDouble(vc.reference.v_z_mps) +
@@ -336,21 +325,21 @@ nlohmann::json VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cf
     doc["reference_detail"][ax] = ResultJson(ref, false, rg);
     if (log)
       log("verify " + ax + ": reference plane " + std::to_string(ref.samples) + " samples, violation " +
-          Fixed(100 * ref.violation_fraction, 3) + " %, largest region " +
+          FormatFixed(100 * ref.violation_fraction, 3) + " %, largest region " +
           std::to_string(ref.largest.cells) + " cells, |pbar| <= " +
-          (ref.largest.cells ? Fixed(std::max(std::abs(ref.largest.bbox_lo(0)), std::abs(ref.largest.bbox_hi(0))), 4) : "-"));
+          (ref.largest.cells ? FormatFixed(std::max(std::abs(ref.largest.bbox_lo(0)), std::abs(ref.largest.bbox_hi(0))), 4) : "-"));
     const StateGrid fg = PaperFullGrid(cfg.problem, axis, vc.full_roi_resolution);
     const VerifyResult full = VerifyGrid(p, pol, fg, cfg.threads);
     doc["full_roi"][ax] = ResultJson(full, true, fg);
     if (log)
       log("verify " + ax + ": full RoI " + std::to_string(full.samples) + " samples, violation " +
-          Fixed(100 * full.violation_fraction, 3) + " %");
+          FormatFixed(100 * full.violation_fraction, 3) + " %");
     for (std::size_t i = 0; i < vc.maps.size(); ++i) {
       const std::string name = "map_" + ax + "_" + std::to_string(i + 1);
       const StateGrid mg = PaperSliceGrid(cfg.problem, axis, vc.maps[i], vc.map_resolution[0],
                                           vc.map_resolution[1], name);
       const VerifyResult mr = VerifyGrid(p, pol, mg, cfg.threads, true);
-      WriteFileAtomic((std::filesystem::path(out_dir) / (name + ".csv")).string(), MapCsv(p, mg, mr));
+      out.csv_files.emplace_back(name + ".csv", MapCsv(p, mg, mr));
       nlohmann::json mj = SliceJson(vc.maps[i]);
       mj["axis"] = ax;
       mj["name"] = name;
@@ -363,21 +352,19 @@ nlohmann::json VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cf
     }
   }
   doc["maps"] = maps;
-  doc["wall_time_s"] = Elapsed(t0);
-  return doc;
+  doc["wall_time_s"] = SecondsSince(t0);
+  return out;
 }
 
-nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& cfg,
-                                const std::string& out_dir, const LogFn& log) {
+MethodOutput RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& cfg, const LogFn& log) {
   Validate(cfg);
-  namespace fs = std::filesystem;
-  fs::create_directories(out_dir);
   const ParticleConfig& pc = cfg.particle;
   IbvsNetworkPolicy policy(file);
   const LateralCommand cmd = [&policy](double px, double py, double vz, double cz) {
     return policy.Command(px, py, vz, cz);
   };
-  nlohmann::json doc;
+  MethodOutput out;
+  nlohmann::json& doc = out.doc;
   doc["policy"] = file.source;
   doc["model"] = "Eq. partcle_sim_model, RK4";
   doc["v_z_mps"] = pc.v_z_mps;
@@ -398,7 +385,7 @@ nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& c
       for (const auto& s : run.samples)
         os << FormatDouble(s.t_s) << "," << FormatDouble(s.c_z_m) << "," << FormatDouble(s.pbar_x) << ","
            << FormatDouble(s.pbar_y) << "," << FormatDouble(s.v_x_mps) << "," << FormatDouble(s.v_y_mps) << "\n";
-      WriteFileAtomic((fs::path(out_dir) / csv).string(), os.str());
+      out.csv_files.emplace_back(csv, os.str());
       const double fp = std::hypot(run.final_abs_px, run.final_abs_py);
       // |pbar| on the way in (linear interpolation in c_z), to compare convergence, not only
       // the end point.
@@ -409,7 +396,7 @@ nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& c
           const auto& b = run.samples[k];
           if (a.c_z_m >= cz && b.c_z_m <= cz && a.c_z_m > b.c_z_m) {
             const double w = (a.c_z_m - cz) / (a.c_z_m - b.c_z_m);
-            on_the_way[Fixed(cz, 0)] = std::hypot(a.pbar_x + w * (b.pbar_x - a.pbar_x),
+            on_the_way[FormatFixed(cz, 0)] = std::hypot(a.pbar_x + w * (b.pbar_x - a.pbar_x),
                                                   a.pbar_y + w * (b.pbar_y - a.pbar_y));
             break;
           }
@@ -432,7 +419,7 @@ nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& c
       sum_p += fp;
       if (log)
         log("particle " + mode + " c_z, state " + std::to_string(i + 1) + ": |pbar_x| = " +
-            Fixed(run.final_abs_px, 5) + ", |pbar_y| = " + Fixed(run.final_abs_py, 5) + " at c_z = " +
+            FormatFixed(run.final_abs_px, 5) + ", |pbar_y| = " + FormatFixed(run.final_abs_py, 5) + " at c_z = " +
             FormatDouble(pc.c_z_stop_m) + " m" + (run.status == "ok" ? "" : " (" + run.status + ")"));
     }
     summary[mode] = {{"max_final_abs_px", max_px}, {"max_final_abs_py", max_py},
@@ -460,14 +447,14 @@ nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& c
       const StateGrid g = PaperSliceGrid(cfg.problem, axis, s, cfg.verify.map_resolution[0],
                                          cfg.verify.map_resolution[1], name);
       const VerifyResult r = VerifyGrid(p, NetworkBatchPolicy(net, fixed ? pc.fixed_c_z_m : 0), g, cfg.threads, true);
-      WriteFileAtomic((fs::path(out_dir) / (name + ".csv")).string(), MapCsv(p, g, r));
+      out.csv_files.emplace_back(name + ".csv", MapCsv(p, g, r));
       maps.push_back({{"axis", ax}, {"c_z_mode", mode}, {"name", name}, {"csv", name + ".csv"},
                       {"pbar", p.state_names[0]}, {"input", p.input_names[0]},
                       {"violation_fraction", r.violation_fraction}});
     }
   }
   doc["maps"] = maps;
-  return doc;
+  return out;
 }
 
 }  // namespace isim::policy::method

@@ -6,26 +6,16 @@
 #include <sstream>
 #include <thread>
 
-#include "isim/policy/method/json_archive.hpp"
+#include "isim/base/json_archive.hpp"
 #include "isim/policy/method/paper_ibvs.hpp"
-#include "isim/policy/method/util.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/format.hpp"
+#include "isim/base/random.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/base/stopwatch.hpp"
 
 namespace isim::policy::method {
 
 namespace {
-
-double Elapsed(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
 
 nlohmann::json Vec(const Eigen::VectorXd& v) {
   nlohmann::json a = nlohmann::json::array();
@@ -106,7 +96,7 @@ PaperTrainOutput TrainPaperIbvs(const PaperIbvsConfig& cfg, const LogFn& log_in)
     log("dataset " + ax + ": kept " + std::to_string(d.kept) + " of " + std::to_string(d.sampled) +
         " states; excluded " + std::to_string(d.excluded()) + " (infeasible " +
         std::to_string(d.excluded_infeasible) + ", bound-limited " + std::to_string(d.excluded_inexact) +
-        ", at pbar = 0 " + std::to_string(d.excluded_equilibrium) + ") in " + Fixed(Elapsed(t0), 2) + " s");
+        ", at pbar = 0 " + std::to_string(d.excluded_equilibrium) + ") in " + FormatFixed(SecondsSince(t0), 2) + " s");
     if (d.kept < 2) throw InputError("dataset " + ax + ": fewer than 2 valid states; widen the RoI or input bounds");
   }
 
@@ -137,7 +127,7 @@ PaperTrainOutput TrainPaperIbvs(const PaperIbvsConfig& cfg, const LogFn& log_in)
     results[a].net.name = ax;
     results[a].net.input_names = p.PolicyInputNames();
     results[a].net.output_names = p.input_names;
-    log("train " + ax + ": done in " + Fixed(Elapsed(t0), 2) + " s");
+    log("train " + ax + ": done in " + FormatFixed(SecondsSince(t0), 2) + " s");
   };
   if (cfg.threads >= 2) {
     std::exception_ptr err[2];

@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/render/image_kinematics.hpp"
 
 namespace isim::policy::method {
 
@@ -23,8 +24,8 @@ ParticleRun SimulateParticle(const ParticleConfig& cfg, const ParticleInitialSta
   auto deriv = [&](const Eigen::Vector3d& s) {
     const Eigen::Vector2d v = command(s);
     const double cz = s(0), px = s(1), py = s(2);
-    return Eigen::Vector3d(-vz, -v(0) / cz + px * vz / cz - (1 + px * px) * wy,
-                           -v(1) / cz + py * vz / cz - px * py * wy);
+    return Eigen::Vector3d(-vz, render::ImageRateX(px, v(0), vz, cz, wy),
+                           render::ImageRateY(px, py, v(1), vz, cz, wy));
   };
   const double T = (init.c_z_m - cfg.c_z_stop_m) / vz;
   const long long steps = std::max<long long>(1, static_cast<long long>(std::ceil(T / cfg.dt_s - 1e-9)));

@@ -3,8 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "isim/policy/method/util.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/format.hpp"
+#include "isim/base/random.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "isim/policy/method/util.hpp"
+#include "isim/base/random.hpp"
 
 namespace isim::policy::method {
 

@@ -10,8 +10,8 @@
 
 #include <torch/torch.h>
 
-#include "isim/policy/method/util.hpp"
-#include "isim/sim/errors.hpp"
+#include "isim/base/random.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy::method {
 

@@ -6,7 +6,8 @@
 #include <limits>
 #include <thread>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/render/image_kinematics.hpp"
 
 namespace isim::policy::method {
 
@@ -123,7 +124,7 @@ VerifyResult VerifyGrid(const Problem& p, const BatchPolicy& policy, const State
       }
       if (p.W(x) > 0) {
         ++a.samples;
-        const bool bad = !(D < 0);
+        const bool bad = render::ViolatesLyapunov(D);
         if (bad) {
           ++a.violations;
           viol[static_cast<std::size_t>(cell)] = 1;

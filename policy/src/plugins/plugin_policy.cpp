@@ -9,7 +9,7 @@
 #include <string>
 #include <system_error>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy {
 

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
 
 namespace isim::policy {
 

@@ -7,14 +7,13 @@
 #include <cmath>
 #include <string>
 
-#include "isim/sim/errors.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/base/units.hpp"
 
 namespace isim::control {
 namespace {
 
 constexpr double kG = 9.80665;                 // standard gravity (m/s^2)
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 constexpr double kVelDtMin = 0.002, kVelDtMax = 0.04;      // velocity-loop dt clamp (s)
 constexpr double kRateDtMin = 1.25e-4, kRateDtMax = 0.02;  // rate-loop dt clamp (s)
 constexpr double kRateIntErrRef = 400.0 * kDegToRad;       // I-gain attenuation scale (rad/s)

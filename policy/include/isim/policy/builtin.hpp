@@ -8,7 +8,7 @@
 #include <string>
 
 #include "isim/policy/policy.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::policy {
 

@@ -18,7 +18,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::render {
 

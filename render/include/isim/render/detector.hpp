@@ -16,7 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "isim/render/camera.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::render {
 

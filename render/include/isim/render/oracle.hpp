@@ -8,7 +8,7 @@
 #include "isim/render/camera.hpp"
 #include "isim/render/detector.hpp"
 #include "isim/render/scene.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::render {
 

@@ -29,7 +29,7 @@
 #include "isim/render/oracle.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/scene.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::render {
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::sim {
 

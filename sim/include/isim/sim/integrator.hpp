@@ -8,7 +8,7 @@
 #include <string>
 
 #include "isim/sim/plant.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::sim {
 

@@ -16,7 +16,7 @@
 #include "isim/control/px4_cascade.hpp"
 #include "isim/sim/integrator.hpp"
 #include "isim/sim/plant.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::sim {
 

@@ -11,7 +11,7 @@
 
 #include "isim/policy/method/problem.hpp"
 #include "isim/policy/method/solver.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::policy::method {
 

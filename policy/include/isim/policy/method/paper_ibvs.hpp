@@ -31,7 +31,7 @@
 #include "isim/policy/method/problem.hpp"
 #include "isim/policy/method/training.hpp"
 #include "isim/policy/method/verification.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::policy::method {
 
@@ -159,15 +159,19 @@ PaperTrainOutput TrainPaperIbvs(const PaperIbvsConfig& cfg, const LogFn& log = n
 // The config a policy file was trained with (its "config" section).
 PaperIbvsConfig ConfigFromPolicy(const PolicyFile& file);
 
-// Verification; writes the map CSVs into out_dir (atomically) and returns the verify.json
-// document (without plot entries).
-nlohmann::json VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cfg,
-                               const std::string& out_dir, const LogFn& log = nullptr);
+// What verification and the particle simulation return (the method writes no files): the
+// result document and the CSV tables it names by file name (its "csv" entries), in order.
+struct MethodOutput {
+  nlohmann::json doc;
+  std::vector<std::pair<std::string, std::string>> csv_files;  // (file name, CSV text)
+};
 
-// The simplified simulation for every initial state, policy fed the true c_z and the fixed one;
-// writes trajectory and map CSVs into out_dir and returns the particle.json document.
-nlohmann::json RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& cfg,
-                                const std::string& out_dir, const LogFn& log = nullptr);
+// Verification: the verify.json document (without plot entries) and the D-map CSVs.
+MethodOutput VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cfg, const LogFn& log = nullptr);
+
+// The simplified simulation for every initial state, policy fed the true c_z and the fixed one:
+// the particle.json document, the trajectory CSVs and the D-map CSVs.
+MethodOutput RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& cfg, const LogFn& log = nullptr);
 
 // The verification grid of an axis at a slice (pbar and c_z free) or over the full RoI.
 StateGrid PaperSliceGrid(const PaperIbvsProblemConfig& cfg, Axis axis, const PaperIbvsSlice& s,

@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 
 #include "isim/policy/method/problem.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::policy::method {
 

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 
 #include "isim/policy/method/mlp.hpp"
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::policy::method {
 

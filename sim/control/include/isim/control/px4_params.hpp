@@ -3,7 +3,7 @@
 // overrides what differs (MPC_THR_HOVER, MPC_XY_VEL_MAX, ...).
 #pragma once
 
-#include "isim/sim/serialize.hpp"
+#include "isim/base/serialize.hpp"
 
 namespace isim::control {
 

@@ -1,0 +1,22 @@
+# campaign/: Monte-Carlo campaigns: the runs on J threads and MPI ranks, the ordered writer of
+# runs.csv and the traces, --resume, the output-directory lock, the summary statistics, the videos
+# of the best/median/worst runs.
+add_library(isim_campaign
+  src/batch.cpp
+  src/batch_files.cpp
+  src/campaign_summary.cpp
+  src/campaign_videos.cpp
+  src/directory_lock.cpp
+  src/progress_line.cpp
+  src/run_one.cpp
+  src/run_pool.cpp
+  src/runs_csv.cpp
+  src/statistics.cpp)
+target_include_directories(isim_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(isim_campaign PUBLIC isim_flight isim_scenarios PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
+# The batch runner's MPI transport (src/batch_mpi.cpp); only this library sees mpi.h.
+if(ISIM_MPI)
+  target_sources(isim_campaign PRIVATE src/batch_mpi.cpp)
+  target_link_libraries(isim_campaign PRIVATE MPI::MPI_C)
+  target_compile_definitions(isim_campaign PRIVATE ISIM_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()

@@ -1,0 +1,103 @@
+#include "batch_files.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include "isim/base/atomic_file.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/base/yaml_archive.hpp"
+#include "isim/flight/intercept.hpp"
+#include "runs_csv.hpp"
+
+namespace isim::campaign {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// DIR/scenario.resolved.yaml of a campaign: the resolved base scenario and the campaign section
+// as run (after --runs).
+std::string ResolvedCampaignYaml(const BatchInputs& in) {
+  YAML::Node camp;
+  camp["runs"] = in.c.runs;
+  camp["seed"] = in.c.seed;
+  for (const auto& d : in.c.vary) camp["vary"][d.path][d.kind] = d.values;
+  YAML::Node wrap;
+  wrap["campaign"] = camp;
+  return scenarios::ResolvedScenarioYaml(in.base) + EmitYaml(wrap);
+}
+
+}  // namespace
+
+BatchInputs LoadInputs(const BatchOptions& o) {
+  const YAML::Node root = LoadYamlNode(o.scenario_path);
+  BatchInputs in;
+  in.base = scenarios::LoadScenarioFromNode(root, o.scenario_path);
+  in.c = scenarios::LoadCampaign(root, o.scenario_path, in.base);
+  if (o.runs_override > 0) in.c.runs = o.runs_override;
+  {
+    const Scenario first = scenarios::ScenarioForRun(in.base, in.c, scenarios::PlanRun(in.c, 0));
+    if (first.policy.type != "none") (void)flight::MakePolicy(first);  // bad policy files fail here
+  }
+  in.header = CsvHeader(in.c);
+  in.radii = in.base.target.radius_m + in.base.vehicle.params.collision_radius_m;
+  return in;
+}
+
+Previous ReadPrevious(const BatchOptions& o, const BatchInputs& in) {
+  const std::string csv_path = (fs::path(o.out_dir) / "runs.csv").string();
+  const std::string resolved_path = (fs::path(o.out_dir) / "scenario.resolved.yaml").string();
+  const int total = in.c.total_runs();
+  std::vector<char> done(total, 0);
+  Previous p;
+  if (fs::exists(csv_path)) {
+    if (!o.resume)
+      throw InputError(csv_path + ": exists; pass --resume to continue that campaign, or choose another --out");
+    // Only the same campaign may continue: same resolved scenario (files it uses included),
+    // same runs, seed and distributions; otherwise rows of two campaigns would mix.
+    std::ifstream prev_yaml(resolved_path, std::ios::binary);
+    const std::string prev_text{std::istreambuf_iterator<char>(prev_yaml), std::istreambuf_iterator<char>()};
+    if (!prev_yaml.is_open() || prev_text != ResolvedCampaignYaml(in))
+      throw InputError(resolved_path + (prev_yaml.is_open() ? ": differs from" : ": missing; cannot check") +
+                       " this scenario and campaign (changed scenario or vehicle file, --runs, seed or "
+                       "distributions?); cannot resume, choose another --out");
+    std::ifstream f(csv_path, std::ios::binary);
+    std::string line;
+    if (!std::getline(f, line) || line + "\n" != in.header)
+      throw InputError(csv_path + ": its columns differ from this scenario's; cannot resume");
+    const std::size_t columns = CsvSplit(line).size();
+    p.kept = in.header;
+    while (std::getline(f, line)) {
+      if (f.eof()) break;  // no newline: a row cut by the interruption, redone
+      const auto fields = CsvSplit(line);
+      if (fields.size() != columns) break;  // a damaged row: it and the rest are redone
+      int idx = -1;
+      try {
+        idx = std::stoi(fields.at(0));
+      } catch (...) {
+        break;
+      }
+      if (idx < 0 || idx >= total) break;
+      done[idx] = 1;
+      p.kept += line + "\n";
+    }
+  }
+  for (int i = 0; i < total; ++i)
+    if (!done[i]) p.pending.push_back(i);
+  return p;
+}
+
+std::ofstream CreateOutputs(const BatchOptions& o, const BatchInputs& in, const Previous& prev) {
+  const std::string csv_path = (fs::path(o.out_dir) / "runs.csv").string();
+  EnsureDirectory(o.out_dir);
+  if (o.traces) EnsureDirectory((fs::path(o.out_dir) / "traces").string());
+  WriteFileAtomic((fs::path(o.out_dir) / "scenario.resolved.yaml").string(), ResolvedCampaignYaml(in));
+  WriteFileAtomic(csv_path, prev.kept.empty() ? in.header : prev.kept);
+  std::ofstream csv(csv_path, std::ios::binary | std::ios::app);
+  if (!csv) throw std::runtime_error(csv_path + ": cannot open for appending");
+  return csv;
+}
+
+}  // namespace isim::campaign

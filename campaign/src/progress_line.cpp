@@ -1,0 +1,33 @@
+#include "progress_line.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace isim::campaign {
+
+ProgressLine::ProgressLine(bool on, int total, std::size_t todo)
+    : on_(on), total_(total), todo_(todo), tty_(isatty(STDERR_FILENO)) {}
+
+void ProgressLine::Done(std::size_t k) {
+  if (!on_ || !(tty_ || (k + 1) % std::max<std::size_t>(1, todo_ / 10) == 0 || k + 1 == todo_)) return;
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  const double rate = (k + 1) / std::max(el, 1e-9);
+  const double eta = (todo_ - k - 1) / rate;
+  const int done = total_ - static_cast<int>(todo_ - k - 1);
+  char line[200];
+  std::snprintf(line, sizeof line, "batch: %d/%d runs, %.1f runs/s, ETA %.0f s", done, total_, rate, eta);
+  if (!tty_) {
+    std::cerr << line << "\n" << std::flush;
+    return;
+  }
+  constexpr int kWidth = 30;
+  const int filled = total_ > 0 ? static_cast<int>(kWidth * static_cast<double>(done) / total_) : kWidth;
+  const std::string bar = "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "] ";
+  std::cerr << "\r" << bar << line << "\x1b[K" << (k + 1 < todo_ ? "" : "\n") << std::flush;
+}
+
+}  // namespace isim::campaign

@@ -1,0 +1,100 @@
+#include "runs_csv.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "isim/base/errors.hpp"
+
+namespace isim::campaign {
+
+namespace {
+
+std::string CsvQuote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += "\"\"";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::vector<std::string> CsvSplit(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cur;
+  bool q = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (q) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
+      else if (c == '"') q = false;
+      else cur += c;
+    } else if (c == '"') {
+      q = true;
+    } else if (c == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  f.push_back(cur);
+  return f;
+}
+
+std::string CsvHeader(const CampaignSpec& c) {
+  std::string h = "run,cell,seed,termination,hit,miss_distance_m,miss_minus_radii_m,"
+                  "time_to_closest_s,speed_at_closest_mps,impact_h_m,impact_v_m,image_error_at_closest,"
+                  "convergence_time_s,steady_image_error,lyapunov_violation_fraction,"
+                  "peak_lateral_accel_mps2,detection_dropouts,t_end_s,max_tilt_deg";
+  for (const auto& d : c.vary) h += "," + d.path;
+  return h + ",message\n";
+}
+
+std::string CsvRow(const RunRecord& r) {
+  const auto Num = ExactNumber;
+  std::string row = std::to_string(r.spec.index) + "," + std::to_string(r.spec.cell) + "," +
+                    std::to_string(r.spec.seed) + "," + r.termination + "," +
+                    (r.intercept.hit ? "1" : "0") + ",";
+  const bool m = r.intercept.measured;
+  row += (m ? Num(r.intercept.miss_distance_m) : "") + ",";
+  row += (m ? Num(r.intercept.miss_distance_m - r.intercept.hit_radius_m) : "") + ",";
+  row += (m ? Num(r.intercept.time_to_closest_s) : "") + ",";
+  row += (m ? Num(r.intercept.speed_at_closest_mps) : "") + ",";
+  auto opt = [&](double v) { return (m && std::isfinite(v) ? Num(v) : std::string()) + ","; };
+  row += opt(r.intercept.impact_h_m) + opt(r.intercept.impact_v_m);
+  row += opt(r.intercept.image_error_at_closest) + opt(r.intercept.convergence_time_s);
+  row += opt(r.intercept.steady_image_error) + opt(r.intercept.lyapunov_violation_fraction);
+  row += opt(r.intercept.peak_lateral_accel_mps2);
+  row += (m ? std::to_string(r.intercept.detection_dropouts) : "") + ",";
+  row += Num(r.t_end_s) + "," + Num(r.max_tilt_deg);
+  for (double v : r.spec.values) row += "," + Num(v);
+  return row + "," + CsvQuote(r.message) + "\n";
+}
+
+std::size_t RunsTable::Column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw InputError(path + ": no column '" + name + "'");
+  return static_cast<std::size_t>(it - columns.begin());
+}
+
+RunsTable ReadRunsCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read (run the campaign first)");
+  RunsTable t;
+  t.path = path;
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path + ": empty");
+  t.columns = CsvSplit(line);
+  while (std::getline(in, line)) {
+    auto f = CsvSplit(line);
+    if (f.size() == t.columns.size()) t.rows.push_back(std::move(f));
+  }
+  return t;
+}
+
+}  // namespace isim::campaign

@@ -1,0 +1,34 @@
+// The runs.csv format of a campaign (private to campaign/): one header line, one row a run,
+// fields separated by ',', the message quoted. Shared by the batch runner (writing, --resume)
+// and the campaign summary (reading).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "isim/base/format.hpp"
+#include "isim/campaign/campaign.hpp"
+
+namespace isim::campaign {
+
+// The header line (with '\n') of a campaign's runs.csv: fixed columns, one per vary path, message.
+std::string CsvHeader(const CampaignSpec& c);
+
+// One run's row (with '\n'); miss_minus_radii_m uses the run's own radii (they may be varied).
+std::string CsvRow(const RunRecord& r);
+
+// The fields of one line (without its '\n'), quotes removed.
+std::vector<std::string> CsvSplit(const std::string& line);
+
+// A runs.csv read back: the header's columns and the rows with as many fields (others skipped).
+struct RunsTable {
+  std::string path;
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  // Index of column `name`; throws InputError naming the file if there is none.
+  std::size_t Column(const std::string& name) const;
+};
+// Throws InputError naming the file if it cannot be read or is empty.
+RunsTable ReadRunsCsv(const std::string& path);
+
+}  // namespace isim::campaign

@@ -1,0 +1,44 @@
+#include "isim/flight/camera_loop.hpp"
+
+#include <cmath>
+
+#include "isim/flight/renderer_cache.hpp"
+
+namespace isim::flight {
+
+RunWorld MakeRunWorld(const Scenario& s, std::uint64_t seed) {
+  return RunWorld{sim::TargetMotion(s.target.motion, s.target.position_ned_m, s.duration_s, seed ^ 0x7a3d1c5bULL),
+                  sim::WindModel(s.wind.velocity_ned_mps, s.wind.gust, seed ^ 0x51f0e2a9ULL)};
+}
+
+render::WorldSample MakeWorldSample(const Scenario& s, const RunWorld& world, double t_s,
+                                    const sim::PlantState& x) {
+  render::WorldSample w;
+  w.t_s = t_s;
+  w.p_WB_W = x.p_W_m;
+  w.q_WB = x.q_WB.normalized();
+  w.target_present = s.target.present;
+  w.p_WT_W = world.target.Position(t_s);
+  w.target_radius_m = s.target.radius_m;
+  return w;
+}
+
+CameraObserver::CameraObserver(const Scenario& s, const RunWorld& world, std::uint64_t seed)
+    : s_(s),
+      world_(world),
+      sensor_(std::make_unique<render::CameraSensor>(
+          s.camera, s.sensor, s.scene,
+          s.sensor.source == "render" ? CameraRenderer(s.sensor.render, s.camera, s.scene) : nullptr)),
+      rng_(seed),
+      rate_hz_(static_cast<int>(std::lround(s.camera.rate_hz))) {}
+
+std::optional<sim::Termination> CameraObserver::Tick(const sim::TickContext& ctx) {
+  const sim::PlantState& x = *ctx.truth;
+  sensor_->RecordAttitude(ctx.t_s, x.q_WB.normalized());
+  while (sensor_->NextCaptureTime() <= ctx.t_s + 1e-9)
+    sensor_->Capture(MakeWorldSample(s_, world_, sensor_->NextCaptureTime(), x), &rng_);
+  track_.push_back(sensor_->Latest(ctx.t_s));
+  return std::nullopt;
+}
+
+}  // namespace isim::flight

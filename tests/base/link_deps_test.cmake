@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.20)
+# The floors' link dependencies (issue "the house"): render/ and policy/ link neither CVODE nor
+# Bullet, base/ and the controller link nothing of the simulator, and — as a check that the test
+# can see such a dependency at all — the simulator does link both.
+# Run as: cmake -DCLOSURE=<build>/link_closure -P link_deps_test.cmake
+set(forbidden "sundials|SUNDIALS|[Bb]ullet|BULLET")
+set(clean isim_base isim_control isim_image_kinematics isim_render isim_nn isim_method_core isim_method
+          isim_policy isim_policy_plugin isim_policy_torch)
+set(failures "")
+foreach(t ${clean})
+  file(STRINGS ${CLOSURE}/${t}.txt deps)
+  foreach(d ${deps})
+    if(d MATCHES "${forbidden}")
+      list(APPEND failures "${t} links ${d}")
+    endif()
+  endforeach()
+endforeach()
+# The floors below the simulator do not link it; base/ links no GL, OpenCV or torch either.
+foreach(t isim_base isim_control isim_image_kinematics isim_render isim_nn isim_method_core isim_policy)
+  file(STRINGS ${CLOSURE}/${t}.txt deps)
+  if("isim_sim" IN_LIST deps)
+    list(APPEND failures "${t} links isim_sim")
+  endif()
+endforeach()
+file(STRINGS ${CLOSURE}/isim_base.txt deps)
+foreach(d ${deps})
+  if(d MATCHES "opencv|OpenCV|torch|OSMESA|EGL|isim_")
+    list(APPEND failures "isim_base links ${d}")
+  endif()
+endforeach()
+# Positive control: the simulator links CVODE and Bullet, so the closure does show them.
+file(STRINGS ${CLOSURE}/isim_sim.txt deps)
+string(REPLACE ";" " " deps_text "${deps}")
+if(NOT deps_text MATCHES "sundials|SUNDIALS" OR NOT deps_text MATCHES "[Bb]ullet|BULLET")
+  list(APPEND failures "isim_sim's closure does not show CVODE and Bullet: the test cannot see them (${deps_text})")
+endif()
+if(failures)
+  list(JOIN failures "\n  " msg)
+  message(FATAL_ERROR "layering violated:\n  ${msg}")
+endif()
+message(STATUS "link layering ok")

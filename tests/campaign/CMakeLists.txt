@@ -1,0 +1,21 @@
+# campaign/: batch campaigns end to end (the CLI and the library).
+add_executable(test_campaign campaign_test.cpp)
+target_link_libraries(test_campaign PRIVATE isim_campaign GTest::gtest_main)
+target_compile_definitions(test_campaign PRIVATE
+  ISIM_CLI="$<TARGET_FILE:interceptsim>" ISIM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/scenarios/data")
+add_dependencies(test_campaign interceptsim)
+gtest_discover_tests(test_campaign PROPERTIES LABELS integration)
+
+# MPI scale-out of the batch runner (built with MPI only): the same results without mpirun, on
+# one rank and on two; --resume on two ranks; input errors on two ranks (issue 6, acceptance 2).
+if(ISIM_MPI)
+  foreach(mode ranks resume errors)
+    add_test(NAME batch_mpi_${mode}
+      COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:interceptsim> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+              -DNP_FLAG=${MPIEXEC_NUMPROC_FLAG} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/paper_balloon_15ms.yaml
+              -DBAD=${PROJECT_SOURCE_DIR}/tests/scenarios/data/bad_uniform.yaml
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/batch_mpi_${mode} -DMODE=${mode}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_mpi_test.cmake)
+    set_tests_properties(batch_mpi_${mode} PROPERTIES LABELS integration TIMEOUT 300 PROCESSORS 2)
+  endforeach()
+endif()

@@ -1,0 +1,232 @@
+// Monte-Carlo campaigns: sampling, thread-count independence, resume, summary statistics,
+// bad distributions.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/statistics.hpp"
+#include "isim/base/yaml_archive.hpp"
+#include "isim/base/errors.hpp"
+
+namespace isim::campaign {
+using scenarios::LoadScenario;
+using scenarios::LoadScenarioFromNode;
+using scenarios::Scenario;
+using scenarios::CampaignSpec;
+using scenarios::RunSpec;
+using scenarios::LoadCampaign;
+using scenarios::PlanRun;
+using scenarios::ScenarioForRun;
+using flight::FlyScenario;
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = ISIM_CLI;
+const std::string kPaper = std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml";
+
+int Cli(const std::string& args, std::string* out = nullptr) {
+  FILE* p = popen((kCli + " " + args + " 2>&1").c_str(), "r");
+  std::string s;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) s.append(buf, n);
+  const int st = pclose(p);
+  if (out) *out = s;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string Fresh(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/isim_batch_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(Wilson, MatchesKnownIntervals) {
+  double lo, hi;
+  WilsonInterval(20, 20, &lo, &hi);  // all successes: (0.8389, 1]
+  EXPECT_NEAR(lo, 0.83887, 1e-4);
+  EXPECT_DOUBLE_EQ(hi, 1.0);
+  WilsonInterval(50, 100, &lo, &hi);
+  EXPECT_NEAR(lo, 0.40383, 1e-4);
+  EXPECT_NEAR(hi, 0.59617, 1e-4);
+}
+
+TEST(Campaign, SamplingDependsOnlyOnSeedAndIndex) {
+  const YAML::Node root = LoadYamlNode(kPaper);
+  const Scenario base = LoadScenarioFromNode(root, kPaper);
+  const CampaignSpec c = LoadCampaign(root, kPaper, base);
+  ASSERT_EQ(c.vary.size(), 3u);
+  const RunSpec a = PlanRun(c, 17), b = PlanRun(c, 17), other = PlanRun(c, 18);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_NE(a.values, other.values);
+  // Values land in their ranges and in the run's scenario.
+  double lo = 1e9, hi = -1e9;
+  for (int i = 0; i < 500; ++i) {
+    const double e = PlanRun(c, i).values[1];
+    lo = std::min(lo, e);
+    hi = std::max(hi, e);
+  }
+  EXPECT_GE(lo, -8.0);
+  EXPECT_LE(hi, 8.0);
+  EXPECT_LT(lo, -7.0);  // the range is covered
+  EXPECT_GT(hi, 7.0);
+  const Scenario s = ScenarioForRun(base, c, a);
+  EXPECT_EQ(s.target.position_ned_m[1], a.values[1]);
+}
+
+TEST(Campaign, GridSweepEnumeratesCells) {
+  CampaignSpec c;
+  c.runs = 2;
+  c.vary = {{"a", "grid", {1, 2, 3}}, {"b", "uniform", {0, 1}}, {"c", "grid", {10, 20}}};
+  ASSERT_EQ(c.cells(), 6);
+  ASSERT_EQ(c.total_runs(), 12);
+  std::set<std::pair<double, double>> seen;
+  for (int i = 0; i < 12; ++i) {
+    const RunSpec r = PlanRun(c, i);
+    EXPECT_EQ(r.cell, i / 2);
+    seen.insert({r.values[0], r.values[2]});
+  }
+  EXPECT_EQ(seen.size(), 6u);
+}
+
+TEST(Batch, JobsOneAndTwoGiveIdenticalRunsCsv) {
+  const std::string a = Fresh("j1"), b = Fresh("j2");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 6 --jobs 1 --no-progress --out " + a), 0);
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 6 --jobs 2 --no-progress --out " + b), 0);
+  const std::string ra = Slurp(a + "/runs.csv");
+  EXPECT_EQ(std::count(ra.begin(), ra.end(), '\n'), 7);
+  EXPECT_EQ(ra, Slurp(b + "/runs.csv"));
+  const auto j = nlohmann::json::parse(Slurp(a + "/summary.json"));
+  for (const char* k : {"runs", "hits", "success_rate", "success_rate_ci95", "miss_distance_m", "cep_m"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["runs"], 6);
+  EXPECT_TRUE(fs::exists(a + "/scenario.resolved.yaml"));
+}
+
+TEST(Batch, ResumeAfterInterruptionGivesTheSameRunsCsv) {
+  const std::string full = Fresh("full"), cut = Fresh("cut");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 8 --jobs 2 --no-progress --out " + full), 0);
+  const std::string csv = Slurp(full + "/runs.csv");
+  // An interrupted campaign: header, three finished rows and half of the fourth.
+  std::size_t pos = 0;
+  for (int i = 0; i < 4; ++i) pos = csv.find('\n', pos) + 1;
+  const std::size_t next = csv.find('\n', pos);
+  fs::create_directories(cut);
+  fs::copy_file(full + "/scenario.resolved.yaml", cut + "/scenario.resolved.yaml");  // written first
+  {
+    std::ofstream f(cut + "/runs.csv", std::ios::binary);
+    f << csv.substr(0, pos) << csv.substr(pos, (next - pos) / 2);
+  }
+  std::string out;
+  EXPECT_EQ(Cli("batch " + kPaper + " --runs 8 --jobs 1 --no-progress --out " + cut, &out), 2) << out;
+  EXPECT_NE(out.find("--resume"), std::string::npos) << out;
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 8 --jobs 2 --resume --no-progress --out " + cut), 0);
+  EXPECT_EQ(Slurp(cut + "/runs.csv"), csv);
+  EXPECT_EQ(Slurp(cut + "/summary.json"), Slurp(full + "/summary.json"));
+}
+
+TEST(Batch, RenderedRunsDoNotDependOnRendererReuse) {
+  // One thread flies all three runs on one reused renderer; three threads fly one each on
+  // renderers of their own: the same rows.
+  const std::string scn = std::string(ISIM_TEST_DATA) + "/paper_rendered.yaml";
+  const std::string a = Fresh("reuse1"), b = Fresh("reuse3");
+  ASSERT_EQ(Cli("batch " + scn + " --runs 3 --jobs 1 --no-progress --out " + a), 0);
+  ASSERT_EQ(Cli("batch " + scn + " --runs 3 --jobs 3 --no-progress --out " + b), 0);
+  EXPECT_EQ(Slurp(a + "/runs.csv"), Slurp(b + "/runs.csv"));
+  EXPECT_EQ(Slurp(a + "/traces/run_00002.csv"), Slurp(b + "/traces/run_00002.csv"));
+}
+
+TEST(Batch, ResumeRefusesAnotherCampaign) {
+  const std::string d = Fresh("other");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 3 --jobs 2 --no-progress --out " + d), 0);
+  const std::string csv = Slurp(d + "/runs.csv");
+  // Different --runs: the rows would belong to another plan.
+  std::string out;
+  EXPECT_EQ(Cli("batch " + kPaper + " --runs 4 --resume --no-progress --out " + d, &out), 2) << out;
+  EXPECT_NE(out.find("scenario.resolved.yaml: differs"), std::string::npos) << out;
+  EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
+  // Without the resolved scenario there is nothing to check against.
+  fs::remove(d + "/scenario.resolved.yaml");
+  EXPECT_EQ(Cli("batch " + kPaper + " --runs 3 --resume --no-progress --out " + d, &out), 2) << out;
+  EXPECT_NE(out.find("scenario.resolved.yaml: missing"), std::string::npos) << out;
+  EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
+}
+
+// While one batch writes DIR, a second one (as if started twice, with or without --resume) must
+// stop without touching it; once the first is gone the second can resume.
+TEST(Batch, SecondBatchOnABusyDirectoryStops) {
+  const std::string d = Fresh("busy");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 3 --jobs 2 --no-progress --out " + d), 0);
+  const std::string csv = Slurp(d + "/runs.csv");
+  const int fd = ::open(d.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // what a running batch holds
+  for (const char* extra : {" --resume", ""}) {
+    std::string out;
+    EXPECT_EQ(Cli("batch " + kPaper + " --runs 3 --no-progress --out " + d + extra, &out), 2) << out;
+    EXPECT_NE(out.find("another interceptsim batch is writing here"), std::string::npos) << out;
+    EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
+  }
+  ::close(fd);
+  std::string out;
+  EXPECT_EQ(Cli("batch " + kPaper + " --runs 3 --resume --no-progress --out " + d, &out), 0) << out;
+  EXPECT_EQ(Slurp(d + "/runs.csv"), csv);
+}
+
+TEST(Batch, SummaryMatchesRunsCsv) {
+  const std::string d = Fresh("sum");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 5 --jobs 2 --no-progress --out " + d), 0);
+  std::ifstream f(d + "/runs.csv");
+  std::string line;
+  std::getline(f, line);
+  std::vector<double> miss;
+  int hits = 0;
+  while (std::getline(f, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) c.push_back(x);
+    hits += c[4] == "1";
+    miss.push_back(std::stod(c[5]));
+  }
+  std::sort(miss.begin(), miss.end());
+  const auto j = nlohmann::json::parse(Slurp(d + "/summary.json"));
+  EXPECT_EQ(j["hits"].get<int>(), hits);
+  EXPECT_DOUBLE_EQ(j["miss_distance_m"]["median"].get<double>(), miss[2]);
+  EXPECT_DOUBLE_EQ(j["miss_distance_m"]["max"].get<double>(), miss[4]);
+  EXPECT_DOUBLE_EQ(j["cep_m"].get<double>(), miss[2]);
+}
+
+TEST(Batch, BadDistributionsExitTwoNamingTheKeyAndWriteNothing) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"bad_uniform.yaml", "'campaign.vary.target.position_ned_m[1]': uniform low 8 is above high -8"},
+      {"bad_path.yaml", "'campaign.vary.target.positon_ned_m[1]': no such field"},
+  };
+  for (const auto& [file, msg] : cases) {
+    const std::string d = Fresh(std::string("bad_") + file);
+    std::string out;
+    EXPECT_EQ(Cli("batch " + std::string(ISIM_TEST_DATA) + "/" + file + " --out " + d, &out), 2) << out;
+    EXPECT_NE(out.find(msg), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(d)) << file;
+  }
+}
+
+}  // namespace
+}  // namespace isim::campaign
