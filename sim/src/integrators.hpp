@@ -4,6 +4,7 @@
 #include "isim/sim/integrator.hpp"
 
 namespace isim::sim {
-std::unique_ptr<Integrator> MakeRk4Integrator(const IntegratorConfig& c, const VehicleParams& p);
+std::unique_ptr<Integrator> MakeRk4Integrator(const IntegratorConfig& c, const VehicleParams& p,
+                                              double input_interval_s);
 std::unique_ptr<Integrator> MakeCvodeIntegrator(const IntegratorConfig& c, const VehicleParams& p);
 }  // namespace isim::sim

@@ -1,5 +1,7 @@
 #include "isim/sim/plant.hpp"
 
+#include "rigid_body.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -36,84 +38,50 @@ Eigen::Vector3d RotorPosition_B(const VehicleParams& p, int i) {
 
 double RotorSpin(int i) { return i < 2 ? 1.0 : -1.0; }
 
-namespace {
+PlantModel::PlantModel(const VehicleParams& p)
+    : params(p),
+      mass_kg(p.mass_kg),
+      inv_mass(1.0 / p.mass_kg),
+      gravity_mps2(p.gravity_mps2),
+      rotor_arm_m(p.arm_m / std::sqrt(2.0)),
+      thrust_max_N(p.rotor_thrust_max_N),
+      torque_coeff_m(p.rotor_torque_coeff_m),
+      rotor_time_constant_s(p.rotor_time_constant_s),
+      inertia_kgm2(p.inertia_kgm2),
+      inv_inertia(p.inertia_kgm2.cwiseInverse()),
+      drag_linear(p.drag_linear_Nspm),
+      drag_quadratic(p.drag_quadratic_Ns2pm2),
+      rot_damping(p.rot_damping_Nmspr) {}
 
-// Thrust, drag and torques at a (normalised-quaternion) state; shared by Dynamics and
-// ComputeWrench so the two cannot disagree.
-void Forces(const VehicleParams& p, const Eigen::Quaterniond& q, const Eigen::Vector3d& v_W,
-            const Eigen::Vector3d& w_B, const double* rotor, const PlantInput& in,
-            Eigen::Vector3d* f_W, Eigen::Vector3d* tau_B) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  // Rotor thrusts along -z_B; moments r x F plus reaction torques about z_B.
-  const double d = p.arm_m / std::sqrt(2.0);
-  double T[4];
-  double T_sum = 0;
-  for (int i = 0; i < 4; ++i) {
-    T[i] = p.rotor_thrust_max_N * rotor[i];
-    T_sum += T[i];
-  }
-  // r_i = (sx d, sy d, 0), F = (0,0,-T): r x F = (-sy d T, sx d T, 0).
-  const double tau_x = d * (-T[0] + T[1] + T[2] - T[3]);
-  const double tau_y = d * (T[0] - T[1] + T[2] - T[3]);
-  const double tau_z = p.rotor_torque_coeff_m * (T[0] + T[1] - T[2] - T[3]);
-  // Wind-relative drag in body axes.
-  const Eigen::Vector3d v_rel_B = R.transpose() * (v_W - in.wind_W_mps);
-  const Eigen::Vector3d drag_B = -(p.drag_linear_Nspm.cwiseProduct(v_rel_B)) -
-                                 p.drag_quadratic_Ns2pm2.cwiseProduct(v_rel_B.cwiseAbs().cwiseProduct(v_rel_B));
-  *f_W = Eigen::Vector3d(0, 0, p.mass_kg * p.gravity_mps2) +
-         R * (Eigen::Vector3d(0, 0, -T_sum) + drag_B);
-  *tau_B = Eigen::Vector3d(tau_x, tau_y, tau_z) - p.rot_damping_Nmspr.cwiseProduct(w_B);
+void RigidBodyDynamics(const PlantModel& m, const double* x, const double* rotor, const PlantInput& in,
+                       double* xdot) {
+  detail::RigidBody(m, x, rotor, in, xdot);
 }
 
-}  // namespace
+void Dynamics(const PlantModel& m, const double* x, const PlantInput& in, double* xdot) {
+  detail::RigidBody(m, x, x + kRotor, in, xdot);
+  // First-order rotor lag towards the held command.
+  for (int i = 0; i < 4; ++i) xdot[kRotor + i] = (in.u[i] - x[kRotor + i]) / m.rotor_time_constant_s;
+}
 
 void Dynamics(const VehicleParams& p, const double* x, const PlantInput& in, double* xdot) {
-  const Eigen::Quaterniond q_raw(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]);
-  const double qn2 = q_raw.squaredNorm();
-  const Eigen::Quaterniond q = q_raw.normalized();
-  const Eigen::Vector3d v(x[kVel], x[kVel + 1], x[kVel + 2]);
-  const Eigen::Vector3d w(x[kRate], x[kRate + 1], x[kRate + 2]);
-  const double* rotor = x + kRotor;
-
-  Eigen::Vector3d f_W, tau_B;
-  Forces(p, q, v, w, rotor, in, &f_W, &tau_B);
-
-  Eigen::Vector3d a_W = f_W / p.mass_kg;
-  Eigen::Vector3d wdot =
-      (tau_B - w.cross(p.inertia_kgm2.cwiseProduct(w))).cwiseQuotient(p.inertia_kgm2);
-  Eigen::Vector3d pdot = v;
-  Eigen::Vector3d w_used = w;
-  if (in.landed) {
-    // Resting on the ground: the ground cancels everything but a net upward force.
-    a_W = Eigen::Vector3d(0, 0, std::min(a_W.z(), 0.0));
-    pdot = Eigen::Vector3d(0, 0, std::min(v.z(), 0.0));
-    wdot.setZero();
-    w_used.setZero();
-  }
-  for (int i = 0; i < 3; ++i) {
-    xdot[kPos + i] = pdot[i];
-    xdot[kVel + i] = a_W[i];
-    xdot[kRate + i] = wdot[i];
-  }
-  // qdot = 1/2 q (x) (0, w), plus lambda (1 - |q|^2) q to hold |q| = 1 without projection.
-  constexpr double kNormGain = 1.0;
-  const double c = kNormGain * (1.0 - qn2);
-  const double qw = q_raw.w(), qx = q_raw.x(), qy = q_raw.y(), qz = q_raw.z();
-  const double wx = w_used.x(), wy = w_used.y(), wz = w_used.z();
-  xdot[kQuat + 0] = 0.5 * (-qx * wx - qy * wy - qz * wz) + c * qw;
-  xdot[kQuat + 1] = 0.5 * (qw * wx + qy * wz - qz * wy) + c * qx;
-  xdot[kQuat + 2] = 0.5 * (qw * wy - qx * wz + qz * wx) + c * qy;
-  xdot[kQuat + 3] = 0.5 * (qw * wz + qx * wy - qy * wx) + c * qz;
-  // First-order rotor lag towards the held command.
-  for (int i = 0; i < 4; ++i)
-    xdot[kRotor + i] = (in.u[i] - rotor[i]) / p.rotor_time_constant_s;
+  Dynamics(PlantModel(p), x, in, xdot);
 }
 
 Wrench ComputeWrench(const VehicleParams& p, const PlantState& s, const PlantInput& in) {
-  Wrench w;
-  Forces(p, s.q_WB.normalized(), s.v_W_mps, s.w_B_radps, s.rotor.data(), in, &w.force_W_N,
-         &w.torque_B_Nm);
-  return w;
+  // The accelerations of the right-hand side times mass and inertia (gyroscopic term removed).
+  const PlantModel m(p);
+  double x[kStateSize], xd[kStateSize];
+  s.Pack(x);
+  PlantInput free = in;
+  free.landed = false;
+  Dynamics(m, x, free, xd);
+  const Eigen::Vector3d w = s.w_B_radps;
+  const Eigen::Vector3d wdot(xd[kRate], xd[kRate + 1], xd[kRate + 2]);
+  Wrench out;
+  out.force_W_N = p.mass_kg * Eigen::Vector3d(xd[kVel], xd[kVel + 1], xd[kVel + 2]);
+  out.torque_B_Nm = p.inertia_kgm2.cwiseProduct(wdot) + w.cross(p.inertia_kgm2.cwiseProduct(w));
+  return out;
 }
 
 Eigen::Vector3d EulerRPY(const Eigen::Quaterniond& qi) {

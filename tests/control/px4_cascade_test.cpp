@@ -2,6 +2,7 @@
 // each test pins one behaviour of spec shared/specs/px4-control.md sections 2-5.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -158,9 +159,11 @@ TEST(Px4VelocityControl, NanYawRateGivesZeroFeedForward) {
   }
 }
 
-// A NaN component of the velocity setpoint gives no P action on that axis.
+// A NaN component of the velocity setpoint gives no P action on that axis (D off: its first
+// sample would act on the 5 m/s estimate).
 TEST(Px4VelocityControl, NanSetpointComponentGivesNoErrorOnThatAxis) {
   Px4Params p;
+  p.MPC_XY_VEL_D_ACC = 0.0;
   Px4Cascade c(p);
   c.SetOffboardSetpoint(Sp(Eigen::Vector3d(kNaN, 1.0, 0.0), 0.0));
   c.UpdateVelocity(Est(Eigen::Vector3d(5.0, 0.0, 0.0)), kVelDt);
@@ -203,42 +206,48 @@ TEST(Px4VelocityControl, NanEstimateKeepsStateFinite) {
   EXPECT_TRUE(c.angular_acceleration().allFinite());
 }
 
-// With the yaw unset, the yaw latches to the current yaw and advances by yaw_rate * dt each
-// velocity tick; a finite yaw setpoint overrides and a later NaN re-latches.
-TEST(Px4VelocityControl, LatchedYawIntegratesYawRate) {
+// PX4 (PositionControl::update: `_yaw_sp = PX4_ISFINITE(_yaw_sp) ? _yaw_sp : _yaw`): with the yaw
+// unset, every velocity run takes the CURRENT yaw, and the yaw-rate setpoint is only the
+// feed-forward. No yaw is latched or integrated (a latched yaw would add a yaw-angle loop).
+TEST(Px4VelocityControl, UnsetYawIsTheCurrentYawAtEveryRun) {
   Px4Params p;
   Px4Cascade c(p);
-  const double yaw0 = 0.3, rate = 0.5;
+  const double rate = 0.5;
   c.SetOffboardSetpoint(Sp(Eigen::Vector3d::Zero(), kNaN, rate));
-  const VehicleEstimate est = Est(Eigen::Vector3d::Zero(), Rot(yaw0, Eigen::Vector3d::UnitZ()));
-  c.UpdateVelocity(est, kVelDt);
-  EXPECT_NEAR(c.yaw_setpoint_used(), yaw0, 1e-12);
-  for (int k = 1; k <= 100; ++k) c.UpdateVelocity(est, kVelDt);  // estimate does not follow
-  EXPECT_NEAR(c.yaw_setpoint_used(), yaw0 + rate * 100 * kVelDt, 1e-9);
-  EXPECT_NEAR(detail::YawOf(c.attitude_setpoint().q_d), yaw0 + rate * 100 * kVelDt, 1e-9);
-  // Finite yaw setpoint wins.
+  for (const double yaw : {0.3, 0.31, -2.0, 3.1}) {
+    c.UpdateVelocity(Est(Eigen::Vector3d::Zero(), Rot(yaw, Eigen::Vector3d::UnitZ())), kVelDt);
+    EXPECT_NEAR(c.yaw_setpoint_used(), yaw, 1e-12);
+    EXPECT_NEAR(detail::YawOf(c.attitude_setpoint().q_d), yaw, 1e-9);
+    EXPECT_EQ(c.attitude_setpoint().yaw_rate_ff_radps, rate);
+  }
+  // The same estimate over many runs: the yaw setpoint does not advance by rate * dt.
+  const VehicleEstimate est = Est(Eigen::Vector3d::Zero(), Rot(0.3, Eigen::Vector3d::UnitZ()));
+  for (int k = 0; k < 100; ++k) c.UpdateVelocity(est, kVelDt);
+  EXPECT_NEAR(c.yaw_setpoint_used(), 0.3, 1e-12);
+  // A finite yaw setpoint wins; with both unset the yaw is the current one and no feed-forward.
   c.SetOffboardSetpoint(Sp(Eigen::Vector3d::Zero(), -1.0, rate));
   c.UpdateVelocity(est, kVelDt);
   EXPECT_NEAR(c.yaw_setpoint_used(), -1.0, 1e-12);
-  // Back to NaN: re-latched from the current yaw, not the old latch.
   c.SetOffboardSetpoint(Sp(Eigen::Vector3d::Zero(), kNaN, kNaN));
   c.UpdateVelocity(est, kVelDt);
-  c.UpdateVelocity(est, kVelDt);
-  EXPECT_NEAR(c.yaw_setpoint_used(), yaw0, 1e-12);
+  EXPECT_NEAR(c.yaw_setpoint_used(), 0.3, 1e-12);
+  EXPECT_EQ(c.attitude_setpoint().yaw_rate_ff_radps, 0.0);
 }
 
-// The D term acts on the measured velocity derivative, low-passed first order at MPC_VELD_LP
-// and zero on the first call.
+// The D term acts on the measured velocity derivative, low-passed first order at MPC_VELD_LP.
+// As PX4's AlphaFilter, the previous velocity starts at 0, so the first sample of a vehicle
+// already moving at 1 m/s is the derivative 1 m/s / dt of a start from rest, low-passed.
 TEST(Px4VelocityControl, VelocityDerivativeFilter) {
   Px4Params p;
   Px4Cascade c(p);
   c.SetOffboardSetpoint(Sp(Eigen::Vector3d::Zero(), 0.0));
-  c.UpdateVelocity(Est(Eigen::Vector3d(1.0, 0.0, 0.0)), kVelDt);
-  EXPECT_EQ(c.velocity_derivative().x(), 0.0);
-  EXPECT_NEAR(c.acceleration_setpoint().x(), -p.MPC_XY_VEL_P_ACC * 1.0, 1e-12);
-  // Velocity ramps at 2 m/s^2: the filtered derivative follows alpha-filter steps.
   const double alpha = kVelDt / (kVelDt + 1.0 / (2.0 * kPi * p.MPC_VELD_LP));
-  double f = 0.0, v = 1.0;
+  c.UpdateVelocity(Est(Eigen::Vector3d(1.0, 0.0, 0.0)), kVelDt);
+  double f = alpha * (1.0 / kVelDt);
+  EXPECT_NEAR(c.velocity_derivative().x(), f, 1e-12);
+  EXPECT_NEAR(c.acceleration_setpoint().x(), -p.MPC_XY_VEL_P_ACC * 1.0 - p.MPC_XY_VEL_D_ACC * f, 1e-12);
+  // Velocity ramps at 2 m/s^2: the filtered derivative follows alpha-filter steps.
+  double v = 1.0;
   for (int k = 0; k < 30; ++k) {
     v += 2.0 * kVelDt;
     f += alpha * (2.0 - f);
@@ -248,7 +257,32 @@ TEST(Px4VelocityControl, VelocityDerivativeFilter) {
     EXPECT_NEAR(c.acceleration_setpoint().x(),
                 -p.MPC_XY_VEL_P_ACC * v + int_before.x() - p.MPC_XY_VEL_D_ACC * f, 1e-9);
   }
-  EXPECT_GT(f, 1.5);
+  EXPECT_NEAR(f, 2.0, 0.2);
+}
+
+// The D low-pass coefficient is that of the nominal loop period (PX4 sets it from the sample
+// rate, not from each sample's dt): a 20 ms sample of a 10 ms loop divides by 20 ms but is
+// filtered with the 10 ms coefficient.
+TEST(Px4VelocityControl, VelocityDerivativeCoefficientIsTheNominalPeriods) {
+  Px4Params p;
+  Px4Cascade c(p, LoopPeriods{kVelDt, kRateDt});
+  c.SetOffboardSetpoint(Sp(Eigen::Vector3d::Zero(), 0.0));
+  const double alpha = kVelDt / (kVelDt + 1.0 / (2.0 * kPi * p.MPC_VELD_LP));
+  double f = 0.0, v = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    const double dt = 0.02;
+    const double v_new = v + 3.0 * dt;
+    f += alpha * ((v_new - v) / dt - f);
+    v = v_new;
+    c.UpdateVelocity(Est(Eigen::Vector3d(v, 0.0, 0.0)), dt);
+    EXPECT_NEAR(c.velocity_derivative().x(), f, 1e-12) << k;
+  }
+  // A cascade whose nominal period is 20 ms filters the same samples with its own coefficient.
+  Px4Cascade slow(p, LoopPeriods{0.02, kRateDt});
+  slow.SetOffboardSetpoint(Sp(Eigen::Vector3d::Zero(), 0.0));
+  slow.UpdateVelocity(Est(Eigen::Vector3d(0.06, 0.0, 0.0)), 0.02);
+  const double alpha20 = 0.02 / (0.02 + 1.0 / (2.0 * kPi * p.MPC_VELD_LP));
+  EXPECT_NEAR(slow.velocity_derivative().x(), alpha20 * 3.0, 1e-12);
 }
 
 // Thrust at its maximum with an error asking for more climb: no vertical integration. The
@@ -678,27 +712,36 @@ TEST(Px4RateControl, GyroAndDerivativeFilters) {
   }
 }
 
-// Positive roll saturation (full thrust: the rotors roll pushes up sit at 1) stops the roll
-// integral from growing with a positive error; at hover it grows.
-TEST(Px4RateControl, IntegratorAntiWindupWithSaturationFlags) {
+// PX4's rate integrator stops only where the allocator could not deliver the torque: at full
+// climb thrust a roll demand is met by cutting thrust (the rotors then sit at 1, the torque is
+// achieved) and the roll integral keeps growing; a roll demand beyond what the rotors can give
+// sets the flag and freezes it.
+TEST(Px4RateControl, IntegratorFreezesOnlyOnUnallocatedTorque) {
   Px4Params p;
   const VehicleEstimate est = Est(Eigen::Vector3d::Zero(), Rot(-0.3, Eigen::Vector3d::UnitX()));
-  RateRig sat(p, -3.0);  // full climb: thrust_norm 1
-  ASSERT_NEAR(sat.c.attitude_setpoint().thrust_norm, 1.0, 1e-12);
-  sat.Tick(est);  // first tick integrates (no flags yet), then flags are set
-  EXPECT_TRUE(sat.c.mixer_output().saturated_pos[0]);
+  RateRig full(p, -3.0);  // full climb: thrust_norm 1
+  ASSERT_NEAR(full.c.attitude_setpoint().thrust_norm, 1.0, 1e-12);
+  full.Tick(est);
+  const MixerOutput& m = full.c.mixer_output();
+  EXPECT_NEAR(*std::max_element(m.u.begin(), m.u.end()), 1.0, 1e-12);  // desaturated to the top
+  EXPECT_NEAR(detail::QuadXAchieved(m.u)[1], full.c.torque_setpoint().x(), 1e-12);  // roll achieved
+  EXPECT_FALSE(m.saturated_pos[0]);
+  const double after_one = full.c.rate_integral().x();
+  for (int k = 0; k < 200; ++k) full.Tick(est);
+  EXPECT_GT(full.c.rate_integral().x(), after_one + 0.01);
+  // A roll torque the rotors cannot deliver (a very high rate P gain): flagged and frozen.
+  Px4Params hot = p;
+  hot.MC_ROLLRATE_P = 5.0;
+  RateRig sat(hot);
+  sat.Tick(est);
+  ASSERT_TRUE(sat.c.mixer_output().saturated_pos[0]);
+  EXPECT_GT(sat.c.torque_setpoint().x() - detail::QuadXAchieved(sat.c.mixer_output().u)[1], 1e-3);
   const double frozen = sat.c.rate_integral().x();
   for (int k = 0; k < 200; ++k) sat.Tick(est);
   EXPECT_EQ(sat.c.rate_integral().x(), frozen);
   // An error in the unsaturated direction still integrates.
-  const VehicleEstimate est_neg = Est(Eigen::Vector3d::Zero(), Rot(0.3, Eigen::Vector3d::UnitX()));
-  sat.Tick(est_neg);
+  sat.Tick(Est(Eigen::Vector3d::Zero(), Rot(0.3, Eigen::Vector3d::UnitX())));
   EXPECT_LT(sat.c.rate_integral().x(), frozen);
-  // Control: hover thrust, no saturation, the integral grows.
-  RateRig hov(p);
-  for (int k = 0; k < 200; ++k) hov.Tick(est);
-  EXPECT_FALSE(hov.c.mixer_output().saturated_pos[0]);
-  EXPECT_GT(hov.c.rate_integral().x(), frozen + 0.01);
 }
 
 // Integral clamped to MC_*_INT_LIM; no integration at 400 deg/s error; frozen when landed.
@@ -879,28 +922,59 @@ TEST(Px4Allocation, YawHeadroomAtFullThrust) {
   EXPECT_LT(got[0], 1.0);    // by cutting thrust
 }
 
-// Saturation flags: none in the middle of the range; full thrust + roll saturates +roll only;
-// zero thrust cannot move any axis either way; yaw at full thrust saturates +yaw.
+// Saturation flags from the unallocated torque (PX4 ControlAllocator + mc_rate_control): none
+// while the torque is achieved, also when thrust desaturation puts rotors at a limit; the sign
+// of what could not be delivered otherwise.
 TEST(Px4Allocation, SaturationFlags) {
   const MixerOutput mid = detail::MixQuadX(0.5, Eigen::Vector3d(0.1, -0.1, 0.05));
-  for (int a = 0; a < 3; ++a) {
-    EXPECT_FALSE(mid.saturated_pos[a]);
-    EXPECT_FALSE(mid.saturated_neg[a]);
-  }
-  const MixerOutput full = detail::MixQuadX(1.0, Eigen::Vector3d(0.2, 0.0, 0.0));
-  EXPECT_TRUE(full.saturated_pos[0]);
-  EXPECT_FALSE(full.saturated_neg[0]);
-  const MixerOutput neg = detail::MixQuadX(1.0, Eigen::Vector3d(0.0, -0.2, 0.0));
-  EXPECT_TRUE(neg.saturated_neg[1]);
-  EXPECT_FALSE(neg.saturated_pos[1]);
-  const MixerOutput zero = detail::MixQuadX(0.0, Eigen::Vector3d::Zero());
-  for (int a = 0; a < 3; ++a) {
-    EXPECT_TRUE(zero.saturated_pos[a]);
-    EXPECT_TRUE(zero.saturated_neg[a]);
-  }
-  const MixerOutput yaw = detail::MixQuadX(1.0, Eigen::Vector3d(0.0, 0.0, 0.3));
-  EXPECT_TRUE(yaw.saturated_pos[2]);
-  EXPECT_FALSE(yaw.saturated_neg[2]);
+  const MixerOutput full = detail::MixQuadX(1.0, Eigen::Vector3d(0.2, 0.0, 0.0));  // thrust cut, roll met
+  const MixerOutput zero = detail::MixQuadX(0.0, Eigen::Vector3d::Zero());        // nothing asked
+  for (const MixerOutput* m : {&mid, &full, &zero})
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_FALSE(m->saturated_pos[a]);
+      EXPECT_FALSE(m->saturated_neg[a]);
+    }
+  EXPECT_NEAR(*std::max_element(full.u.begin(), full.u.end()), 1.0, 1e-12);
+  const MixerOutput roll = detail::MixQuadX(0.5, Eigen::Vector3d(1.5, 0.0, 0.0));   // beyond the range
+  EXPECT_TRUE(roll.saturated_pos[0]);
+  EXPECT_FALSE(roll.saturated_neg[0]);
+  const MixerOutput pitch = detail::MixQuadX(0.5, Eigen::Vector3d(0.0, -1.5, 0.0));
+  EXPECT_TRUE(pitch.saturated_neg[1]);
+  EXPECT_FALSE(pitch.saturated_pos[1]);
+  const MixerOutput yaw = detail::MixQuadX(0.1, Eigen::Vector3d(0.0, 0.0, -0.6));
+  EXPECT_TRUE(yaw.saturated_neg[2]);
+  EXPECT_FALSE(yaw.saturated_pos[2]);
+}
+
+// Over the desaturation sweep's grid: wherever the torque is achieved (to 1e-6), no flag; where
+// an axis got less than asked (by > 1e-3), that axis is flagged in the direction of the shortfall.
+TEST(Px4Allocation, FlagsMarkExactlyTheTorqueShortfall) {
+  int achieved = 0, short_of = 0;
+  for (int it = 0; it <= 10; ++it)
+    for (int ix = -6; ix <= 6; ++ix)
+      for (int iy = -6; iy <= 6; ++iy)
+        for (int iz = -4; iz <= 4; ++iz) {
+          const Eigen::Vector3d tau(ix / 4.0, iy / 4.0, iz / 4.0);
+          const MixerOutput m = detail::MixQuadX(it / 10.0, tau);
+          const Eigen::Vector3d got = detail::QuadXAchieved(m.u).tail<3>();
+          const Eigen::Vector3d gap = tau - got;
+          if (gap.norm() < 1e-6) {
+            ++achieved;
+            for (int a = 0; a < 3; ++a) EXPECT_FALSE(m.saturated_pos[a] || m.saturated_neg[a]);
+          }
+          for (int a = 0; a < 3; ++a) {
+            if (gap[a] > 1e-3) {
+              ++short_of;
+              EXPECT_TRUE(m.saturated_pos[a] && !m.saturated_neg[a]);
+            }
+            if (gap[a] < -1e-3) {
+              ++short_of;
+              EXPECT_TRUE(m.saturated_neg[a] && !m.saturated_pos[a]);
+            }
+          }
+        }
+  EXPECT_GT(achieved, 100);
+  EXPECT_GT(short_of, 1000);
 }
 
 // Non-finite allocator inputs are treated as zero.

@@ -107,11 +107,21 @@ TEST(InterceptObserver, GrazingPassJustOutsideIsNoHit) {
   EXPECT_NEAR(o.miss_distance_m(), 0.46, 1e-9);
 }
 
+// A pole where the free flight passes 20 m along the approach ends the run there.
 TEST(InterceptFlight, PoleOnTheWayIsACollision) {
   Scenario s = LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml");
+  TrajectoryRecorder free;
+  FlyScenario(s, &free, nullptr, 1);
+  Eigen::Vector3d at20 = Eigen::Vector3d::Zero();
+  for (const auto& smp : free.samples)
+    if (smp.state.p_W_m.x() >= 20.0) {
+      at20 = smp.state.p_W_m;
+      break;
+    }
+  ASSERT_GE(at20.x(), 20.0);
   render::DistractorConfig pole;
   pole.kind = "pole";
-  pole.base_W_m = {20, 2.5, 0};
+  pole.base_W_m = {at20.x(), at20.y(), 0};
   pole.radius_m = 0.4;
   pole.height_m = 20;
   s.scene.distractors = {pole};

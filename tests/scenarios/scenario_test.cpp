@@ -52,7 +52,7 @@ TEST(Scenario, ResolvedFileReloadsToTheSameScenario) {
   // Only the provenance comment differs (the vehicle is inline now).
   EXPECT_EQ(text.substr(text.find('\n')), again.substr(again.find('\n')));
   EXPECT_NE(text.find("MC_YAW_WEIGHT"), std::string::npos);  // defaults written out
-  EXPECT_NE(text.find("rk4_step_s"), std::string::npos);
+  EXPECT_NE(text.find("rk4_substeps"), std::string::npos);
 }
 
 TEST(Scenario, BadFilesNameTheProblem) {

@@ -65,40 +65,93 @@ TEST(Runner, HoverHoldsStill) {
   EXPECT_LT(r.max_tilt_rad, 1e-3);
 }
 
-// The 5 s aggressive closed-loop manoeuvre flown with both integrators.
-std::vector<TrajectorySample> Aggressive(const std::string& integrator) {
+// The 5 s aggressive closed-loop manoeuvre.
+std::vector<TrajectorySample> Aggressive(const IntegratorConfig& integrator, RunResult* result = nullptr,
+                                         int log_hz = 100, const std::vector<RunObserver*>& observers = {}) {
   const VehicleParams v;
   RunConfig cfg;
   cfg.duration_s = 5.0;
-  cfg.integrator.type = integrator;
-  cfg.integrator.rk4_step_s = 0.001;
+  cfg.integrator = integrator;
+  cfg.rates.log_hz = log_hz;
   ScriptedCommands cmd({{0.0, {10, 0, 0}, 1.0}, {1.5, {-5, 8, -2}, -1.5}, {3.0, {0, -10, 1}, 2.0}});
   Recorder rec;
-  const RunResult r = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -30}, 0), &cmd, {}, &rec);
+  const RunResult r = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -30}, 0), &cmd, observers, &rec);
   EXPECT_EQ(r.termination, "completed") << r.message;
+  if (result) *result = r;
   return rec.samples;
 }
 
-TEST(Runner, CvodeAndRk4AgreeInClosedLoop) {
-  const auto a = Aggressive("cvode"), b = Aggressive("rk4");
-  ASSERT_EQ(a.size(), b.size());
-  double max_tilt = 0, max_dp = 0, max_dq = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    max_tilt = std::max(max_tilt, TiltAngle(a[i].state.q_WB));
-    max_dp = std::max(max_dp, (a[i].state.p_W_m - b[i].state.p_W_m).norm());
-    max_dq = std::max(max_dq, a[i].state.q_WB.angularDistance(b[i].state.q_WB));
-  }
+IntegratorConfig Cvode() {
+  IntegratorConfig c;
+  c.type = "cvode";
+  return c;
+}
+
+// The default RK4 and CVODE's default tolerances stay within 1 mm and 1e-4 rad of the tight
+// CVODE-BDF reference at every logged sample of the closed loop.
+TEST(Runner, DefaultIntegratorsAgreeWithTheReferenceInClosedLoop) {
+  const auto ref = Aggressive(IntegratorConfig::Reference());
+  double max_tilt = 0;
+  for (const auto& s : ref) max_tilt = std::max(max_tilt, TiltAngle(s.state.q_WB));
   EXPECT_GT(max_tilt, 20 * M_PI / 180);  // it really is aggressive
-  EXPECT_LT(max_dp, 1e-3);
-  EXPECT_LT(max_dq, 1e-4);
+  for (const IntegratorConfig& c : {IntegratorConfig(), Cvode()}) {
+    const auto a = Aggressive(c);
+    ASSERT_EQ(a.size(), ref.size());
+    double max_dp = 0, max_dq = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      max_dp = std::max(max_dp, (a[i].state.p_W_m - ref[i].state.p_W_m).norm());
+      max_dq = std::max(max_dq, a[i].state.q_WB.angularDistance(ref[i].state.q_WB));
+    }
+    EXPECT_LT(max_dp, 1e-3) << c.type;
+    EXPECT_LT(max_dq, 1e-4) << c.type;
+  }
 }
 
 TEST(Runner, RepeatedRunsAreBitIdentical) {
-  const auto a = Aggressive("cvode"), b = Aggressive("cvode");
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].state.p_W_m, b[i].state.p_W_m);
-    EXPECT_EQ(a[i].u, b[i].u);
+  for (const IntegratorConfig& c : {IntegratorConfig(), Cvode()}) {
+    const auto a = Aggressive(c), b = Aggressive(c);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].state.p_W_m, b[i].state.p_W_m);
+      EXPECT_EQ(a[i].u, b[i].u);
+    }
+  }
+}
+
+// What is recorded never changes what is simulated: the log rate (100, 37 or 1 Hz; 37 Hz ticks
+// fall between the 800 Hz rate ticks and are read from the dense output) and extra observers
+// at other rates give bit-identical states at the common sample times and the same result.
+TEST(Runner, LogRateAndObserversDoNotChangeThePhysics) {
+  for (const IntegratorConfig& c : {IntegratorConfig(), Cvode()}) {
+    RunResult r100, r37, r1, robs;
+    const auto s100 = Aggressive(c, &r100, 100);
+    const auto s37 = Aggressive(c, &r37, 37);
+    const auto s1 = Aggressive(c, &r1, 1);
+    CountingObserver o7(7), o3(3), o1000(1000);
+    const auto sobs = Aggressive(c, &robs, 100, {&o7, &o3, &o1000});
+    ASSERT_GT(o1000.times.size(), 4000u);
+    for (const RunResult* r : {&r37, &r1, &robs}) {
+      EXPECT_EQ(r->final_state.p_W_m, r100.final_state.p_W_m) << c.type;
+      EXPECT_EQ(r->final_state.v_W_mps, r100.final_state.v_W_mps) << c.type;
+      EXPECT_EQ(r->final_state.q_WB.coeffs(), r100.final_state.q_WB.coeffs()) << c.type;
+      EXPECT_EQ(r->final_state.w_B_radps, r100.final_state.w_B_radps) << c.type;
+      EXPECT_EQ(r->final_state.rotor, r100.final_state.rotor) << c.type;
+      EXPECT_EQ(r->max_tilt_rad, r100.max_tilt_rad) << c.type;
+      EXPECT_EQ(r->rate_ticks, r100.rate_ticks) << c.type;
+      EXPECT_EQ(r->integrator_steps, r100.integrator_steps) << c.type;
+    }
+    // The 1 Hz samples (t = 0..5 s) are the 100 Hz samples at the same times, bit for bit;
+    // so are the observed runs' samples.
+    ASSERT_EQ(s1.size(), 6u);
+    for (std::size_t i = 0; i < s1.size(); ++i) {
+      EXPECT_EQ(s1[i].t_s, s100[100 * i].t_s);
+      EXPECT_EQ(s1[i].state.p_W_m, s100[100 * i].state.p_W_m) << c.type << " t=" << s1[i].t_s;
+      EXPECT_EQ(s1[i].state.q_WB.coeffs(), s100[100 * i].state.q_WB.coeffs());
+    }
+    ASSERT_EQ(sobs.size(), s100.size());
+    for (std::size_t i = 0; i < s100.size(); ++i) EXPECT_EQ(sobs[i].state.p_W_m, s100[i].state.p_W_m);
+    // 37 Hz: every 37th sample is a whole second, again the same state.
+    EXPECT_EQ(s37[37].state.p_W_m, s100[100].state.p_W_m);
   }
 }
 

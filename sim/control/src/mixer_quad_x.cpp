@@ -17,7 +17,8 @@ using Vec4 = Eigen::Vector4d;
 constexpr double kK = 0.70710678118654752440;  // sqrt(1/2), roll/pitch mix coefficient
 constexpr double kMinEntry = 0.2;               // desaturation skips smaller vector entries
 constexpr double kYawMargin = 0.15;             // yaw pass: upper bound raised by 15 % of range
-constexpr double kAtLimitTol = 1e-6;            // rotor counts as "at a limit" within this
+constexpr double kAchievedTol2 = 1e-6;          // |unallocated torque|^2 below: achieved (PX4)
+constexpr double kFltEpsilon = 1.1920928955078125e-07;  // FLT_EPSILON: PX4's per-axis threshold
 
 // Columns of the mix: thrust, roll, pitch, yaw.
 const Vec4 kThrustCol(1.0, 1.0, 1.0, 1.0);
@@ -94,17 +95,16 @@ MixerOutput MixQuadX(double thrust_norm, const Eigen::Vector3d& torque_norm) {
   Desaturate(&u, kYawCol, 0.0, 1.0 + kYawMargin, false);
   Desaturate(&u, kThrustCol, 0.0, 1.0, /*reduce_only=*/true);
 
-  // Final clip and per-axis saturation flags (rule documented in the header).
+  // Final clip, then the saturation flags from the torque the rotors cannot deliver (PX4
+  // ControlAllocator's unallocated torque read by mc_rate_control).
   MixerOutput out;
   for (int i = 0; i < 4; ++i) out.u[i] = std::clamp(u[i], 0.0, 1.0);
-  const Vec4* cols[3] = {&kRollCol, &kPitchCol, &kYawCol};
-  for (int a = 0; a < 3; ++a) {
-    for (int i = 0; i < 4; ++i) {
-      const double c = (*cols[a])[i];
-      const bool at_max = out.u[i] >= 1.0 - kAtLimitTol;
-      const bool at_min = out.u[i] <= kAtLimitTol;
-      if ((c > 0.0 && at_max) || (c < 0.0 && at_min)) out.saturated_pos[a] = true;
-      if ((c < 0.0 && at_max) || (c > 0.0 && at_min)) out.saturated_neg[a] = true;
+  const Eigen::Vector4d achieved = QuadXAchieved(out.u);
+  const Eigen::Vector3d unallocated = Eigen::Vector3d(tx, ty, tz) - achieved.tail<3>();
+  if (unallocated.squaredNorm() >= kAchievedTol2) {
+    for (int a = 0; a < 3; ++a) {
+      out.saturated_pos[a] = unallocated[a] > kFltEpsilon;
+      out.saturated_neg[a] = unallocated[a] < -kFltEpsilon;
     }
   }
   return out;

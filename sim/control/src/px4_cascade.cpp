@@ -82,8 +82,15 @@ void ValidateParams(const Px4Params& p) {
 
 }  // namespace
 
-Px4Cascade::Px4Cascade(const Px4Params& params) : p_(params) {
+Px4Cascade::Px4Cascade(const Px4Params& params, const LoopPeriods& nominal) : p_(params) {
   ValidateParams(p_);
+  if (!(nominal.velocity_s > 0 && nominal.rate_s > 0))
+    throw InputError("Px4Cascade: the nominal loop periods must be > 0");
+  a_veld_ = detail::LowPassAlpha(ClampDt(nominal.velocity_s, kVelDtMin, kVelDtMax), p_.MPC_VELD_LP);
+  const double dt_rate = ClampDt(nominal.rate_s, kRateDtMin, kRateDtMax);
+  a_gyro_ = detail::LowPassAlpha(dt_rate, p_.IMU_GYRO_CUTOFF);
+  a_dgyro_ = detail::LowPassAlpha(dt_rate, p_.IMU_DGYRO_CUTOFF);
+  a_yaw_tq_ = detail::LowPassAlpha(dt_rate, p_.MC_YAW_TQ_CUTOFF);
   // Velocity PID: the same gain on x and y.
   kv_ = Eigen::Vector3d(p_.MPC_XY_VEL_P_ACC, p_.MPC_XY_VEL_P_ACC, p_.MPC_Z_VEL_P_ACC);
   ki_ = Eigen::Vector3d(p_.MPC_XY_VEL_I_ACC, p_.MPC_XY_VEL_I_ACC, p_.MPC_Z_VEL_I_ACC);
@@ -118,10 +125,7 @@ void Px4Cascade::Reset() {
   rate_int_.setZero();
   mix_ = MixerOutput{};
   vel_prev_.setZero();
-  vel_prev_valid_ = {false, false, false};
   vel_dot_f_.setZero();
-  yaw_latched_ = 0.0;
-  yaw_latched_valid_ = false;
   yaw_sp_used_ = 0.0;
   gyro_f_.setZero();
   gyro_valid_ = {false, false, false};
@@ -162,46 +166,30 @@ void Px4Cascade::SetOffboardSetpoint(const OffboardSetpoint& sp) {
 void Px4Cascade::UpdateVelocity(const VehicleEstimate& est, double dt_s) {
   const double dt = ClampDt(dt_s, kVelDtMin, kVelDtMax);
 
-  // Measured velocity derivative for the D term: finite difference of successive estimates,
-  // first-order low-pass at MPC_VELD_LP. A first (or post-NaN) sample gives zero derivative;
-  // a NaN sample zeroes that axis' derivative and restarts it.
-  const double a_veld = detail::LowPassAlpha(dt, p_.MPC_VELD_LP);
+  // Measured velocity derivative for the D term (PX4 MulticopterPositionControl): difference
+  // quotient of successive estimates, low-passed at MPC_VELD_LP with the nominal-period
+  // coefficient. The previous velocity starts at 0; a NaN sample zeroes that axis' derivative
+  // and resets its previous velocity to 0.
   for (int i = 0; i < 3; ++i) {
     const double v = est.v_W_mps[i];
     if (!IsFinite(v)) {
-      vel_prev_valid_[i] = false;
+      vel_prev_[i] = 0.0;
       vel_dot_f_[i] = 0.0;
       continue;
     }
-    if (vel_prev_valid_[i]) {
-      const double raw = (v - vel_prev_[i]) / dt;
-      vel_dot_f_[i] += a_veld * (raw - vel_dot_f_[i]);
-    } else {
-      vel_dot_f_[i] = 0.0;
-    }
+    vel_dot_f_[i] += a_veld_ * ((v - vel_prev_[i]) / dt - vel_dot_f_[i]);
     vel_prev_[i] = v;
-    vel_prev_valid_[i] = true;
   }
 
-  // Yaw for the attitude setpoint: the setpoint if given, else a latched yaw advanced by the
-  // yaw-rate setpoint (latched from the current yaw when first needed).
+  // Yaw for the attitude setpoint: the setpoint if given, else the current yaw (every run).
   const bool yaw_rate_set = IsFinite(sp_.yaw_rate_radps);
   double yaw_sp;
   if (IsFinite(sp_.yaw_rad)) {
     yaw_sp = sp_.yaw_rad;
-    yaw_latched_valid_ = false;
   } else {
-    if (!yaw_latched_valid_) {
-      const Eigen::Quaterniond& q = est.q_WB;
-      const double yaw_now = (q.coeffs().allFinite() && q.norm() > 1e-6)
-                                 ? detail::YawOf(q.normalized())
-                                 : yaw_sp_used_;
-      yaw_latched_ = IsFinite(yaw_now) ? yaw_now : 0.0;
-      yaw_latched_valid_ = true;
-    } else if (yaw_rate_set) {
-      yaw_latched_ = WrapPi(yaw_latched_ + sp_.yaw_rate_radps * dt);
-    }
-    yaw_sp = yaw_latched_;
+    const Eigen::Quaterniond& q = est.q_WB;
+    const double yaw_now = (q.coeffs().allFinite() && q.norm() > 1e-6) ? detail::YawOf(q.normalized()) : yaw_sp_used_;
+    yaw_sp = IsFinite(yaw_now) ? yaw_now : 0.0;
   }
   yaw_sp_used_ = yaw_sp;
 
@@ -319,8 +307,7 @@ const MixerOutput& Px4Cascade::UpdateRate(const VehicleEstimate& est, double dt_
   // Gyro low-pass (IMU_GYRO_CUTOFF) and the low-passed derivative of the filtered gyro
   // (IMU_DGYRO_CUTOFF). First sample initialises the filter with zero derivative; a NaN
   // sample holds the filter and zeroes that axis' derivative.
-  const double a_gyro = detail::LowPassAlpha(dt, p_.IMU_GYRO_CUTOFF);
-  const double a_dgyro = detail::LowPassAlpha(dt, p_.IMU_DGYRO_CUTOFF);
+  const double a_gyro = a_gyro_, a_dgyro = a_dgyro_;
   std::array<bool, 3> fresh{};
   for (int i = 0; i < 3; ++i) {
     const double w = est.w_B_radps[i];
@@ -366,7 +353,7 @@ const MixerOutput& Px4Cascade::UpdateRate(const VehicleEstimate& est, double dt_
   for (int i = 0; i < 3; ++i) {
     if (!IsFinite(torque[i])) torque[i] = 0.0;
   }
-  yaw_torque_f_ += detail::LowPassAlpha(dt, p_.MC_YAW_TQ_CUTOFF) * (torque.z() - yaw_torque_f_);
+  yaw_torque_f_ += a_yaw_tq_ * (torque.z() - yaw_torque_f_);
   torque.z() = yaw_torque_f_;
   torque_sp_ = torque;
 

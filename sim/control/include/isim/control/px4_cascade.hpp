@@ -48,10 +48,17 @@ struct MixerOutput {
   std::array<bool, 3> saturated_neg{};    // torque axis saturated in - direction
 };
 
+// The loops' nominal periods. As in PX4, the filters' coefficients are set once from them (PX4
+// sets them from the sample rate when parameters change), not from each call's dt.
+struct LoopPeriods {
+  double velocity_s = 0.01;       // velocity loop (s)
+  double rate_s = 1.0 / 800.0;    // rate loop + allocation (s)
+};
+
 class Px4Cascade {
  public:
   // Throws isim::InputError if params are non-finite or inconsistent (e.g. THR_MIN >= THR_MAX).
-  explicit Px4Cascade(const Px4Params& params);
+  explicit Px4Cascade(const Px4Params& params, const LoopPeriods& nominal = {});
 
   // Clears integrators, filters and latched yaw, and the outputs (setpoint kept).
   void Reset();
@@ -61,7 +68,11 @@ class Px4Cascade {
 
   // Velocity loop (PX4 PositionControl + thrustToAttitude). dt is clamped to [0.002, 0.04]
   // (NaN dt -> 0.002). NaN velocity components give no error on that axis; the velocity
-  // integral is frozen while est.landed.
+  // integral is frozen while est.landed. Yaw: the setpoint's yaw if finite, else the current
+  // yaw at every run (PX4: `_yaw_sp = PX4_ISFINITE(_yaw_sp) ? _yaw_sp : _yaw`), with the
+  // yaw-rate setpoint as feed-forward (0 if unset). The D term's velocity derivative is the
+  // difference quotient low-passed at MPC_VELD_LP with the coefficient of the nominal period;
+  // the previous velocity starts at 0 (PX4's AlphaFilter state), and a NaN sample resets it.
   void UpdateVelocity(const VehicleEstimate& est, double dt_s);
   // Attitude loop (AttitudeControl). Uses the latest attitude setpoint. A non-finite or zero
   // attitude estimate gives a zero rate setpoint.
@@ -69,7 +80,8 @@ class Px4Cascade {
   // Rate loop + allocation. Returns rotor commands. dt is clamped to [1.25e-4, 0.02] (PX4
   // mc_rate_control; NaN dt -> 1.25e-4). Gyro (IMU_GYRO_CUTOFF), gyro derivative
   // (IMU_DGYRO_CUTOFF) and yaw torque (MC_YAW_TQ_CUTOFF) low-passes are first order. The rate
-  // integral uses the previous tick's saturation flags and is frozen while est.landed.
+  // integral uses the previous tick's saturation flags and is frozen while est.landed. The
+  // filters' coefficients are those of the nominal rate period.
   const MixerOutput& UpdateRate(const VehicleEstimate& est, double dt_s);
 
   // Latest internals, for logging and tests.
@@ -115,12 +127,11 @@ class Px4Cascade {
 
   // Velocity-loop filter state.
   Eigen::Vector3d vel_prev_ = Eigen::Vector3d::Zero();   // last finite velocity (m/s)
-  std::array<bool, 3> vel_prev_valid_{};                  // vel_prev_ holds a sample
   Eigen::Vector3d vel_dot_f_ = Eigen::Vector3d::Zero();  // filtered dv/dt (m/s^2)
-  // Yaw latched when no yaw setpoint is given, advanced by the yaw-rate setpoint.
-  double yaw_latched_ = 0.0;          // rad
-  bool yaw_latched_valid_ = false;
   double yaw_sp_used_ = 0.0;          // rad
+
+  // Filter coefficients of the nominal periods (LowPassAlpha).
+  double a_veld_ = 1.0, a_gyro_ = 1.0, a_dgyro_ = 1.0, a_yaw_tq_ = 1.0;
 
   // Rate-loop filter state.
   Eigen::Vector3d gyro_f_ = Eigen::Vector3d::Zero();     // filtered gyro (rad/s)
@@ -140,9 +151,10 @@ Eigen::Vector3d LimitTilt(const Eigen::Vector3d& body_unit, const Eigen::Vector3
 // -thrust_W/|thrust_W| (level if |thrust_W| ~ 0) with heading yaw_sp_rad (NaN -> 0), canonical.
 Eigen::Quaterniond ThrustToAttitude(const Eigen::Vector3d& thrust_W, double yaw_sp_rad);
 // Quad-X sequential desaturation (MC_AIRMODE 0). Non-finite inputs are treated as 0.
-// Saturation rule: axis a is saturated positively when some rotor whose mix coefficient for a
-// is positive sits at 1, or one whose coefficient is negative sits at 0 (within 1e-6), i.e.
-// that rotor cannot move further in the direction +a needs; negatively likewise, mirrored.
+// Saturation flags as PX4's control allocator and mc_rate_control derive them: the unallocated
+// torque (requested - QuadXAchieved(u)); when its squared norm is at least 1e-6 (the torque
+// setpoint is not achieved), axis a is saturated positively if its unallocated torque exceeds
+// FLT_EPSILON and negatively if it is below -FLT_EPSILON.
 MixerOutput MixQuadX(double thrust_norm, const Eigen::Vector3d& torque_norm);
 
 // Mix matrix of spec section 5: u = QuadXMixMatrix() * (T, tau_x, tau_y, tau_z).
