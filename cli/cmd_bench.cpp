@@ -1,6 +1,11 @@
-// interceptsim bench [--json]: closed-loop throughput of the simulator (one thread, no camera).
+// interceptsim bench [--json]: closed-loop throughput of the simulator (one thread, no camera),
+// the cost of one right-hand side and of one rate tick of the paper flight, campaign
+// throughput, policy inference, rendering and detection.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -10,13 +15,20 @@
 #include "command_registry.hpp"
 #include "isim/policy/builtin.hpp"
 #include "isim/render/bench.hpp"
+#include "isim/base/atomic_file.hpp"
+#include "isim/base/yaml_archive.hpp"
+#include "isim/campaign/campaign.hpp"
 #include "isim/flight/fly.hpp"
+#include "isim/flight/intercept.hpp"
+#include "isim/scenarios/campaign_spec.hpp"
 
 namespace {
 
 struct BenchOptions {
   bool json = false;
   std::string scenario = std::string(ISIM_SOURCE_DIR) + "/scenarios/velocity_step.yaml";
+  std::string campaign = std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml";
+  bool no_campaign = false;
   int repeats = 3;
   bool no_render = false;
   int frames = 300;
@@ -41,12 +53,106 @@ Measure Run(isim::scenarios::Scenario s, const std::string& integrator, int repe
   return best;
 }
 
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One plant right-hand side alone (the rigid body, rotor states given), ns per call.
+double RhsNanoseconds(const isim::scenarios::Scenario& s) {
+  const isim::sim::PlantModel model(s.vehicle.params);
+  isim::sim::PlantState x = s.MakeInitialState();
+  x.v_W_mps = {12.0, 1.0, -0.5};
+  x.w_B_radps = {0.3, -0.2, 0.1};
+  x.q_WB = isim::sim::QuatFromRPY(0.1, -0.3, 0.7);
+  double xs[isim::sim::kStateSize], xd[isim::sim::kStateSize];
+  x.Pack(xs);
+  isim::sim::PlantInput in;
+  const int n = 2000000;
+  double sink = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) {
+    xs[isim::sim::kVel] = 12.0 + 1e-7 * (i & 1023);  // a different state each call
+    isim::sim::RigidBodyDynamics(model, xs, xs + isim::sim::kRotor, in, xd);
+    sink += xd[isim::sim::kVel];
+  }
+  const double ns = Seconds(t0) / n * 1e9;
+  return std::isfinite(sink) ? ns : std::nan("");
+}
+
+// One rate tick of the paper flight with everything a campaign run has: oracle sensor,
+// paper_nn at 30 Hz, collision and metrics observers, 100 Hz logging, the policy trace.
+double TickNanoseconds(const isim::scenarios::Scenario& s, int repeats) {
+  double best = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    isim::flight::TrajectoryRecorder traj;
+    isim::flight::InterceptSummary icpt;
+    isim::flight::PolicyTrace trace;
+    isim::flight::FlyRecord rec{&traj, &icpt, &trace, nullptr};
+    const auto t0 = std::chrono::steady_clock::now();
+    const isim::sim::RunResult r = isim::flight::FlyScenario(s, 1, rec);
+    best = std::min(best, Seconds(t0) / static_cast<double>(r.rate_ticks) * 1e9);
+  }
+  return best;
+}
+
+// What a campaign run costs besides its closed loop, ms: the run's scenario, its world, policy
+// and observers (collision world included), and its trace written to a file; and the parts.
+struct RunSetup {
+  double total_ms = 0, scenario_ms = 0, world_observers_ms = 0, policy_ms = 0, trace_ms = 0;
+};
+RunSetup RunSetupMilliseconds(const std::string& campaign_path, const std::string& dir) {
+  namespace sc = isim::scenarios;
+  const YAML::Node root = isim::LoadYamlNode(campaign_path);
+  const sc::Scenario base = sc::LoadScenarioFromNode(root, campaign_path);
+  const sc::CampaignSpec c = sc::LoadCampaign(root, campaign_path, base);
+  isim::flight::PolicyTrace trace;
+  isim::flight::FlyRecord rec{nullptr, nullptr, &trace, nullptr};
+  isim::flight::FlyScenario(base, 1, rec);  // a real trace to write
+  const int n = 50;
+  RunSetup r;
+  for (int i = 0; i < n; ++i) {
+    auto t = std::chrono::steady_clock::now();
+    const sc::Scenario s = sc::ScenarioForRun(base, c, sc::PlanRun(c, i));
+    r.scenario_ms += Seconds(t);
+    t = std::chrono::steady_clock::now();
+    const isim::flight::RunWorld world = isim::flight::MakeRunWorld(s, i);
+    isim::flight::InterceptObserver icpt(s, world);
+    isim::flight::CameraObserver camera(s, world, i);
+    r.world_observers_ms += Seconds(t);
+    t = std::chrono::steady_clock::now();
+    isim::flight::PolicyCommandSource cmd(s, world, isim::flight::MakePolicy(s), &camera, i);
+    r.policy_ms += Seconds(t);
+    t = std::chrono::steady_clock::now();
+    isim::WriteFileAtomic(dir + "/trace.csv", isim::flight::PolicyTraceCsv(trace));
+    r.trace_ms += Seconds(t);
+  }
+  for (double* v : {&r.scenario_ms, &r.world_observers_ms, &r.policy_ms, &r.trace_ms}) *v *= 1e3 / n;
+  r.total_ms = r.scenario_ms + r.world_observers_ms + r.policy_ms + r.trace_ms;
+  return r;
+}
+
+// The default campaign on `jobs` threads, runs per second (the runs alone, as the batch reports).
+double CampaignRunsPerSecond(const std::string& campaign_path, const std::string& dir, int jobs) {
+  std::filesystem::remove_all(dir);
+  isim::campaign::BatchOptions o;
+  o.scenario_path = campaign_path;
+  o.out_dir = dir;
+  o.jobs = jobs;
+  o.progress = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  const isim::campaign::CampaignSummary sum = isim::campaign::RunBatch(o);
+  return sum.runs / Seconds(t0);
+}
+
 isim::cli::Registrar reg{
     "bench", "Benchmark the closed loop (simulated seconds per wall second, one thread)",
     [](CLI::App* app) {
       auto o = std::make_shared<BenchOptions>();
       app->add_flag("--json", o->json, "Print one JSON object");
       app->add_option("--scenario", o->scenario, "Scenario to fly")->capture_default_str();
+      app->add_option("--campaign", o->campaign, "Campaign for the tick, setup and campaign figures")
+          ->capture_default_str();
+      app->add_flag("--no-campaign", o->no_campaign, "Skip the campaign figures");
       app->add_option("--repeats", o->repeats,
                       "Repetitions of the flight and of each rendering loop; the fastest counts")
           ->capture_default_str()
@@ -76,6 +182,32 @@ isim::cli::Registrar reg{
           }
         }
         j["simulated_s"] = s.duration_s;
+        j["rhs_ns"] = RhsNanoseconds(s);
+        // The paper flight and the default campaign (one thread, then two).
+        {
+          const isim::scenarios::Scenario paper = isim::scenarios::LoadScenario(o->campaign);
+          const double tick = TickNanoseconds(paper, o->repeats);
+          j["tick_ns"] = tick;
+          j["tick_in_rhs"] = tick / j["rhs_ns"].get<double>();
+        }
+        if (!o->no_campaign) {
+          const std::string dir = (std::filesystem::temp_directory_path() /
+                                   ("isim_bench_" + std::to_string(::getpid()))).string();
+          isim::EnsureDirectory(dir);
+          const RunSetup setup = RunSetupMilliseconds(o->campaign, dir);
+          j["run_setup_ms"] = setup.total_ms;
+          j["run_setup_ms_parts"] = {{"scenario", setup.scenario_ms}, {"world_and_observers", setup.world_observers_ms},
+                                     {"policy", setup.policy_ms}, {"trace_csv", setup.trace_ms}};
+          double r1 = 0, r2 = 0;
+          for (int i = 0; i < o->repeats; ++i) {
+            r1 = std::max(r1, CampaignRunsPerSecond(o->campaign, dir + "/jobs1", 1));
+            r2 = std::max(r2, CampaignRunsPerSecond(o->campaign, dir + "/jobs2", 2));
+          }
+          std::filesystem::remove_all(dir);
+          j["campaign_runs_per_second_jobs1"] = r1;
+          j["campaign_runs_per_second_jobs2"] = r2;
+          j["campaign_scaling_jobs2"] = r2 / r1;
+        }
         // Policy inference cost per call (the shipped paper network through the Eigen evaluator).
         {
           auto nn = isim::policy::MakePaperNnPolicy(isim::policy::PaperNnParams{}, ISIM_SOURCE_DIR);

@@ -1,8 +1,8 @@
 #include "isim/flight/policy_trace.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 
 namespace isim::flight {
 
@@ -27,8 +27,10 @@ std::string PolicyTraceCsv(const PolicyTrace& trace) {
   out.reserve(out.size() + trace.size() * 260);
   char buf[40];
   auto num = [&](double v, char end = ',') {
-    std::snprintf(buf, sizeof buf, "%.9g%c", std::isfinite(v) ? v : 0.0, end);
-    out += buf;
+    // %.9g text (std::to_chars with a precision formats as printf does, several times faster).
+    char* p = std::to_chars(buf, buf + sizeof buf - 1, std::isfinite(v) ? v : 0.0, std::chars_format::general, 9).ptr;
+    *p++ = end;
+    out.append(buf, p);
   };
   for (const auto& e : trace) {
     const auto& o = e.obs;

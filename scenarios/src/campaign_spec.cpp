@@ -2,7 +2,9 @@
 // each run from (seed, run index) alone, and the scenario of one run.
 #include "isim/scenarios/campaign_spec.hpp"
 
+#include <cmath>
 #include <optional>
+#include <type_traits>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -58,6 +60,129 @@ std::optional<YAML::Node> Find(YAML::Node root, const std::string& path) {
 
 YAML::Node ResolvedNode(const Scenario& base) { return YAML::Load(ResolvedScenarioYaml(base)); }
 
+// An archive that sets the numeric field at one path of a config struct, with the readers'
+// checks (Bounds, whole numbers for integer fields): a run's sampled value goes straight into
+// its scenario, with no YAML text in between (the same double a YAML round trip of its exact
+// text gives).
+class PathSetter {
+ public:
+  PathSetter(const std::vector<Segment>& segs, std::size_t depth, double value, const std::string& where)
+      : segs_(segs), depth_(depth), value_(value), where_(where) {}
+  bool found() const { return found_; }
+
+  template <class T>
+  void Visit(const char* name, T* v, const Bounds& b = Bounds::Any()) {
+    if (found_ || depth_ >= segs_.size() || segs_[depth_].key != name) return;
+    Apply(v, b, segs_[depth_].index);
+  }
+  void VisitChoice(const char*, std::string*, const std::vector<std::string>&) {}
+  void Ignore(const char*) {}
+
+  // The field at `segs[depth...]` of struct `v`.
+  template <class T>
+  bool Into(T* v) {
+    v->Serialize(this);
+    return found_;
+  }
+
+ private:
+  bool Last() const { return depth_ + 1 == segs_.size(); }
+  [[noreturn]] void Fail(const std::string& msg) const {
+    std::string key;
+    for (const auto& s : segs_) key += (key.empty() ? "" : ".") + s.key + (s.index >= 0 ? "[" + std::to_string(s.index) + "]" : "");
+    throw InputError(where_ + ": key '" + key + "': " + msg);
+  }
+  void CheckBounds(const Bounds& b) const {
+    if (!b.Contains(value_)) Fail("value " + ExactNumber(value_) + " is out of range " + detail::Describe(b));
+  }
+  template <class I>
+  void SetInteger(I* v, const Bounds& b) {
+    if (!(value_ == std::floor(value_)) || std::abs(value_) > 9.0e15 || (std::is_unsigned_v<I> && value_ < 0))
+      Fail("expected an integer, got '" + ExactNumber(value_) + "'");
+    CheckBounds(b);
+    *v = static_cast<I>(value_);
+    found_ = true;
+  }
+  void Leaf(double* v, const Bounds& b) {
+    CheckBounds(b);
+    *v = value_;
+    found_ = true;
+  }
+  void Leaf(int* v, const Bounds& b) { SetInteger(v, b); }
+  void Leaf(long long* v, const Bounds& b) { SetInteger(v, b); }
+  void Leaf(unsigned long long* v, const Bounds& b) { SetInteger(v, b); }
+  template <class T>
+  void Leaf(T*, const Bounds&) {}  // not a number: not found
+  // A struct: the rest of the path inside it.
+  template <class T>
+  void Descend(T* v) {
+    if constexpr (std::is_class_v<T>) {
+      PathSetter inner(segs_, depth_ + 1, value_, where_);
+      found_ = inner.Into(v);
+    }
+  }
+  template <class T>
+  void Apply(T* v, const Bounds& b, int index) {
+    if (index >= 0) {
+      if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+        if (Last() && index < 3) {
+          double x = (*v)[index];
+          Leaf(&x, b);
+          (*v)[index] = x;
+        }
+      } else if constexpr (IsVector<T>::value) {
+        if (index >= static_cast<int>(v->size())) return;
+        auto& e = (*v)[static_cast<std::size_t>(index)];
+        using E = std::decay_t<decltype(e)>;
+        if (Last()) {
+          if constexpr (std::is_arithmetic_v<E>) Leaf(&e, b);
+        } else {
+          Descend(&e);
+        }
+      }
+      return;
+    }
+    if (Last()) Leaf(v, b);
+    else if constexpr (std::is_class_v<T> && !std::is_same_v<T, std::string> && !std::is_same_v<T, Eigen::Vector3d> &&
+                       !IsVector<T>::value)
+      Descend(v);
+  }
+  template <class T>
+  struct IsVector : std::false_type {};
+  template <class E>
+  struct IsVector<std::vector<E>> : std::true_type {};
+
+  const std::vector<Segment>& segs_;
+  std::size_t depth_;
+  double value_;
+  const std::string& where_;
+  bool found_ = false;
+};
+
+// Sets `path` of the scenario `s` (the resolved scenario's layout: vehicle inline, the
+// policy's params under policy.params) to `value`; false if there is no such numeric field.
+bool SetField(Scenario* s, const std::string& path, double value) {
+  const auto segs = ParsePath(path);
+  if (segs.empty()) return false;
+  PathSetter top(segs, 0, value, s->source_path);
+  if (segs[0].key == "vehicle" && segs[0].index < 0) {
+    PathSetter in(segs, 1, value, s->source_path);
+    return segs.size() > 1 && in.Into(&s->vehicle);
+  }
+  if (segs.size() > 2 && segs[0].key == "policy" && segs[1].key == "params" && segs[0].index < 0 && segs[1].index < 0) {
+    PathSetter in(segs, 2, value, s->source_path);
+    const std::string& t = s->policy.type;
+    if (t == "paper_nn") return in.Into(&s->policy.paper_nn);
+    if (t == "ibvs") return in.Into(&s->policy.ibvs);
+    if (t == "pn") return in.Into(&s->policy.pn);
+    if (t == "pursuit") return in.Into(&s->policy.pursuit);
+    if (t == "plugin") return in.Into(&s->policy.plugin);
+    if (t == "torchscript") return in.Into(&s->policy.torchscript);
+    return false;
+  }
+  return top.Into(s);
+}
+
 }  // namespace
 
 int CampaignSpec::cells() const {
@@ -106,11 +231,15 @@ CampaignSpec LoadCampaign(const YAML::Node& root, const std::string& path, const
         const auto target = Find(resolved, d.path);
         if (!target) vfail(v.first, "no such field in the scenario (paths look like target.position_ned_m[1])");
         if (!target->IsScalar()) vfail(v.first, "not a single number (index a sequence element with [i])");
+        double current = 0;
         try {
-          (void)target->as<double>();
+          current = target->as<double>();
         } catch (const YAML::Exception&) {
           vfail(v.first, "not a numeric field");
         }
+        // Each run sets the field directly (ScenarioForRun): it must be reachable so.
+        Scenario probe = base;
+        if (!SetField(&probe, d.path, current)) vfail(v.first, "not a numeric field a campaign can vary");
         if (!v.second.IsMap() || v.second.size() != 1)
           vfail(v.second, "expected one of {uniform: [lo, hi]}, {normal: [mean, sd]}, {choice: [...]}, {grid: [...]}");
         const auto dist = *v.second.begin();
@@ -173,19 +302,15 @@ RunSpec PlanRun(const CampaignSpec& c, int index) {
 
 Scenario ScenarioForRun(const Scenario& base, const CampaignSpec& c, const RunSpec& r) {
   if (c.vary.empty()) return base;
-  YAML::Node root = ResolvedNode(base);
-  for (std::size_t i = 0; i < c.vary.size(); ++i) {
-    auto n = Find(root, c.vary[i].path);
-    ISIM_CHECK(n.has_value(), "campaign path vanished: " + c.vary[i].path);
-    const double v = r.values[i];
-    // Exact text; an integer field given a fractional value is rejected by the reader.
-    *n = YAML::Node(Num(v));
-  }
+  Scenario s = base;
   try {
-    return LoadScenarioFromNode(root, base.source_path);
+    for (std::size_t i = 0; i < c.vary.size(); ++i)
+      ISIM_CHECK(SetField(&s, c.vary[i].path, r.values[i]), "campaign path vanished: " + c.vary[i].path);
+    ValidateScenario(s);
   } catch (const InputError& e) {
     throw InputError("run " + std::to_string(r.index) + ": sampled values make the scenario invalid: " + e.what());
   }
+  return s;
 }
 
 }  // namespace isim::scenarios

@@ -26,11 +26,13 @@ std::string ResolveVehiclePath(const std::string& scenario_path, const std::stri
   return beside.lexically_normal().string();  // reported as missing by the loader
 }
 
+}  // namespace
+
 void ValidateScenario(const Scenario& s, const YAML::Node& root) {
   double prev = -1;
   for (std::size_t i = 0; i < s.commands.size(); ++i) {
     if (s.commands[i].t_s <= prev)
-      throw InputError(Where(s.source_path, root["commands"][i]) + ": key 'commands[" +
+      throw InputError((root.IsMap() ? Where(s.source_path, root["commands"][i]) : s.source_path) + ": key 'commands[" +
                        std::to_string(i) + "].t_s': command times must increase strictly");
     prev = s.commands[i].t_s;
   }
@@ -55,8 +57,6 @@ void ValidateScenario(const Scenario& s, const YAML::Node& root) {
     throw InputError(s.source_path + ": key 'vehicle': the rotors cannot lift this vehicle (hover "
                      "command " + std::to_string(hover) + " >= 1)");
 }
-
-}  // namespace
 
 Scenario LoadScenario(const std::string& path) { return LoadScenarioFromNode(LoadYamlNode(path), path); }
 

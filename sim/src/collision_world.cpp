@@ -1,5 +1,9 @@
 #include "isim/sim/collision_world.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include <vector>
 
 #include <btBulletCollisionCommon.h>
@@ -109,11 +113,30 @@ btTransform At(const Eigen::Vector3d& p) {
 
 }  // namespace
 
+// Distance from point c to the segment a-b.
+static double SegmentDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d d = b - a;
+  const double dd = d.squaredNorm();
+  const double s = dd > 0 ? std::clamp((c - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (a + s * d - c).norm();
+}
+
 struct CollisionWorld::Impl {
-  explicit Impl(double r) : vehicle(r) {}
+  explicit Impl(double r) : vehicle(r), vehicle_radius(r) {}
   btSphereShape vehicle;
+  double vehicle_radius;
   BtWorld obstacles;
+  // Each obstacle's bounding sphere (centre, radius): a sweep that passes farther from every
+  // one than its radius + the vehicle's cannot touch anything, and skips Bullet.
+  std::vector<std::pair<Eigen::Vector3d, double>> bounds;
   std::unique_ptr<BtWorld> target;  // the target sphere at the origin; swept in relative coordinates
+
+  bool MayTouch(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    constexpr double kSlack = 0.01;  // m: Bullet's 1 mm margins and round-off
+    for (const auto& [c, r] : bounds)
+      if (SegmentDistance(a, b, c) <= r + vehicle_radius + kSlack) return true;
+    return false;
+  }
 };
 
 CollisionWorld::CollisionWorld(double vehicle_radius_m) : impl_(std::make_unique<Impl>(vehicle_radius_m)) {}
@@ -121,6 +144,7 @@ CollisionWorld::~CollisionWorld() = default;
 
 void CollisionWorld::AddSphere(const std::string& name, const Eigen::Vector3d& centre_W_m, double radius_m) {
   impl_->obstacles.Add(name, std::make_unique<btSphereShape>(radius_m), At(centre_W_m));
+  impl_->bounds.emplace_back(centre_W_m, radius_m);
 }
 
 void CollisionWorld::AddCylinder(const std::string& name, const Eigen::Vector3d& base_W_m, double radius_m,
@@ -128,6 +152,7 @@ void CollisionWorld::AddCylinder(const std::string& name, const Eigen::Vector3d&
   // btCylinderShapeZ: axis along the local z (NED down), centred on its middle.
   impl_->obstacles.Add(name, std::make_unique<btCylinderShapeZ>(btVector3(radius_m, radius_m, height_m / 2)),
                        At(base_W_m - Eigen::Vector3d(0, 0, height_m / 2)));
+  impl_->bounds.emplace_back(base_W_m - Eigen::Vector3d(0, 0, height_m / 2), std::hypot(radius_m, height_m / 2));
 }
 
 void CollisionWorld::AddCone(const std::string& name, const Eigen::Vector3d& base_W_m, double radius_m,
@@ -136,6 +161,7 @@ void CollisionWorld::AddCone(const std::string& name, const Eigen::Vector3d& bas
   btTransform pose = At(base_W_m - Eigen::Vector3d(0, 0, height_m / 2));
   pose.setRotation(btQuaternion(btVector3(1, 0, 0), SIMD_PI));
   impl_->obstacles.Add(name, std::make_unique<btConeShapeZ>(radius_m, height_m), pose);
+  impl_->bounds.emplace_back(base_W_m - Eigen::Vector3d(0, 0, height_m / 2), std::hypot(radius_m, height_m / 2));
 }
 
 void CollisionWorld::SetTarget(double radius_m) {
@@ -147,10 +173,12 @@ int CollisionWorld::obstacle_count() const { return static_cast<int>(impl_->obst
 
 std::optional<CollisionWorld::Contact> CollisionWorld::SweepObstacles(const Eigen::Vector3d& p0_W_m,
                                                                       const Eigen::Vector3d& p1_W_m) const {
+  if (!impl_->MayTouch(p0_W_m, p1_W_m)) return std::nullopt;
   return impl_->obstacles.Sweep(impl_->vehicle, p0_W_m, p1_W_m);
 }
 
 std::optional<CollisionWorld::Contact> CollisionWorld::OverlapObstacles(const Eigen::Vector3d& p_W_m) const {
+  if (!impl_->MayTouch(p_W_m, p_W_m)) return std::nullopt;
   return impl_->obstacles.Overlap(impl_->vehicle, p_W_m);
 }
 

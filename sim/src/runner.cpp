@@ -155,7 +155,7 @@ class ClosedLoop {
   bool Integrate(std::int64_t k0, std::int64_t k1) {
     const double t0 = Time(k0), t1 = Time(k1);
     if (cfg_.wind_at) input_.wind_W_mps = cfg_.wind_at(t0);
-    // The other loops' ticks strictly inside (k0, k1), in time order.
+    // The other loops' ticks strictly inside (k0, k1), in time order (none in most intervals).
     inner_k_.clear();
     auto add = [&](const Loop& l) {
       for (std::int64_t kk = l.next; kk < k1; kk += l.period) inner_k_.push_back(kk);
@@ -165,8 +165,10 @@ class ClosedLoop {
     add(cmd_);
     add(log_);
     for (const auto& o : obs_) add(o);
-    std::sort(inner_k_.begin(), inner_k_.end());
-    inner_k_.erase(std::unique(inner_k_.begin(), inner_k_.end()), inner_k_.end());
+    if (inner_k_.size() > 1) {
+      std::sort(inner_k_.begin(), inner_k_.end());
+      inner_k_.erase(std::unique(inner_k_.begin(), inner_k_.end()), inner_k_.end());
+    }
     inner_t_.resize(inner_k_.size());
     inner_x_.resize(inner_k_.size() * kStateSize);
     for (std::size_t i = 0; i < inner_k_.size(); ++i) inner_t_[i] = Time(inner_k_[i]);

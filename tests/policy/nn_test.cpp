@@ -66,8 +66,26 @@ TEST(MlpEvaluator, MatchesIndependentForwardPassOn1e4Inputs) {
     const Eigen::VectorXd ref = NaiveForward(s, X.col(j));
     worst = std::max(worst, std::abs(Y(0, j) - ref(0)));
     ASSERT_NEAR(ev.Eval(X.col(j))(0), Y(0, j), 1e-13) << "single and batch evaluation differ at " << j;
+    // The fixed-size path of the paper's shape against the same independent pass.
+    const Eigen::Vector3d xj = X.col(j);
+    ASSERT_NEAR(ev.Eval1(xj.data()), ref(0), 1e-12) << "fixed-size evaluation differs at " << j;
   }
   EXPECT_LT(worst, 1e-12);
+}
+
+// Other shapes take the general path through Eval1 and agree with the independent pass too.
+TEST(MlpEvaluator, SingleOutputOfOtherShapes) {
+  for (const std::vector<int>& sizes : {std::vector<int>{3, 8, 1}, {3, 16, 16, 1}, {2, 16, 16, 16, 1}}) {
+    const MlpSpec s = RandomSpec(sizes, 5);
+    MlpEvaluator ev(s);
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-3, 3);
+    for (int k = 0; k < 100; ++k) {
+      Eigen::VectorXd x(sizes.front());
+      for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = u(rng);
+      EXPECT_NEAR(ev.Eval1(x.data()), NaiveForward(s, x)(0), 1e-12);
+    }
+  }
 }
 
 TEST(MlpEvaluator, MultiOutputShapes) {

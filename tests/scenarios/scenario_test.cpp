@@ -1,8 +1,13 @@
 // Scenario loading: shipped files, overrides, validation, resolved round trip.
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "isim/base/format.hpp"
+#include "isim/base/yaml_archive.hpp"
+#include "isim/scenarios/campaign_spec.hpp"
 #include "isim/scenarios/scenario.hpp"
 #include "isim/base/errors.hpp"
 
@@ -66,6 +71,75 @@ TEST(Scenario, BadFilesNameTheProblem) {
   EXPECT_NE(ErrorOf(kData + "/missing_vehicle.yaml").find("no_such_quad.yaml: file not found"), std::string::npos)
       << ErrorOf(kData + "/missing_vehicle.yaml");
   EXPECT_NE(ErrorOf(kData + "/nope.yaml").find("nope.yaml: file not found"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace isim::scenarios
+
+namespace isim::scenarios {
+namespace {
+
+// A run's scenario sets the sampled values straight into the fields; it must be exactly the
+// scenario a YAML round trip of the resolved scenario with the values' exact text gives (the
+// way the campaign's paths are defined).
+TEST(Campaign, RunScenarioEqualsTheResolvedYamlWithTheSampledValues) {
+  for (const std::string name : {"paper_balloon_15ms", "offset_sweep", "latency_sweep", "moving_target", "wind_gusts"}) {
+    const std::string path = std::string(ISIM_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+    const YAML::Node root = LoadYamlNode(path);
+    const Scenario base = LoadScenarioFromNode(root, path);
+    const CampaignSpec c = LoadCampaign(root, path, base);
+    ASSERT_FALSE(c.vary.empty()) << name;
+    for (int i = 0; i < std::min(c.total_runs(), 25); ++i) {
+      const RunSpec r = PlanRun(c, i);
+      YAML::Node doc = YAML::Load(ResolvedScenarioYaml(base));
+      for (std::size_t k = 0; k < c.vary.size(); ++k) {
+        // Walk the dotted path with [i] indices and write the exact text.
+        YAML::Node cur;
+        cur.reset(doc);
+        std::stringstream ss(c.vary[k].path);
+        std::string part;
+        while (std::getline(ss, part, '.')) {
+          const auto lb = part.find('[');
+          YAML::Node next = cur[part.substr(0, lb)];
+          cur.reset(next);
+          if (lb != std::string::npos) {
+            YAML::Node el = cur[std::stoi(part.substr(lb + 1))];
+            cur.reset(el);
+          }
+        }
+        cur = ExactNumber(r.values[k]);
+      }
+      const Scenario via_yaml = LoadScenarioFromNode(doc, path);
+      // All but the provenance comment (the YAML round trip has the vehicle inline).
+      const std::string direct = ResolvedScenarioYaml(ScenarioForRun(base, c, r));
+      const std::string yaml = ResolvedScenarioYaml(via_yaml);
+      EXPECT_TRUE(direct.substr(direct.find('\n')) == yaml.substr(yaml.find('\n'))) << name << " run " << i;
+    }
+  }
+}
+
+// A sampled value outside its field's range is the run's error, naming the field.
+TEST(Campaign, SampledValueOutOfRangeNamesTheField) {
+  const std::string path = std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml";
+  const YAML::Node root = LoadYamlNode(path);
+  const Scenario base = LoadScenarioFromNode(root, path);
+  CampaignSpec c;
+  c.vary = {{"vehicle.mass_kg", "choice", {-1.0}}, {"rates.log_hz", "choice", {2.5}}};
+  try {
+    ScenarioForRun(base, c, PlanRun(c, 3));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("run 3: sampled values make the scenario invalid"), std::string::npos) << m;
+    EXPECT_NE(m.find("key 'vehicle.mass_kg': value -1 is out of range (0, inf]"), std::string::npos) << m;
+  }
+  c.vary = {{"rates.log_hz", "choice", {2.5}}};
+  try {
+    ScenarioForRun(base, c, PlanRun(c, 0));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'rates.log_hz': expected an integer, got '2.5'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

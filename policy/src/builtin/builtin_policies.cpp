@@ -143,7 +143,7 @@ std::unique_ptr<Policy> MakePaperNnPolicy(const PaperNnParams& p, const std::str
   }
   if (p.v_z_min_mps >= p.v_z_max_mps || p.c_z_min_m >= p.c_z_max_m)
     throw InputError("policy.params: the input clamp ranges must have min < max");
-  return std::make_unique<PaperNnPolicy>(p, method::LoadPolicyFile(path.string()));
+  return std::make_unique<PaperNnPolicy>(p, *method::LoadPolicyFileShared(path.string()));
 }
 
 std::unique_ptr<Policy> MakeIbvsPolicy(const IbvsParams& p) { return std::make_unique<IbvsPolicy>(p); }

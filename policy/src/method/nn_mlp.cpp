@@ -168,11 +168,66 @@ MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source) {
   return s;
 }
 
+struct MlpEvaluator::Fixed {
+  static constexpr int kIn = 3, kH = 16;
+  using Hidden = Eigen::Matrix<double, kH, 1>;
+  Eigen::Matrix<double, kH, kIn> W0;
+  Eigen::Matrix<double, kH, kH> W1, W2;
+  Eigen::Matrix<double, 1, kH> W3;
+  Hidden b0, b1, b2;
+  double b3 = 0, out_offset = 0, out_scale = 1;
+  Eigen::Matrix<double, kIn, 1> in_offset, in_scale;
+
+  // The shape this path serves, or nullptr.
+  static std::unique_ptr<Fixed> For(const MlpSpec& s) {
+    if (s.input_dim() != kIn || s.output_dim() != 1 || s.layers.size() != 4) return nullptr;
+    const auto& L = s.layers;
+    if (L[0].weight.rows() != kH || L[1].weight.rows() != kH || L[2].weight.rows() != kH) return nullptr;
+    auto f = std::make_unique<Fixed>();
+    f->W0 = L[0].weight;
+    f->W1 = L[1].weight;
+    f->W2 = L[2].weight;
+    f->W3 = L[3].weight;
+    f->b0 = L[0].bias;
+    f->b1 = L[1].bias;
+    f->b2 = L[2].bias;
+    f->b3 = L[3].bias(0);
+    f->in_offset = s.input_offset;
+    f->in_scale = s.input_scale;
+    f->out_offset = s.output_offset(0);
+    f->out_scale = s.output_scale(0);
+    return f;
+  }
+
+  double Eval(const double* x) const {
+    const Eigen::Matrix<double, kIn, 1> z0 =
+        (Eigen::Map<const Eigen::Matrix<double, kIn, 1>>(x) - in_offset).cwiseQuotient(in_scale);
+    Hidden z = W0 * z0 + b0;
+    TanhInPlace(z);
+    Hidden y = W1 * z + b1;
+    TanhInPlace(y);
+    z.noalias() = W2 * y;
+    z += b2;
+    TanhInPlace(z);
+    return out_offset + out_scale * ((W3 * z).value() + b3);
+  }
+};
+
 MlpEvaluator::MlpEvaluator(MlpSpec spec) : spec_(std::move(spec)) {
   ValidateMlpSpec(spec_, "MlpEvaluator");
   scratch_.resize(spec_.layers.size() + 1);
   scratch_[0].resize(spec_.input_dim());
   for (std::size_t l = 0; l < spec_.layers.size(); ++l) scratch_[l + 1].resize(spec_.layers[l].bias.size());
+  fixed_ = Fixed::For(spec_);
+}
+
+MlpEvaluator::~MlpEvaluator() = default;
+MlpEvaluator::MlpEvaluator(MlpEvaluator&&) noexcept = default;
+
+double MlpEvaluator::Eval1(const double* x) {
+  ISIM_CHECK(spec_.output_dim() == 1, "MlpEvaluator::Eval1: the network has more than one output");
+  if (fixed_) return fixed_->Eval(x);
+  return Eval(Eigen::Map<const Eigen::VectorXd>(x, spec_.input_dim()))(0);
 }
 
 Eigen::VectorXd MlpEvaluator::Eval(const Eigen::Ref<const Eigen::VectorXd>& x) {

@@ -1,5 +1,8 @@
 // Policy-file parsing (isim_nn: Eigen + nlohmann_json only).
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "isim/policy/method/policy_file.hpp"
@@ -53,6 +56,28 @@ PolicyFile LoadPolicyFile(const std::string& path) {
   return ParsePolicyFile(doc, path);
 }
 
+std::shared_ptr<const PolicyFile> LoadPolicyFileShared(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p = fs::absolute(path, ec).lexically_normal();
+  const auto size = fs::file_size(p, ec);
+  const auto mtime = ec ? fs::file_time_type{} : fs::last_write_time(p, ec);
+  if (ec) return std::make_shared<const PolicyFile>(LoadPolicyFile(path));  // reports the problem
+  struct Entry {
+    std::uintmax_t size;
+    fs::file_time_type mtime;
+    std::shared_ptr<const PolicyFile> file;
+  };
+  static std::mutex mu;
+  static std::map<std::string, Entry> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(p.string());
+  if (it != cache.end() && it->second.size == size && it->second.mtime == mtime) return it->second.file;
+  auto file = std::make_shared<const PolicyFile>(LoadPolicyFile(path));
+  cache[p.string()] = Entry{size, mtime, file};
+  return file;
+}
+
 nlohmann::json PolicyFileToJson(const PolicyFile& f) {
   nlohmann::json doc;
   doc["format"] = kPolicyFileFormat;
@@ -80,10 +105,10 @@ IbvsNetworkPolicy::IbvsNetworkPolicy(const PolicyFile& file)
 
 Eigen::Vector2d IbvsNetworkPolicy::Command(double pbar_x, double pbar_y, double v_z_mps,
                                            double c_z_m) {
-  in_ << pbar_x, v_z_mps, c_z_m;
-  const double vx = x_.Eval(in_)(0);
-  in_(0) = pbar_y;
-  const double vy = y_.Eval(in_)(0);
+  double in[3] = {pbar_x, v_z_mps, c_z_m};
+  const double vx = x_.Eval1(in);
+  in[0] = pbar_y;
+  const double vy = y_.Eval1(in);
   return {vx, vy};
 }
 

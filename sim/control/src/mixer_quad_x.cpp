@@ -50,6 +50,8 @@ double DesaturationGain(const Vec4& u, const Vec4& vec, double lo, double hi) {
 // One desaturation step along vec: a full-gain pass, then a half-gain pass for what remains.
 // reduce_only (thrust): never move along +vec, i.e. never add thrust.
 void Desaturate(Vec4* u, const Vec4& vec, double lo, double hi, bool reduce_only) {
+  // Nothing outside [lo, hi]: both passes' gains are 0 (the common case in flight).
+  if (u->minCoeff() >= lo && u->maxCoeff() <= hi) return;
   for (double scale : {1.0, 0.5}) {
     const double gain = scale * DesaturationGain(*u, vec, lo, hi);
     if (reduce_only && gain > 0.0) return;

@@ -220,6 +220,11 @@ Scenario LoadScenario(const std::string& path);
 // The same from a parsed document; `path` names it in errors and anchors relative paths.
 Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path);
 
+// The checks across fields that follow reading (command times, thrust limits, camera, scene,
+// whole-hertz camera rate, a vehicle that can lift itself); `root`, when given, locates errors
+// in the file. Throws InputError.
+void ValidateScenario(const Scenario& s, const YAML::Node& root = YAML::Node());
+
 // The scenario with every default written out and the vehicle inline; LoadScenario reads it
 // back to the same Scenario.
 std::string ResolvedScenarioYaml(const Scenario& s);

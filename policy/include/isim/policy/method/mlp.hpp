@@ -8,6 +8,7 @@
 // No LibTorch here: this runs on the simulator's hot path (isim_nn).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,21 +44,29 @@ void ValidateMlpSpec(const MlpSpec& spec, const std::string& source);
 nlohmann::json MlpSpecToJson(const MlpSpec& spec);
 MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source);
 
-// Evaluates an MlpSpec with Eigen. Holds scratch space, so one instance per thread.
+// Evaluates an MlpSpec with Eigen. Holds scratch space, so one instance per thread. The
+// paper's architecture (3 inputs, three hidden layers of 16, 1 output) has a fixed-size path
+// for single evaluations (Eval1): no heap, no dynamic loops.
 class MlpEvaluator {
  public:
   explicit MlpEvaluator(MlpSpec spec);
+  ~MlpEvaluator();
+  MlpEvaluator(MlpEvaluator&&) noexcept;
 
   const MlpSpec& spec() const { return spec_; }
 
   // One input vector (input_dim) -> output vector (output_dim), physical units.
   Eigen::VectorXd Eval(const Eigen::Ref<const Eigen::VectorXd>& x);
+  // A network with one output: x holds input_dim values. Allocation-free.
+  double Eval1(const double* x);
   // Columns are samples: inputs (input_dim x N) -> outputs (output_dim x N).
   Eigen::MatrixXd EvalBatch(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
 
  private:
+  struct Fixed;  // the paper's 3-16-16-16-1 shape in fixed-size matrices
   MlpSpec spec_;
   std::vector<Eigen::VectorXd> scratch_;
+  std::unique_ptr<Fixed> fixed_;
 };
 
 }  // namespace isim::policy::method

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +39,9 @@ struct PolicyFile {
 PolicyFile ParsePolicyFile(const nlohmann::json& doc, const std::string& source);
 // Reads and parses a file; throws isim::InputError when missing, malformed or invalid.
 PolicyFile LoadPolicyFile(const std::string& path);
+// The same, parsed once per process for a given file (path, size and modification time): the
+// runs of a campaign share it. Thread-safe.
+std::shared_ptr<const PolicyFile> LoadPolicyFileShared(const std::string& path);
 // The JSON document for a PolicyFile (inverse of ParsePolicyFile).
 nlohmann::json PolicyFileToJson(const PolicyFile& file);
 // Canonical text of a policy document: 1-space indent, newline-terminated, byte-stable.
@@ -54,7 +58,6 @@ class IbvsNetworkPolicy {
 
  private:
   MlpEvaluator x_, y_;
-  Eigen::Vector3d in_;
 };
 
 }  // namespace isim::policy::method
