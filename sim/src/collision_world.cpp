@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <vector>
@@ -131,10 +132,26 @@ struct CollisionWorld::Impl {
   std::vector<std::pair<Eigen::Vector3d, double>> bounds;
   std::unique_ptr<BtWorld> target;  // the target sphere at the origin; swept in relative coordinates
 
+  // Free space around the last point checked: no obstacle within `clear_radius` of `clear_at`
+  // (so a segment inside that ball touches nothing; the triangle inequality, no square roots
+  // per obstacle until the vehicle leaves it).
+  mutable Eigen::Vector3d clear_at = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  mutable double clear_radius = -1.0;
+
   bool MayTouch(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
     constexpr double kSlack = 0.01;  // m: Bullet's 1 mm margins and round-off
-    for (const auto& [c, r] : bounds)
-      if (SegmentDistance(a, b, c) <= r + vehicle_radius + kSlack) return true;
+    if (bounds.empty()) return false;
+    const double r2 = clear_radius * clear_radius;
+    if (clear_radius > 0 && (a - clear_at).squaredNorm() < r2 && (b - clear_at).squaredNorm() < r2) return false;
+    double clearance = std::numeric_limits<double>::infinity();
+    for (const auto& [c, r] : bounds) {
+      const double gap = SegmentDistance(a, b, c) - (r + vehicle_radius + kSlack);
+      if (gap <= 0) return true;
+      clearance = std::min(clearance, gap);
+    }
+    // The segment is clear by `clearance`: so is the ball of that radius around its start.
+    clear_at = a;
+    clear_radius = clearance;
     return false;
   }
 };

@@ -30,6 +30,9 @@ class CvodeIntegrator final : public Integrator {
     out_ = N_VNew_Serial(kRigidSize, ctx_);
     atol_ = N_VNew_Serial(kRigidSize, ctx_);
     ISIM_CHECK(y_ != nullptr && out_ != nullptr && atol_ != nullptr, "N_VNew_Serial failed");
+    // Fused vector operations (one pass for CVODE's linear combinations); CVODE's own vectors
+    // are clones of y_ and inherit it.
+    N_VEnableFusedOps_Serial(y_, SUNTRUE);
     N_VConst(0.0, y_);
     if (cfg_.reference) cfg_.cvode_method = "bdf";
     const double scale = cfg_.reference ? 1e-4 : 1.0;

@@ -120,6 +120,39 @@ TEST(Batch, JobsOneAndTwoGiveIdenticalRunsCsv) {
   EXPECT_TRUE(fs::exists(a + "/scenario.resolved.yaml"));
 }
 
+// What is recorded never changes what is simulated: the paper campaign with its log at 37 Hz
+// and at 1 Hz (no column of runs.csv describes the log) gives the same runs.csv, summary and
+// traces as at the default 100 Hz.
+TEST(Batch, LogRateDoesNotChangeTheRuns) {
+  const std::string ref = Fresh("log100");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 6 --jobs 2 --no-progress --out " + ref), 0);
+  const std::string text = Slurp(kPaper);
+  ASSERT_EQ(text.find("\nrates:"), std::string::npos);
+  for (const int hz : {37, 1}) {
+    const std::string dir = Fresh("log" + std::to_string(hz));
+    const std::string sdir = Fresh("scn" + std::to_string(hz));
+    fs::create_directories(sdir);
+    const std::string scn = sdir + "/paper_log.yaml";
+    {
+      std::ofstream f(scn);
+      f << text << "\nrates: {log_hz: " << hz << "}\n";
+    }
+    const int rc = Cli("batch " + scn + " --runs 6 --jobs 2 --no-progress --out " + dir);
+    fs::remove(scn);
+    ASSERT_EQ(rc, 0);
+    EXPECT_EQ(Slurp(dir + "/runs.csv"), Slurp(ref + "/runs.csv")) << hz << " Hz";
+    for (int r = 0; r < 6; ++r) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/traces/run_%05d.csv", r);
+      EXPECT_EQ(Slurp(dir + name), Slurp(ref + name)) << hz << " Hz, run " << r;
+    }
+    auto a = nlohmann::json::parse(Slurp(dir + "/summary.json")), b = nlohmann::json::parse(Slurp(ref + "/summary.json"));
+    a.erase("scenario_file");
+    b.erase("scenario_file");
+    EXPECT_EQ(a, b) << hz << " Hz";
+  }
+}
+
 TEST(Batch, ResumeAfterInterruptionGivesTheSameRunsCsv) {
   const std::string full = Fresh("full"), cut = Fresh("cut");
   ASSERT_EQ(Cli("batch " + kPaper + " --runs 8 --jobs 2 --no-progress --out " + full), 0);
