@@ -10,7 +10,11 @@ TargetMotion::TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p
                            std::uint64_t seed)
     : c_(c), p0_(p0), axis_(c.weave_axis_ned.norm() > 0 ? c.weave_axis_ned.normalized()
                                                         : Eigen::Vector3d(0, 1, 0)) {
-  if (c_.type != "random_walk") return;
+  kind_ = c_.type == "static" ? Kind::kStatic
+          : c_.type == "constant_velocity" ? Kind::kConstantVelocity
+          : c_.type == "weave" ? Kind::kWeave
+                               : Kind::kRandomWalk;
+  if (kind_ != Kind::kRandomWalk) return;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   const double dt = c_.random_walk_step_s;
@@ -26,9 +30,9 @@ TargetMotion::TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p
 }
 
 Eigen::Vector3d TargetMotion::Position(double t) const {
-  if (c_.type == "static") return p0_;
-  if (c_.type == "constant_velocity") return p0_ + c_.velocity_ned_mps * t;
-  if (c_.type == "weave")
+  if (kind_ == Kind::kStatic) return p0_;
+  if (kind_ == Kind::kConstantVelocity) return p0_ + c_.velocity_ned_mps * t;
+  if (kind_ == Kind::kWeave)
     return p0_ + c_.velocity_ned_mps * t +
            axis_ * c_.weave_amplitude_m * std::sin(2 * M_PI * c_.weave_frequency_hz * t);
   // Random walk: velocity constant within each step.
@@ -39,9 +43,9 @@ Eigen::Vector3d TargetMotion::Position(double t) const {
 }
 
 Eigen::Vector3d TargetMotion::Velocity(double t) const {
-  if (c_.type == "static") return Eigen::Vector3d::Zero();
-  if (c_.type == "constant_velocity") return c_.velocity_ned_mps;
-  if (c_.type == "weave")
+  if (kind_ == Kind::kStatic) return Eigen::Vector3d::Zero();
+  if (kind_ == Kind::kConstantVelocity) return c_.velocity_ned_mps;
+  if (kind_ == Kind::kWeave)
     return c_.velocity_ned_mps + axis_ * c_.weave_amplitude_m * 2 * M_PI * c_.weave_frequency_hz *
                                      std::cos(2 * M_PI * c_.weave_frequency_hz * t);
   const int last = static_cast<int>(knots_v_.size()) - 1;

@@ -46,7 +46,9 @@ class TargetMotion {
   Eigen::Vector3d Velocity(double t_s) const;
 
  private:
+  enum class Kind { kStatic, kConstantVelocity, kWeave, kRandomWalk };
   TargetMotionConfig c_;
+  Kind kind_ = Kind::kStatic;  // c_.type, decided once (Position runs every tick)
   Eigen::Vector3d p0_, axis_;
   std::vector<Eigen::Vector3d> knots_p_, knots_v_;  // random walk
 };
