@@ -93,16 +93,24 @@ double Tilt(const Eigen::Quaterniond& q) {
   return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
 }
 
+// A state at rest with the rotors at the cascade's hover thrust, and a zero-velocity setpoint
+// with the given yaw and yaw rate.
+ToyState AtHover(Px4Cascade* c, double yaw_rad, double yaw_rate_radps = kNaN) {
+  ToyState s;
+  s.rotor.fill(c->params().MPC_THR_HOVER);
+  OffboardSetpoint sp;
+  sp.v_W_mps.setZero();
+  sp.yaw_rad = yaw_rad;
+  sp.yaw_rate_radps = yaw_rate_radps;
+  c->SetOffboardSetpoint(sp);
+  return s;
+}
+
 // Starting at rest at hover thrust, a zero setpoint keeps the vehicle still and level.
 TEST(Px4ClosedLoop, HoverIsEquilibrium) {
   const ToyVehicle veh;
   Px4Cascade c(VehicleParams(veh));
-  ToyState s;
-  s.rotor.fill(c.params().MPC_THR_HOVER);
-  OffboardSetpoint sp;
-  sp.v_W_mps.setZero();
-  sp.yaw_rad = 0.0;
-  c.SetOffboardSetpoint(sp);
+  ToyState s = AtHover(&c, 0.0);
   double max_speed = 0.0, max_tilt = 0.0;
   Fly(&c, veh, &s, 3.0, [&](double, const ToyState& st) {
     max_speed = std::max(max_speed, st.v_W.norm());
@@ -157,24 +165,13 @@ TEST(Px4ClosedLoop, YawSetpointAndYawRate) {
   const ToyVehicle veh;
   {
     Px4Cascade c(VehicleParams(veh));
-    ToyState s;
-    s.rotor.fill(c.params().MPC_THR_HOVER);
-    OffboardSetpoint sp;
-    sp.v_W_mps.setZero();
-    sp.yaw_rad = 1.0;
-    c.SetOffboardSetpoint(sp);
+    ToyState s = AtHover(&c, 1.0);
     Fly(&c, veh, &s, 5.0, [](double, const ToyState&) {});
     EXPECT_NEAR(detail::YawOf(s.q_WB), 1.0, 0.01);
   }
   {
     Px4Cascade c(VehicleParams(veh));
-    ToyState s;
-    s.rotor.fill(c.params().MPC_THR_HOVER);
-    OffboardSetpoint sp;
-    sp.v_W_mps.setZero();
-    sp.yaw_rad = kNaN;
-    sp.yaw_rate_radps = 0.5;
-    c.SetOffboardSetpoint(sp);
+    ToyState s = AtHover(&c, kNaN, 0.5);
     Fly(&c, veh, &s, 2.0, [](double, const ToyState&) {});
     EXPECT_NEAR(s.w_B.z(), 0.5, 0.05);
     EXPECT_NEAR(detail::YawOf(s.q_WB), 1.0, 0.1);  // ~0.5 rad/s * 2 s, minus spin-up lag
