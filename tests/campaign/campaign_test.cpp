@@ -120,6 +120,31 @@ TEST(Batch, JobsOneAndTwoGiveIdenticalRunsCsv) {
   EXPECT_TRUE(fs::exists(a + "/scenario.resolved.yaml"));
 }
 
+// The miss distances of 20 runs of the paper campaign: the default integrator (RK4) and CVODE's
+// default tolerances agree with the tight CVODE-BDF reference within 1 mm.
+TEST(Campaign, MissDistancesAgreeWithTheTightReference) {
+  const YAML::Node root = LoadYamlNode(kPaper);
+  Scenario base = scenarios::LoadScenarioFromNode(root, kPaper);
+  const CampaignSpec c = LoadCampaign(root, kPaper, base);
+  ASSERT_EQ(base.integrator.type, "rk4");
+  Scenario ref = base, cv = base;
+  ref.integrator = sim::IntegratorConfig::Reference();
+  cv.integrator.type = "cvode";
+  double worst_rk4 = 0, worst_cv = 0;
+  for (int i = 0; i < 20; ++i) {
+    const RunSpec r = PlanRun(c, i);
+    const RunRecord a = FlyRun(base, c, r), b = FlyRun(ref, c, r), d = FlyRun(cv, c, r);
+    ASSERT_TRUE(a.intercept.measured && b.intercept.measured && d.intercept.measured) << a.message << b.message;
+    EXPECT_EQ(a.termination, b.termination) << "run " << i;
+    worst_rk4 = std::max(worst_rk4, std::abs(a.intercept.miss_distance_m - b.intercept.miss_distance_m));
+    worst_cv = std::max(worst_cv, std::abs(d.intercept.miss_distance_m - b.intercept.miss_distance_m));
+  }
+  EXPECT_LT(worst_rk4, 1e-3);
+  EXPECT_LT(worst_cv, 1e-3);
+  RecordProperty("rk4_worst_miss_difference_m", std::to_string(worst_rk4));
+  RecordProperty("cvode_worst_miss_difference_m", std::to_string(worst_cv));
+}
+
 // What is recorded never changes what is simulated: the paper campaign with its log at 37 Hz
 // and at 1 Hz (no column of runs.csv describes the log) gives the same runs.csv, summary and
 // traces as at the default 100 Hz.

@@ -1,5 +1,6 @@
 // Acceptance on the shipped velocity_step scenario: the paper's vehicle under the PX4-like
 // cascade with PX4 defaults tracks hover -> 15 m/s -> yaw-rate step.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -94,6 +95,32 @@ TEST_F(VelocityStep, YawRateTracksItsStep) {
   EXPECT_LT(peak, 2.0 * target);  // overshoot bounded
   // And it stops again after the step ends.
   EXPECT_NEAR(S().back().state.w_B_radps.norm(), 0.0, 0.02);
+}
+
+// The default integrator (RK4) and CVODE's default tolerances within 1 mm and 1e-4 rad of the
+// tight CVODE-BDF reference at every logged sample of the whole 24 s velocity_step.
+TEST_F(VelocityStep, DefaultIntegratorsAgreeWithTheTightReference) {
+  Scenario ref = *scenario_;
+  ref.integrator = sim::IntegratorConfig::Reference();
+  TrajectoryRecorder r;
+  FlyScenario(ref, &r);
+  Scenario cv = *scenario_;
+  cv.integrator.type = "cvode";
+  TrajectoryRecorder c;
+  FlyScenario(cv, &c);
+  ASSERT_EQ(scenario_->integrator.type, "rk4");
+  for (const TrajectoryRecorder* a : {rec_, &c}) {
+    ASSERT_EQ(a->samples.size(), r.samples.size());
+    double dp = 0, dq = 0;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      dp = std::max(dp, (a->samples[i].state.p_W_m - r.samples[i].state.p_W_m).norm());
+      dq = std::max(dq, a->samples[i].state.q_WB.angularDistance(r.samples[i].state.q_WB));
+    }
+    EXPECT_LT(dp, 1e-3) << (a == rec_ ? "rk4" : "cvode");
+    EXPECT_LT(dq, 1e-4) << (a == rec_ ? "rk4" : "cvode");
+    ::testing::Test::RecordProperty(a == rec_ ? "rk4_max_position_error_m" : "cvode_max_position_error_m",
+                                    std::to_string(dp));
+  }
 }
 
 }  // namespace
