@@ -3,6 +3,7 @@
 #include "isim/scenarios/campaign_spec.hpp"
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <type_traits>
 #include <random>
@@ -99,6 +100,9 @@ class PathSetter {
   void SetInteger(I* v, const Bounds& b) {
     if (!(value_ == std::floor(value_)) || std::abs(value_) > 9.0e15 || (std::is_unsigned_v<I> && value_ < 0))
       Fail("expected an integer, got '" + ExactNumber(value_) + "'");
+    if (value_ < static_cast<double>(std::numeric_limits<I>::lowest()) ||
+        value_ > static_cast<double>(std::numeric_limits<I>::max()))
+      Fail("value " + ExactNumber(value_) + " does not fit the field");
     CheckBounds(b);
     *v = static_cast<I>(value_);
     found_ = true;
@@ -114,9 +118,14 @@ class PathSetter {
   template <class T>
   void Leaf(T*, const Bounds&) {}  // not a number: not found
   // A struct: the rest of the path inside it.
+  template <class T, class = void>
+  struct HasSerialize : std::false_type {};
+  template <class T>
+  struct HasSerialize<T, std::void_t<decltype(std::declval<T&>().Serialize(static_cast<PathSetter*>(nullptr)))>>
+      : std::true_type {};
   template <class T>
   void Descend(T* v) {
-    if constexpr (std::is_class_v<T>) {
+    if constexpr (HasSerialize<T>::value) {
       PathSetter inner(segs_, depth_ + 1, value_, where_);
       found_ = inner.Into(v);
     }

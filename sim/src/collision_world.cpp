@@ -162,6 +162,7 @@ CollisionWorld::~CollisionWorld() = default;
 void CollisionWorld::AddSphere(const std::string& name, const Eigen::Vector3d& centre_W_m, double radius_m) {
   impl_->obstacles.Add(name, std::make_unique<btSphereShape>(radius_m), At(centre_W_m));
   impl_->bounds.emplace_back(centre_W_m, radius_m);
+  impl_->clear_radius = -1.0;  // a new obstacle: the free ball is unknown
 }
 
 void CollisionWorld::AddCylinder(const std::string& name, const Eigen::Vector3d& base_W_m, double radius_m,
@@ -170,6 +171,7 @@ void CollisionWorld::AddCylinder(const std::string& name, const Eigen::Vector3d&
   impl_->obstacles.Add(name, std::make_unique<btCylinderShapeZ>(btVector3(radius_m, radius_m, height_m / 2)),
                        At(base_W_m - Eigen::Vector3d(0, 0, height_m / 2)));
   impl_->bounds.emplace_back(base_W_m - Eigen::Vector3d(0, 0, height_m / 2), std::hypot(radius_m, height_m / 2));
+  impl_->clear_radius = -1.0;
 }
 
 void CollisionWorld::AddCone(const std::string& name, const Eigen::Vector3d& base_W_m, double radius_m,
@@ -179,6 +181,7 @@ void CollisionWorld::AddCone(const std::string& name, const Eigen::Vector3d& bas
   pose.setRotation(btQuaternion(btVector3(1, 0, 0), SIMD_PI));
   impl_->obstacles.Add(name, std::make_unique<btConeShapeZ>(radius_m, height_m), pose);
   impl_->bounds.emplace_back(base_W_m - Eigen::Vector3d(0, 0, height_m / 2), std::hypot(radius_m, height_m / 2));
+  impl_->clear_radius = -1.0;
 }
 
 void CollisionWorld::SetTarget(double radius_m) {

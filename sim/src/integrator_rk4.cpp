@@ -59,10 +59,11 @@ class Rk4Integrator final : public Integrator {
       for (int i = 0; i < 4; ++i) x_[kRotor + i] = r_end[i];
       Normalise(x_);
       t_ = t1;
-      if (!std::isfinite(x_[kPos + 2])) {
-        error_ = "non-finite state";
-        return AdvanceStatus::kFailure;
-      }
+      for (int i = 0; i < kN; ++i)
+        if (!std::isfinite(x_[i])) {
+          error_ = "non-finite state";
+          return AdvanceStatus::kFailure;
+        }
     }
     return AdvanceStatus::kOk;
   }

@@ -80,7 +80,10 @@ class ClosedLoop {
     std::int64_t k = 0;
     NoteTilt(state_);
     for (;;) {
-      if (Tick(k, state_)) return res_;
+      if (auto stop = Tick(k, state_)) {
+        End(stop->reason, stop->message, Time(k), state_);
+        return res_;
+      }
       if (k >= n_ticks_) return Finish("completed", "", Time(k));
       // The input grid: the next rate tick (or the end). Everything between reads the state
       // from the integrator's dense output; nothing there changes the integration.
@@ -93,15 +96,15 @@ class ClosedLoop {
  private:
   double Time(std::int64_t k) const { return static_cast<double>(k) / base_; }
 
-  // The work of base tick k at state x, top to bottom; true when the run ended.
-  bool Tick(std::int64_t k, const PlantState& x) {
+  // The work of base tick k at state x, top to bottom; a reason to end the run there.
+  std::optional<Termination> Tick(std::int64_t k, const PlantState& x) {
     const double t = Time(k);
     TickContext ctx{k, t, &x, &ctrl_, landed_};
     // 1. Observers (sensors, collision, metrics), each at its rate.
     for (std::size_t i = 0; i < observers_.size(); ++i) {
       if (!obs_[i].Due(k)) continue;
       obs_[i].Done();
-      if (auto stop = observers_[i]->Tick(ctx)) return End(stop->reason, stop->message, t, x);
+      if (auto stop = observers_[i]->Tick(ctx)) return stop;
     }
     // 2. Command source -> offboard setpoint.
     if (cmd_.Due(k)) {
@@ -109,7 +112,7 @@ class ClosedLoop {
       if (commands_) {
         std::optional<Termination> stop;
         const control::OffboardSetpoint sp = commands_->Command(ctx, &stop);
-        if (stop) return End(stop->reason, stop->message, t, x);
+        if (stop) return stop;
         ctrl_.SetOffboardSetpoint(sp);
       }
     }
@@ -146,7 +149,7 @@ class ClosedLoop {
       s.landed = landed_;
       sink_->Append(s);
     }
-    return false;
+    return std::nullopt;
   }
 
   // Integrates from base tick k0 (the state there is state_) to k1 with the rotor commands and
@@ -186,9 +189,18 @@ class ClosedLoop {
         return End(finite ? "integrator_failure" : "non_finite_state", integ_->last_error(), integ_->time(),
                    PlantState::Unpack(integ_->state()));
       }
-      // The inner ticks the interval reached, in order; any of them may end the run.
-      for (int i = 0; i < filled; ++i, ++done)
-        if (Tick(inner_k_[done], PlantState::Unpack(inner_x_.data() + done * kStateSize))) return true;
+      // The inner ticks the interval reached, in order; any of them may end the run. Then the
+      // observers' checks of the interval up to that tick come first (a hit before a policy
+      // error is a hit).
+      for (int i = 0; i < filled; ++i, ++done) {
+        const PlantState x = PlantState::Unpack(inner_x_.data() + done * kStateSize);
+        if (auto stop = Tick(inner_k_[done], x)) {
+          const double tk = Time(inner_k_[done]);
+          for (auto* o : observers_)
+            if (auto first = o->AfterInterval(t0, before, tk, x)) return End(first->reason, first->message, tk, x);
+          return End(stop->reason, stop->message, tk, x);
+        }
+      }
       if (st == AdvanceStatus::kGroundContact) {
         PlantState c = PlantState::Unpack(integ_->state());
         const double speed = c.v_W_mps.norm();
@@ -205,8 +217,13 @@ class ClosedLoop {
                  PlantState::Unpack(integ_->state()));
     state_ = PlantState::Unpack(integ_->state());
     NoteTilt(state_);
-    // Lift-off: the vehicle rose off the ground by its own thrust.
-    if (landed_ && state_.p_W_m.z() < ground_d_ - 1e-6) landed_ = false;
+    // Lift-off: the vehicle rose off the ground by its own thrust. The right-hand side changes
+    // form there (the landed clamps go), so the integrator restarts (CVODE drops its history).
+    if (landed_ && state_.p_W_m.z() < ground_d_ - 1e-6) {
+      landed_ = false;
+      state_.Pack(x_);
+      integ_->Reset(t1, x_);
+    }
     for (auto* o : observers_)
       if (auto stop = o->AfterInterval(t0, before, t1, state_)) return End(stop->reason, stop->message, t1, state_);
     return false;
@@ -217,6 +234,7 @@ class ClosedLoop {
 
   bool End(const std::string& reason, const std::string& msg, double t, const PlantState& x) {
     state_ = x;
+    NoteTilt(x);
     Finish(reason, msg, t);
     return true;
   }

@@ -155,6 +155,40 @@ TEST(Runner, LogRateAndObserversDoNotChangeThePhysics) {
   }
 }
 
+// A run stopped at a tick between rate ticks (here the 30 Hz command source at t = 16/30 s)
+// first gives the observers the interval up to that tick: a contact there wins.
+TEST(Runner, ObserversCheckTheIntervalBeforeAStopBetweenRateTicks) {
+  class StopAt final : public CommandSource {
+   public:
+    control::OffboardSetpoint Command(const TickContext& ctx, std::optional<Termination>* stop) override {
+      if (ctx.t_s > 0.51) *stop = Termination{"policy_error", "stop"};
+      return control::OffboardSetpoint{};
+    }
+  };
+  // "Contact" once an interval reaches t = 0.533 s: inside [426/800, 16/30] only.
+  class ContactAt final : public RunObserver {
+   public:
+    int rate_hz() const override { return 1; }
+    std::optional<Termination> Tick(const TickContext&) override { return std::nullopt; }
+    std::optional<Termination> AfterInterval(double, const PlantState&, double t1, const PlantState&) override {
+      if (t1 >= 0.533) return Termination{"hit", "contact"};
+      return std::nullopt;
+    }
+  };
+  const VehicleParams v;
+  RunConfig cfg;
+  cfg.duration_s = 1.0;
+  StopAt stop;
+  ContactAt contact;
+  const RunResult r = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -10}, 0), &stop, {&contact}, nullptr);
+  EXPECT_EQ(r.termination, "hit") << r.message;
+  EXPECT_DOUBLE_EQ(r.t_end_s, 16.0 / 30.0);
+  // Without the contact, the stop is the command source's, at the same tick.
+  const RunResult r2 = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -10}, 0), &stop, {}, nullptr);
+  EXPECT_EQ(r2.termination, "policy_error");
+  EXPECT_DOUBLE_EQ(r2.t_end_s, 16.0 / 30.0);
+}
+
 TEST(Runner, FastGroundContactIsACrash) {
   const VehicleParams v;
   RunConfig cfg;

@@ -56,7 +56,7 @@ struct RunConfig {
   LoopRates rates;
   IntegratorConfig integrator;
   Eigen::Vector3d wind_W_mps = Eigen::Vector3d::Zero();  // constant wind, NED
-  // Time-varying wind (gusts), sampled at every tick and held over the interval; when set it
+  // Time-varying wind (gusts), sampled at every rate tick and held until the next; when set it
   // replaces wind_W_mps.
   std::function<Eigen::Vector3d(double)> wind_at;
   GroundConfig ground;
