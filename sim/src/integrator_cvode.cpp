@@ -2,7 +2,7 @@
 // context, vectors, matrix and solvers; the rotor commands held with CVodeSetStopTime at every
 // input change, the rotor states in closed form inside the right-hand side (so it is continuous
 // there and CVODE keeps its history: no restart); per-component tolerances; ground contact by
-// CVODE's root finder; dense output by CVode in CV_NORMAL mode.
+// CVODE's root finder; dense output from CVodeGetDky after each internal step (CV_ONE_STEP).
 #include <algorithm>
 #include <cmath>
 #include <cstring>

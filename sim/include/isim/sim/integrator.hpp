@@ -13,9 +13,9 @@
 //   cvode SUNDIALS CVODE (Adams-Moulton with fixed-point iteration, or BDF with Newton), the
 //         adaptive reference: per-component tolerances, stop time at every input change and no
 //         restart there (the right-hand side is continuous); re-initialised only by Reset (a
-//         ground contact, an external change of the state). Ground contact by its root finder.
-//         Dense output: CVODE's interpolant (CVode in CV_NORMAL mode), which leaves its steps
-//         as they are. `reference: true` selects BDF at rtol 1e-11 with tiny atol (the tests'
+//         ground contact, a lift-off, an external change of the state). Ground contact by its
+//         root finder. One internal step at a time (CV_ONE_STEP); dense output is CVODE's
+//         interpolant after each step (CVodeGetDky), which leaves its steps as they are. `reference: true` selects BDF at rtol 1e-11 with tiny atol (the tests'
 //         reference solution).
 #pragma once
 
