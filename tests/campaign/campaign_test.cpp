@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../support/cli_runner.hpp"
 #include "isim/campaign/campaign.hpp"
 #include "isim/campaign/statistics.hpp"
 #include "isim/base/yaml_archive.hpp"
@@ -36,27 +37,14 @@ const std::string kCli = ISIM_CLI;
 const std::string kPaper = std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml";
 
 int Cli(const std::string& args, std::string* out = nullptr) {
-  FILE* p = popen((kCli + " " + args + " 2>&1").c_str(), "r");
-  std::string s;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) s.append(buf, n);
-  const int st = pclose(p);
-  if (out) *out = s;
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const auto r = isim::testing::RunCommand(kCli, args);
+  if (out) *out = r.output;
+  return r.code;
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using isim::testing::Slurp;
 
-std::string Fresh(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/isim_batch_" + name;
-  fs::remove_all(d);
-  return d;
-}
+std::string Fresh(const std::string& name) { return isim::testing::FreshPath("isim_batch_", name); }
 
 TEST(Wilson, MatchesKnownIntervals) {
   double lo, hi;

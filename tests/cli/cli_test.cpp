@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -16,33 +18,12 @@ const std::string kCli = ISIM_CLI;
 const std::string kData = ISIM_TEST_DATA;
 const std::string kShipped = std::string(ISIM_SOURCE_DIR) + "/scenarios/";
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
+using Outcome = isim::testing::CliOutcome;
+using isim::testing::Slurp;
 
-Outcome RunCli(const std::string& args) {
-  const std::string cmd = kCli + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Outcome RunCli(const std::string& args) { return isim::testing::RunCommand(kCli, args); }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string FreshDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/isim_cli_" + name;
-  fs::remove_all(d);
-  return d;
-}
+std::string FreshDir(const std::string& name) { return isim::testing::FreshPath("isim_cli_", name); }
 
 TEST(Cli, BadScenariosExitTwoAndWriteNothing) {
   const std::pair<const char*, const char*> cases[] = {
