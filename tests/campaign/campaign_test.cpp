@@ -133,12 +133,16 @@ TEST(Campaign, MissDistancesAgreeWithTheTightReference) {
   RecordProperty("cvode_worst_miss_difference_m", std::to_string(worst_cv));
 }
 
-// What is recorded never changes what is simulated: the paper campaign with its log at 37 Hz
-// and at 1 Hz (no column of runs.csv describes the log) gives the same runs.csv, summary and
-// traces as at the default 100 Hz.
+// What is recorded never changes what is simulated: the paper campaign without traces, and
+// with its log at 37 Hz and at 1 Hz (no column of runs.csv describes the log), gives the same
+// runs.csv (and traces and summary) as at the default 100 Hz with traces.
 TEST(Batch, LogRateDoesNotChangeTheRuns) {
   const std::string ref = Fresh("log100");
   ASSERT_EQ(Cli("batch " + kPaper + " --runs 6 --jobs 2 --no-progress --out " + ref), 0);
+  // Without traces: the same rows.
+  const std::string bare = Fresh("notraces");
+  ASSERT_EQ(Cli("batch " + kPaper + " --runs 6 --jobs 2 --no-progress --no-traces --out " + bare), 0);
+  EXPECT_EQ(Slurp(bare + "/runs.csv"), Slurp(ref + "/runs.csv"));
   const std::string text = Slurp(kPaper);
   ASSERT_EQ(text.find("\nrates:"), std::string::npos);
   for (const int hz : {37, 1}) {

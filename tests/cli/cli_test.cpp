@@ -79,4 +79,15 @@ TEST(Cli, SameScenarioGivesBitIdenticalTrajectory) {
   EXPECT_EQ(ca, Slurp(b + "/trajectory.csv"));
 }
 
+// Recording a video (the camera track kept, the run re-rendered afterwards) changes nothing
+// that was simulated: the same result.json, trajectory.csv and trace.csv as without it.
+TEST(Cli, VideoRecordingDoesNotChangeTheRun) {
+  const std::string plain = FreshDir("novideo"), video = FreshDir("video");
+  ASSERT_EQ(RunCli("fly " + kShipped + "paper_balloon_15ms.yaml --out " + plain).code, 0);
+  const Outcome r = RunCli("fly " + kShipped + "paper_balloon_15ms.yaml --out " + video + " --video " + video + "/run.mp4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(video + "/run.mp4"));
+  for (const char* f : {"/result.json", "/trajectory.csv", "/trace.csv"}) EXPECT_EQ(Slurp(video + f), Slurp(plain + f)) << f;
+}
+
 }  // namespace
