@@ -16,6 +16,7 @@
 #include "isim/policy/builtin.hpp"
 #include "isim/render/bench.hpp"
 #include "isim/base/atomic_file.hpp"
+#include "isim/base/stopwatch.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/campaign/campaign.hpp"
 #include "isim/flight/fly.hpp"
@@ -47,14 +48,10 @@ Measure Run(isim::scenarios::Scenario s, const std::string& integrator, int repe
   for (int i = 0; i < repeats; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     const isim::sim::RunResult r = isim::flight::FlyScenario(s, nullptr);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = isim::SecondsSince(t0);
     if (i == 0 || wall < best.wall_s) best = {r.t_end_s, wall, r.rate_ticks, r.rhs_evaluations, r.integrator_steps};
   }
   return best;
-}
-
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // One plant right-hand side alone (the rigid body, rotor states given), ns per call.
@@ -75,7 +72,7 @@ double RhsNanoseconds(const isim::scenarios::Scenario& s) {
     isim::sim::RigidBodyDynamics(model, xs, xs + isim::sim::kRotor, in, xd);
     sink += xd[isim::sim::kVel];
   }
-  const double ns = Seconds(t0) / n * 1e9;
+  const double ns = isim::SecondsSince(t0) / n * 1e9;
   return std::isfinite(sink) ? ns : std::nan("");
 }
 
@@ -90,7 +87,7 @@ double TickNanoseconds(const isim::scenarios::Scenario& s, int repeats) {
     isim::flight::FlyRecord rec{&traj, &icpt, &trace, nullptr};
     const auto t0 = std::chrono::steady_clock::now();
     const isim::sim::RunResult r = isim::flight::FlyScenario(s, 1, rec);
-    best = std::min(best, Seconds(t0) / static_cast<double>(r.rate_ticks) * 1e9);
+    best = std::min(best, isim::SecondsSince(t0) / static_cast<double>(r.rate_ticks) * 1e9);
   }
   return best;
 }
@@ -113,18 +110,18 @@ RunSetup RunSetupMilliseconds(const std::string& campaign_path, const std::strin
   for (int i = 0; i < n; ++i) {
     auto t = std::chrono::steady_clock::now();
     const sc::Scenario s = sc::ScenarioForRun(base, c, sc::PlanRun(c, i));
-    r.scenario_ms += Seconds(t);
+    r.scenario_ms += isim::SecondsSince(t);
     t = std::chrono::steady_clock::now();
     const isim::flight::RunWorld world = isim::flight::MakeRunWorld(s, i);
     isim::flight::InterceptObserver icpt(s, world);
     isim::flight::CameraObserver camera(s, world, i);
-    r.world_observers_ms += Seconds(t);
+    r.world_observers_ms += isim::SecondsSince(t);
     t = std::chrono::steady_clock::now();
     isim::flight::PolicyCommandSource cmd(s, world, isim::flight::MakePolicy(s), &camera, i);
-    r.policy_ms += Seconds(t);
+    r.policy_ms += isim::SecondsSince(t);
     t = std::chrono::steady_clock::now();
     isim::WriteFileAtomic(dir + "/trace.csv", isim::flight::PolicyTraceCsv(trace));
-    r.trace_ms += Seconds(t);
+    r.trace_ms += isim::SecondsSince(t);
   }
   for (double* v : {&r.scenario_ms, &r.world_observers_ms, &r.policy_ms, &r.trace_ms}) *v *= 1e3 / n;
   r.total_ms = r.scenario_ms + r.world_observers_ms + r.policy_ms + r.trace_ms;
@@ -141,7 +138,7 @@ double CampaignRunsPerSecond(const std::string& campaign_path, const std::string
   o.progress = false;
   const auto t0 = std::chrono::steady_clock::now();
   const isim::campaign::CampaignSummary sum = isim::campaign::RunBatch(o);
-  return sum.runs / Seconds(t0);
+  return sum.runs / isim::SecondsSince(t0);
 }
 
 isim::cli::Registrar reg{
@@ -222,7 +219,7 @@ isim::cli::Registrar reg{
             ob.p_bar = Eigen::Vector2d(-0.9 + 1.8 * (i % 997) / 997.0, 0.5 - (i % 613) / 613.0);
             sink += nn->Act(ob).v_G_mps.x();
           }
-          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double wall = isim::SecondsSince(t0);
           j["policy_ns_per_call_paper_nn"] = wall / n * 1e9;
           if (!std::isfinite(sink)) j["policy_ns_per_call_paper_nn"] = nullptr;
         }

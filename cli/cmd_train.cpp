@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.hpp"
+#include "isim/base/stopwatch.hpp"
 #include "isim/policy/method/paper_ibvs.hpp"
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/yaml_archive.hpp"
@@ -55,7 +56,7 @@ isim::cli::Registrar reg{
           isim::WriteFileAtomic((fs::path(o->datasets) / "dataset_y.csv").string(),
                              m::DatasetToCsv(out.dataset_y, "paper_ibvs_y"));
         }
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s = isim::SecondsSince(t0);
         if (!o->quiet) std::cerr << "train: wrote " << o->out << " in " << s << " s" << std::endl;
         return 0;
       };

@@ -1,5 +1,7 @@
 #include "progress_line.hpp"
 
+#include "isim/base/stopwatch.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,7 +16,7 @@ ProgressLine::ProgressLine(bool on, int total, std::size_t todo)
 
 void ProgressLine::Done(std::size_t k) {
   if (!on_ || !(tty_ || (k + 1) % std::max<std::size_t>(1, todo_ / 10) == 0 || k + 1 == todo_)) return;
-  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  const double el = SecondsSince(t0_);
   const double rate = (k + 1) / std::max(el, 1e-9);
   const double eta = (todo_ - k - 1) / rate;
   const int done = total_ - static_cast<int>(todo_ - k - 1);
