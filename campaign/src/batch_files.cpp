@@ -64,25 +64,11 @@ Previous ReadPrevious(const BatchOptions& o, const BatchInputs& in) {
                        " this scenario and campaign (changed scenario or vehicle file, --runs, seed or "
                        "distributions?); cannot resume, choose another --out");
     std::ifstream f(csv_path, std::ios::binary);
-    std::string line;
-    if (!std::getline(f, line) || line + "\n" != in.header)
-      throw InputError(csv_path + ": its columns differ from this scenario's; cannot resume");
-    const std::size_t columns = CsvSplit(line).size();
-    p.kept = in.header;
-    while (std::getline(f, line)) {
-      if (f.eof()) break;  // no newline: a row cut by the interruption, redone
-      const auto fields = CsvSplit(line);
-      if (fields.size() != columns) break;  // a damaged row: it and the rest are redone
-      int idx = -1;
-      try {
-        idx = std::stoi(fields.at(0));
-      } catch (...) {
-        break;
-      }
-      if (idx < 0 || idx >= total) break;
-      done[idx] = 1;
-      p.kept += line + "\n";
-    }
+    const std::string text{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+    if (!f.is_open() || f.bad()) throw InputError(csv_path + ": cannot read");
+    ResumeRows rows = ParseResumeRows(text, in.header, total, csv_path);
+    done = std::move(rows.done);
+    p.kept = std::move(rows.kept);
   }
   for (int i = 0; i < total; ++i)
     if (!done[i]) p.pending.push_back(i);

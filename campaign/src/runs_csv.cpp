@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include "isim/base/errors.hpp"
 
@@ -85,6 +87,13 @@ std::size_t RunsTable::Column(const std::string& name) const {
 RunsTable ReadRunsCsv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read (run the campaign first)");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw InputError(path + ": read error");
+  return ParseRunsCsv(text, path);
+}
+
+RunsTable ParseRunsCsv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   RunsTable t;
   t.path = path;
   std::string line;
@@ -95,6 +104,29 @@ RunsTable ReadRunsCsv(const std::string& path) {
     if (f.size() == t.columns.size()) t.rows.push_back(std::move(f));
   }
   return t;
+}
+
+ResumeRows ParseResumeRows(const std::string& text, const std::string& header, int total, const std::string& path) {
+  std::istringstream f(text);
+  std::string line;
+  if (!std::getline(f, line) || line + "\n" != header)
+    throw InputError(path + ": its columns differ from this scenario's; cannot resume");
+  const std::size_t columns = CsvSplit(line).size();
+  ResumeRows r;
+  r.done.assign(static_cast<std::size_t>(std::max(total, 0)), 0);
+  r.kept = header;
+  while (std::getline(f, line)) {
+    if (f.eof()) break;  // no newline: a row cut by the interruption, redone
+    const auto fields = CsvSplit(line);
+    if (fields.size() != columns) break;  // a damaged row: it and the rest are redone
+    const std::string& first = fields[0];
+    if (first.empty() || first.size() > 9 || first.find_first_not_of("0123456789") != std::string::npos) break;
+    const int idx = std::stoi(first);
+    if (idx >= total || r.done[static_cast<std::size_t>(idx)]) break;
+    r.done[static_cast<std::size_t>(idx)] = 1;
+    r.kept += line + "\n";
+  }
+  return r;
 }
 
 }  // namespace isim::campaign

@@ -30,5 +30,17 @@ struct RunsTable {
 };
 // Throws InputError naming the file if it cannot be read or is empty.
 RunsTable ReadRunsCsv(const std::string& path);
+// The same from the file's text; `path` names it in errors.
+RunsTable ParseRunsCsv(const std::string& text, const std::string& path);
+
+// What --resume keeps of a previous runs.csv: its complete rows, in file order, up to the first
+// row that is cut (no newline), damaged (another field count, a bad or out-of-range run index)
+// or a repeat of an earlier run; that row and all after it are redone.
+struct ResumeRows {
+  std::string kept;        // header + the kept rows
+  std::vector<char> done;  // done[i]: run i has a kept row (size `total`)
+};
+// Throws InputError naming `path` if the header is not `header` (another campaign's columns).
+ResumeRows ParseResumeRows(const std::string& text, const std::string& header, int total, const std::string& path);
 
 }  // namespace isim::campaign
