@@ -1,8 +1,9 @@
 # base/: the floor below everything: the three error tiers, config Bounds and the YAML/JSON
-# archives, seeds and portable random numbers, exact number formatting, atomic file output, units.
-# No physics, no GL, no CVODE.
+# archives, seeds and portable random numbers, exact number formatting, atomic file output (and
+# its test-only fault points), units. No physics, no GL, no CVODE.
 add_library(isim_base
   src/atomic_file.cpp
+  src/fault_point.cpp
   src/format.cpp
   src/random.cpp
   src/yaml_archive.cpp)

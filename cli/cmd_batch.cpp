@@ -24,7 +24,11 @@ isim::cli::Registrar reg{
           ->check(CLI::Range(1, 10000000));
       app->add_option("--jobs", o->jobs, "Worker threads, per MPI rank (default: the CPUs this process may use)")
           ->check(CLI::Range(1, 1024));
-      app->add_flag("--resume", o->resume, "Continue an interrupted campaign in DIR without redoing finished runs");
+      app->add_flag("--resume", o->resume,
+                    "Continue an interrupted (killed, crashed, out of disk space) campaign in DIR without redoing "
+                    "finished runs. A policy plug-in that crashes (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) takes "
+                    "the process down with it; the run it crashed in is named in DIR/crashes.log, and --resume "
+                    "gives that run a run_error row instead of flying it again");
       app->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress on stderr");
       app->add_flag("--no-traces", [o](std::int64_t) { o->traces = false; },
                     "Do not write DIR/traces/run_NNNNN.csv (the per-run policy traces the report draws)");

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
-#include <fstream>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <optional>
@@ -15,6 +15,7 @@
 #include "batch_files.hpp"
 #include "batch_messages.hpp"
 #include "campaign_summary.hpp"
+#include "crash_journal.hpp"
 #include "directory_lock.hpp"
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/errors.hpp"
@@ -35,32 +36,53 @@ std::vector<int> Share(const std::vector<int>& pending, int rank, int size) {
 }
 
 // Rank 0: writes every run to do in run order, its own (from `pool`) and those of the other
-// ranks (each rank's arrive in its order): the trace file, then the row (append + flush).
-void WriteRunsInOrder(const BatchOptions& o, const BatchInputs& in, const std::vector<int>& pending, RunPool& pool,
-                      BatchComm& comm, std::ofstream& csv) {
+// ranks (each rank's arrive in its order), and the rows of the runs the process died in before
+// (prev.crashed, flown by no rank): the trace file (written whole, then renamed into place),
+// then the row (one append). A failed write stops the batch with runs.csv ending in a whole row.
+void WriteRunsInOrder(const BatchOptions& o, const BatchInputs& in, const Previous& prev, RunPool& pool,
+                      BatchComm& comm, AppendFile& csv) {
+  const std::vector<int>& pending = prev.pending;
+  const auto& crashed = prev.crashed;
   const int size = comm.size();
-  ProgressLine progress(o.progress, in.c.total_runs(), pending.size());
-  for (std::size_t k = 0; k < pending.size(); ++k) {
+  const std::size_t todo = pending.size() + crashed.size();
+  ProgressLine progress(o.progress, in.c.total_runs(), todo);
+  std::size_t k = 0, c = 0;  // the next of pending, of crashed
+  for (std::size_t n = 0; n < todo; ++n) {
+    int run;
     std::string row, trace;
-    if (const int owner = static_cast<int>(k % size); owner == 0) {
+    if (c < crashed.size() && (k == pending.size() || crashed[c].first < pending[k])) {
+      run = crashed[c].first;
+      row = CsvRow(CrashedRunRecord(scenarios::PlanRun(in.c, run), crashed[c].second));
+      ++c;
+      // Its row says it has no trace: none from an earlier attempt may stay.
+      std::error_code ec;
+      std::filesystem::remove(TracePath(o.out_dir, run), ec);
+    } else if (const int owner = static_cast<int>(k % size); owner == 0) {
+      run = pending[k];
       RunRecord r = pool.Take(k / size);
       row = CsvRow(r);
       trace = std::move(r.trace_csv);
+      ++k;
     } else {
+      run = pending[k];
       const std::string msg = comm.Receive(owner);
       Unpacker u(msg);
       const long long index = u.Int();
-      ISIM_CHECK(index == pending[k], "rank " + std::to_string(owner) + " sent run " + std::to_string(index) +
-                                          " instead of " + std::to_string(pending[k]));
+      ISIM_CHECK(index == run, "rank " + std::to_string(owner) + " sent run " + std::to_string(index) +
+                                   " instead of " + std::to_string(run));
       row = u.Str();
       trace = u.Str();
+      ++k;
     }
-    // The trace first: a row in runs.csv implies its trace file is complete.
-    if (!trace.empty()) WriteFileAtomic(TracePath(o.out_dir, pending[k]), trace);
-    csv << row;
-    csv.flush();
-    if (!csv) throw std::runtime_error(o.out_dir + "/runs.csv: write failed");
-    progress.Done(k);
+    try {
+      // The trace first: a row in runs.csv implies its trace file is complete.
+      if (!trace.empty()) WriteFileAtomic(TracePath(o.out_dir, run), trace);
+      csv.Append(row, "the row of run " + std::to_string(run));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string(e.what()) + "; runs.csv holds whole rows only: once the cause (a full " +
+                               "disk?) is fixed, --resume continues the campaign");
+    }
+    progress.Done(n);
   }
 }
 
@@ -135,7 +157,7 @@ CampaignSummary RunBatchOn(const BatchOptions& o, BatchComm& comm) {
     }
   }
   const std::vector<std::string> all = many ? comm.Gather(Pack(mine)) : std::vector<std::string>{};
-  std::ofstream csv;
+  std::optional<AppendFile> csv;
   Status outcome;
   if (rank == 0) {
     for (int r = 1; r < static_cast<int>(all.size()) && !outcome.code; ++r) {
@@ -145,7 +167,7 @@ CampaignSummary RunBatchOn(const BatchOptions& o, BatchComm& comm) {
     }
     if (!outcome.code) {
       try {
-        csv = CreateOutputs(o, *in, prev);
+        csv.emplace(CreateOutputs(o, *in, prev));
       } catch (...) {
         error = std::current_exception();
         outcome = StatusOf(error);
@@ -169,13 +191,16 @@ CampaignSummary RunBatchOn(const BatchOptions& o, BatchComm& comm) {
     const int jobs = o.jobs > 0 ? o.jobs : UsableCpus();
     CampaignSummary sum;
     {
+      // Rank 0 owns DIR: a run during which this process dies of a fatal signal (a crashing
+      // plug-in) is named in DIR/crashes.log, and --resume records it instead of flying it.
+      std::optional<CrashJournal> journal;
+      if (rank == 0) journal.emplace(CrashJournalPath(o.out_dir));
       RunPool pool(*in, share, jobs, o.traces);
-      if (rank == 0) WriteRunsInOrder(o, *in, pending, pool, comm, csv);
+      if (rank == 0) WriteRunsInOrder(o, *in, prev, pool, comm, *csv);
       else SendRuns(share, pool, comm);
     }
     if (rank == 0) {
-      csv.close();
-      if (!csv) throw std::runtime_error(o.out_dir + "/runs.csv: write failed");
+      csv->Close();
       // 4. The summary, from runs.csv itself (also the rows of a resumed campaign).
       sum = WriteCampaignSummary(o.out_dir, in->base, in->c, in->radii);
     }

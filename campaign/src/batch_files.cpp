@@ -5,6 +5,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "crash_journal.hpp"
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/base/yaml_archive.hpp"
@@ -27,6 +28,25 @@ std::string ResolvedCampaignYaml(const BatchInputs& in) {
   YAML::Node wrap;
   wrap["campaign"] = camp;
   return scenarios::ResolvedScenarioYaml(in.base) + EmitYaml(wrap);
+}
+
+// Removes what a batch killed while writing left: the temporaries of WriteFileAtomic
+// (runs.csv.tmp.PID, summary.json.tmp.PID, ..., traces/run_NNNNN.csv.tmp.PID). Called under
+// DIR's lock, so no other batch is writing them.
+void RemoveUnfinishedWrites(const std::string& out_dir) {
+  auto sweep = [](const fs::path& dir, auto ours) {
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (IsAtomicTemporary(name) && ours(name) && it->is_regular_file(ec)) fs::remove(it->path(), ec);
+    }
+  };
+  sweep(out_dir, [](const std::string& name) {
+    for (const char* f : {"runs.csv.", "summary.json.", "scenario.resolved.yaml."})
+      if (name.rfind(f, 0) == 0) return true;
+    return false;
+  });
+  sweep(fs::path(out_dir) / "traces", [](const std::string& name) { return name.rfind("run_", 0) == 0; });
 }
 
 }  // namespace
@@ -69,21 +89,35 @@ Previous ReadPrevious(const BatchOptions& o, const BatchInputs& in) {
     ResumeRows rows = ParseResumeRows(text, in.header, total, csv_path);
     done = std::move(rows.done);
     p.kept = std::move(rows.kept);
+    // Runs the process died in (a crashing plug-in): recorded, not flown again.
+    for (const auto& [run, signal] : ReadCrashJournal(CrashJournalPath(o.out_dir), total))
+      if (!done[run]) {
+        p.crashed.emplace_back(run, signal);
+        done[run] = 1;
+      }
   }
   for (int i = 0; i < total; ++i)
     if (!done[i]) p.pending.push_back(i);
   return p;
 }
 
-std::ofstream CreateOutputs(const BatchOptions& o, const BatchInputs& in, const Previous& prev) {
+std::string CrashJournalPath(const std::string& out_dir) {
+  return (fs::path(out_dir) / kCrashJournalName).string();
+}
+
+AppendFile CreateOutputs(const BatchOptions& o, const BatchInputs& in, const Previous& prev) {
   const std::string csv_path = (fs::path(o.out_dir) / "runs.csv").string();
   EnsureDirectory(o.out_dir);
+  RemoveUnfinishedWrites(o.out_dir);
+  // A fresh campaign (no runs.csv) in a DIR an earlier one left a journal in: not its crashes.
+  if (prev.kept.empty()) {
+    std::error_code ec;
+    fs::remove(CrashJournalPath(o.out_dir), ec);
+  }
   if (o.traces) EnsureDirectory((fs::path(o.out_dir) / "traces").string());
   WriteFileAtomic((fs::path(o.out_dir) / "scenario.resolved.yaml").string(), ResolvedCampaignYaml(in));
   WriteFileAtomic(csv_path, prev.kept.empty() ? in.header : prev.kept);
-  std::ofstream csv(csv_path, std::ios::binary | std::ios::app);
-  if (!csv) throw std::runtime_error(csv_path + ": cannot open for appending");
-  return csv;
+  return AppendFile(csv_path);
 }
 
 }  // namespace isim::campaign

@@ -2,10 +2,11 @@
 // previous, interrupted campaign in DIR left (for --resume), and the outputs it creates.
 #pragma once
 
-#include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "isim/base/atomic_file.hpp"
 #include "isim/campaign/campaign.hpp"
 
 namespace isim::campaign {
@@ -22,19 +23,27 @@ struct BatchInputs {
 // InputError for bad input.
 BatchInputs LoadInputs(const BatchOptions& o);
 
-// What a previous, interrupted campaign in DIR left: the runs still to do and its complete rows.
+// What a previous, interrupted campaign in DIR left: the runs still to fly, the runs the process
+// died in (crash journal) that have no row yet, and its complete rows.
 struct Previous {
-  std::vector<int> pending;
-  std::string kept;  // header + complete rows; empty for a fresh campaign
+  std::vector<int> pending;                  // to fly, in run order
+  std::vector<std::pair<int, int>> crashed;  // (run, signal), in run order; none of them pending
+  std::string kept;                          // header + complete rows; empty for a fresh campaign
 };
 
 // The previous campaign in DIR (nothing for a fresh one). Throws InputError when runs.csv exists
 // without --resume, or when DIR holds another campaign (its scenario.resolved.yaml or columns
-// differ); rows after a damaged or cut one are redone.
+// differ); rows after a damaged or cut one are redone. A run without a row that the crash
+// journal (DIR/crashes.log) names goes to `crashed` instead of `pending`.
 Previous ReadPrevious(const BatchOptions& o, const BatchInputs& in);
 
 // Creates DIR, scenario.resolved.yaml and runs.csv (the kept prefix rewritten whole, which drops
-// a cut last row); returns runs.csv open for appending.
-std::ofstream CreateOutputs(const BatchOptions& o, const BatchInputs& in, const Previous& prev);
+// a cut last row); removes the temporary files of writes a killed batch left unfinished, and the
+// crash journal of an earlier campaign when this one starts afresh; returns runs.csv open for
+// appending (whole rows: AppendFile).
+AppendFile CreateOutputs(const BatchOptions& o, const BatchInputs& in, const Previous& prev);
+
+// DIR/crashes.log.
+std::string CrashJournalPath(const std::string& out_dir);
 
 }  // namespace isim::campaign

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "batch_files.hpp"
+#include "crash_journal.hpp"
+#include "isim/base/fault_point.hpp"
 #include "isim/campaign/campaign.hpp"
 #include "isim/flight/renderer_cache.hpp"
 
@@ -65,9 +67,12 @@ class RunPool {
   void Start(const BatchInputs& in, const std::vector<int>& runs, bool traces) {
     threads_.emplace_back([this, &in, &runs, traces]() {
       const flight::RendererCacheScope reuse_renderers;  // rendered-sensor runs share this thread's renderer
+      const SignalStack signal_stack;                    // a run's stack overflow reaches the crash journal
       for (;;) {
         const std::size_t k = next_.fetch_add(1);
         if (k >= runs.size() || stop_) return;
+        const RunInFlight in_flight(runs[k]);  // named in the crash journal if the process dies now
+        fault::Hit("run");                     // test-only (ISIM_FAULT=run:N)
         RunRecord r = FlyRun(in.base, in.c, scenarios::PlanRun(in.c, runs[k]), traces);
         {
           std::lock_guard<std::mutex> lock(mu_);
