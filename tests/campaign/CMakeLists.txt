@@ -19,3 +19,23 @@ if(ISIM_MPI)
     set_tests_properties(batch_mpi_${mode} PROPERTIES LABELS integration TIMEOUT 300 PROCESSORS 2)
   endforeach()
 endif()
+
+# Crash and resume (issue 13): SIGKILL at the test-only fault points and at random moments, a
+# full disk (a tmpfs: needs root, skipped otherwise), a plug-in that crashes the process. The
+# plug-in is built twice: one that crashes as its config says, one that never does (the reference).
+add_library(isim_test_plugin_crash MODULE crash_plugin.c)
+target_compile_definitions(isim_test_plugin_crash PRIVATE ISIM_TEST_CRASH)
+add_library(isim_test_plugin_nocrash MODULE crash_plugin.c)
+foreach(t isim_test_plugin_crash isim_test_plugin_nocrash)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/policy/include)
+  target_link_libraries(${t} PRIVATE m)
+  set_target_properties(${t} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+add_executable(test_campaign_crash crash_resume_test.cpp)
+target_link_libraries(test_campaign_crash PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_campaign_crash PRIVATE
+  ISIM_CLI="$<TARGET_FILE:interceptsim>" ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ISIM_CRASH_PLUGIN="$<TARGET_FILE:isim_test_plugin_crash>"
+  ISIM_NOCRASH_PLUGIN="$<TARGET_FILE:isim_test_plugin_nocrash>")
+add_dependencies(test_campaign_crash interceptsim isim_test_plugin_crash isim_test_plugin_nocrash)
+gtest_discover_tests(test_campaign_crash PROPERTIES LABELS integration)
