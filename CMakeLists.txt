@@ -12,7 +12,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
-add_compile_options(-Wall -Wextra)
+# No fused multiply-add contraction: the same source gives the same numbers on targets with FMA
+# (aarch64, x86-64-v3) as on baseline x86-64 (conventions #7: portable results).
+add_compile_options(-Wall -Wextra -ffp-contract=off)
 
 # MPI scale-out of `interceptsim batch`: AUTO (default) builds it when MPI is found, ON requires
 # MPI, OFF builds without it. cmake/Dependencies.cmake sets ISIM_MPI to the outcome.

@@ -5,6 +5,7 @@ add_library(isim_base
   src/atomic_file.cpp
   src/format.cpp
   src/random.cpp
+  src/serialize.cpp
   src/yaml_archive.cpp)
 target_include_directories(isim_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(isim_base PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

@@ -22,6 +22,7 @@
 #include "isim/flight/fly.hpp"
 #include "isim/flight/intercept.hpp"
 #include "isim/scenarios/campaign_spec.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace {
 
@@ -99,9 +100,9 @@ struct RunSetup {
 };
 RunSetup RunSetupMilliseconds(const std::string& campaign_path, const std::string& dir) {
   namespace sc = isim::scenarios;
-  const YAML::Node root = isim::LoadYamlNode(campaign_path);
-  const sc::Scenario base = sc::LoadScenarioFromNode(root, campaign_path);
-  const sc::CampaignSpec c = sc::LoadCampaign(root, campaign_path, base);
+  const sc::ScenarioFile file = sc::LoadScenarioFile(campaign_path);
+  const sc::Scenario& base = file.scenario;
+  const sc::CampaignSpec& c = file.campaign;
   isim::flight::PolicyTrace trace;
   isim::flight::FlyRecord rec{nullptr, nullptr, &trace, nullptr};
   isim::flight::FlyScenario(base, 1, rec);  // a real trace to write

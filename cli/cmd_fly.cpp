@@ -9,6 +9,7 @@
 #include "isim/flight/fly.hpp"
 #include "isim/flight/run_video.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include "isim/flight/camera_loop.hpp"
 #include "isim/flight/fly.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace {
 

@@ -3,7 +3,8 @@
 # distributions and each run's sampled scenario. The shipped scenario files live beside it.
 add_library(isim_scenarios
   src/campaign_spec.cpp
-  src/scenario.cpp)
+  src/scenario.cpp
+  src/scenario_file.cpp)
 target_include_directories(isim_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(isim_scenarios PUBLIC isim_base isim_sim isim_control isim_render isim_policy
   isim_policy_plugin isim_policy_torch yaml-cpp)

@@ -16,17 +16,6 @@ std::string Where(const std::string& file, const YAML::Node& node) {
   return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 
-namespace detail {
-std::string Describe(const Bounds& b) {
-  auto num = [](double v) {
-    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
-    std::ostringstream os;
-    os << v;
-    return os.str();
-  };
-  return std::string(b.lo_open ? "(" : "[") + num(b.lo) + ", " + num(b.hi) + (b.hi_open ? ")" : "]");
-}
-}  // namespace detail
 
 namespace {
 // Scalars as YAML wrote them; yaml-cpp accepts e.g. "1.5" for an int, so parse strictly here.
@@ -52,8 +41,7 @@ double YamlReader::ReadDouble(const YAML::Node& n, const std::string& key, const
     if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
       Fail(n, key, "expected a number, got '" + s + "'");
   }
-  if (!b.Contains(v))
-    Fail(n, key, "value " + s + " is out of range " + detail::Describe(b));
+  if (const std::string why = b.Violation(v, s); !why.empty()) Fail(n, key, why);
   return v;
 }
 
@@ -64,8 +52,7 @@ long long YamlReader::ReadInteger(const YAML::Node& n, const std::string& key, c
   const long long v = std::strtoll(s.c_str(), &end, 10);
   if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
     Fail(n, key, "expected an integer, got '" + s + "'");
-  if (!b.Contains(static_cast<double>(v)))
-    Fail(n, key, "value " + s + " is out of range " + detail::Describe(b));
+  if (const std::string why = b.Violation(static_cast<double>(v), s); !why.empty()) Fail(n, key, why);
   return v;
 }
 
@@ -78,8 +65,7 @@ unsigned long long YamlReader::ReadUnsigned(const YAML::Node& n, const std::stri
   const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
   if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
     Fail(n, key, "expected a non-negative integer, got '" + s + "'");
-  if (!b.Contains(static_cast<double>(v)))
-    Fail(n, key, "value " + s + " is out of range " + detail::Describe(b));
+  if (const std::string why = b.Violation(static_cast<double>(v), s); !why.empty()) Fail(n, key, why);
   return v;
 }
 

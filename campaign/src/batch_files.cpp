@@ -9,6 +9,7 @@
 #include "isim/base/errors.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/flight/intercept.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 #include "runs_csv.hpp"
 
 namespace isim::campaign {
@@ -32,10 +33,12 @@ std::string ResolvedCampaignYaml(const BatchInputs& in) {
 }  // namespace
 
 BatchInputs LoadInputs(const BatchOptions& o) {
-  const YAML::Node root = LoadYamlNode(o.scenario_path);
   BatchInputs in;
-  in.base = scenarios::LoadScenarioFromNode(root, o.scenario_path);
-  in.c = scenarios::LoadCampaign(root, o.scenario_path, in.base);
+  {
+    scenarios::ScenarioFile file = scenarios::LoadScenarioFile(o.scenario_path);
+    in.base = std::move(file.scenario);
+    in.c = std::move(file.campaign);
+  }
   if (o.runs_override > 0) in.c.runs = o.runs_override;
   {
     const Scenario first = scenarios::ScenarioForRun(in.base, in.c, scenarios::PlanRun(in.c, 0));

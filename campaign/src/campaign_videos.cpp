@@ -12,6 +12,7 @@
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 #include "runs_csv.hpp"
 
 namespace isim::campaign {
@@ -61,9 +62,9 @@ int WriteCampaignVideos(const CampaignVideoOptions& o) {
     picks.push_back({"worst", worst});
   }
 
-  const YAML::Node root = LoadYamlNode(o.scenario_path);
-  const Scenario base = scenarios::LoadScenarioFromNode(root, o.scenario_path);
-  CampaignSpec c = scenarios::LoadCampaign(root, o.scenario_path, base);
+  scenarios::ScenarioFile file = scenarios::LoadScenarioFile(o.scenario_path);
+  const Scenario& base = file.scenario;
+  CampaignSpec& c = file.campaign;
   if (o.runs_override > 0) c.runs = o.runs_override;
   const fs::path vdir = fs::path(o.out_dir) / "videos";
   EnsureDirectory(vdir.string());

@@ -16,9 +16,7 @@ namespace {
 }  // namespace
 
 void ValidateCameraConfig(const CameraConfig& c) {
-  auto fail = [](const std::string& key, const std::string& msg) {
-    throw InputError("camera." + key + ": " + msg);
-  };
+  auto fail = [](const std::string& key, const std::string& msg) { throw FieldError("camera." + key, msg); };
   if (c.width_px < 16) fail("width_px", "must be at least 16");
   if (c.height_px < 16) fail("height_px", "must be at least 16");
   if (!(c.focal_px > 0.0)) fail("focal_px", "must be > 0");

@@ -143,13 +143,13 @@ void MeasureBlobs(const cv::Mat& roi_mask, const cv::Point& offset, const Detect
 
 void ValidateDetectorConfig(const DetectorConfig& c) {
   if (c.close_kernel_px < 1 || c.close_kernel_px % 2 == 0)
-    throw InputError("detector.close_kernel_px: must be an odd number >= 1");
+    throw FieldError("detector.close_kernel_px", "must be an odd number >= 1");
   if (c.open_kernel_px < 1 || c.open_kernel_px % 2 == 0)
-    throw InputError("detector.open_kernel_px: must be an odd number >= 1");
+    throw FieldError("detector.open_kernel_px", "must be an odd number >= 1");
   if (!(c.hue_max_deg >= 0.0 && c.hue_max_deg < 60.0))
-    throw InputError("detector.hue_max_deg: must be in [0, 60)");
+    throw FieldError("detector.hue_max_deg", "must be in [0, 60)");
   if (!(c.hue_min_deg > 300.0 && c.hue_min_deg <= 360.0))
-    throw InputError("detector.hue_min_deg: must be in (300, 360]");
+    throw FieldError("detector.hue_min_deg", "must be in (300, 360]");
 }
 
 cv::Mat RedMask(const cv::Mat& bgr, const DetectorConfig& config) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "isim/base/random.hpp"
+
 namespace isim::render {
 
 Detection OracleDetect(const OracleConfig& config, const Intrinsics& K, const CameraPose& pose,
@@ -12,14 +14,12 @@ Detection OracleDetect(const OracleConfig& config, const Intrinsics& K, const Ca
   if (!img.valid || !img.in_image) return d;
   if (2.0 * img.semi_axes_px.y() < config.min_diameter_px) return d;
   if (config.dropout_probability > 0.0) {
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    if (u(*rng) < config.dropout_probability) return d;
+    if (Uniform01(rng) < config.dropout_probability) return d;
   }
   Eigen::Vector2d noise = Eigen::Vector2d::Zero();
   if (config.pixel_noise_px > 0.0) {
-    std::normal_distribution<double> n(0.0, config.pixel_noise_px);
-    noise.x() = n(*rng);
-    noise.y() = n(*rng);
+    noise.x() = Normal(rng, 0.0, config.pixel_noise_px);
+    noise.y() = Normal(rng, 0.0, config.pixel_noise_px);
   }
   d.detected = true;
   d.centre_px = img.centre_px + noise;

@@ -31,19 +31,19 @@ std::vector<DistractorConfig> DefaultDistractors() {
 
 void ValidateSceneConfig(const SceneConfig& s) {
   if (!(s.sky.fog_end_m > s.sky.fog_start_m))
-    throw InputError("scene.sky.fog_end_m: must be greater than fog_start_m");
+    throw FieldError("scene.sky.fog_end_m", "must be greater than fog_start_m");
   if (s.ground.pattern != "field" && s.ground.pattern != "plain")
-    throw InputError("scene.ground.pattern: expected field or plain, got '" + s.ground.pattern + "'");
+    throw FieldError("scene.ground.pattern", "expected field or plain, got '" + s.ground.pattern + "'");
   for (std::size_t i = 0; i < s.distractors.size(); ++i) {
     const DistractorConfig& d = s.distractors[i];
     const std::string key = "scene.distractors[" + std::to_string(i) + "]";
     if (d.kind != "pole" && d.kind != "tree" && d.kind != "sphere")
-      throw InputError(key + ".kind: expected pole, tree or sphere, got '" + d.kind + "'");
+      throw FieldError(key + ".kind", "expected pole, tree or sphere, got '" + d.kind + "'");
     if (!(d.height_m > 0.0) || !(d.radius_m > 0.0) || !(d.canopy_radius_m > 0.0))
-      throw InputError(key + ": height_m, radius_m and canopy_radius_m must be > 0");
+      throw FieldError(key, "height_m, radius_m and canopy_radius_m must be > 0");
     if (d.kind == "sphere" && !(d.height_m >= 2.0 * d.radius_m))
-      throw InputError(key + ".height_m: a sphere needs height_m >= 2 radius_m");
-    if (!d.base_W_m.allFinite()) throw InputError(key + ".base_W_m: must be finite");
+      throw FieldError(key + ".height_m", "a sphere needs height_m >= 2 radius_m");
+    if (!d.base_W_m.allFinite()) throw FieldError(key + ".base_W_m", "must be finite");
   }
 }
 

@@ -94,7 +94,7 @@ class PathSetter {
     throw InputError(where_ + ": key '" + key + "': " + msg);
   }
   void CheckBounds(const Bounds& b) const {
-    if (!b.Contains(value_)) Fail("value " + ExactNumber(value_) + " is out of range " + detail::Describe(b));
+    if (const std::string why = b.Violation(value_); !why.empty()) Fail(why);
   }
   template <class I>
   void SetInteger(I* v, const Bounds& b) {
@@ -294,11 +294,11 @@ RunSpec PlanRun(const CampaignSpec& c, int index) {
   for (const auto& d : c.vary) {
     double v = 0;
     if (d.kind == "uniform") {
-      v = std::uniform_real_distribution<double>(d.values[0], d.values[1])(rng);
+      v = UniformReal(&rng, d.values[0], d.values[1]);
     } else if (d.kind == "normal") {
-      v = d.values[1] > 0 ? std::normal_distribution<double>(d.values[0], d.values[1])(rng) : d.values[0];
+      v = d.values[1] > 0 ? Normal(&rng, d.values[0], d.values[1]) : d.values[0];
     } else if (d.kind == "choice") {
-      v = d.values[std::uniform_int_distribution<std::size_t>(0, d.values.size() - 1)(rng)];
+      v = d.values[UniformIndex(&rng, d.values.size())];
     } else {
       stride /= static_cast<int>(d.values.size());
       v = d.values[rem / stride];

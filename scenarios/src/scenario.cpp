@@ -1,11 +1,13 @@
 #include "isim/scenarios/scenario.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "isim/base/yaml_archive.hpp"
 #include "isim/base/units.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/base/format.hpp"
 
 namespace isim::scenarios {
 
@@ -26,39 +28,102 @@ std::string ResolveVehiclePath(const std::string& scenario_path, const std::stri
   return beside.lexically_normal().string();  // reported as missing by the loader
 }
 
-}  // namespace
+// "file:line:col" of the node at dotted `key` ("a.b[2].c") in `root`, or of its deepest
+// ancestor there (a default value has no line of its own); the file alone without a document.
+std::string Locate(const std::string& file, const YAML::Node& root, const std::string& key) {
+  if (!root.IsMap()) return file;
+  YAML::Node cur;
+  cur.reset(root);
+  std::string rest = key;
+  while (!rest.empty()) {
+    const std::size_t dot = rest.find('.');
+    std::string part = rest.substr(0, dot);
+    rest = dot == std::string::npos ? "" : rest.substr(dot + 1);
+    int index = -1;
+    if (const std::size_t br = part.find('['); br != std::string::npos) {
+      index = std::atoi(part.c_str() + br + 1);
+      part.resize(br);
+    }
+    if (!cur.IsMap() || !cur[part]) break;
+    YAML::Node next = cur[part];
+    cur.reset(next);
+    if (index >= 0) {
+      if (!cur.IsSequence() || index >= static_cast<int>(cur.size())) break;
+      YAML::Node el = cur[index];
+      cur.reset(el);
+    }
+  }
+  return Where(file, cur);
+}
 
-void ValidateScenario(const Scenario& s, const YAML::Node& root) {
+// The checks of ValidateScenario; each failure is a FieldError keyed as the scenario file is.
+void CheckScenario(const Scenario& s) {
   double prev = -1;
   for (std::size_t i = 0; i < s.commands.size(); ++i) {
     if (s.commands[i].t_s <= prev)
-      throw InputError((root.IsMap() ? Where(s.source_path, root["commands"][i]) : s.source_path) + ": key 'commands[" +
-                       std::to_string(i) + "].t_s': command times must increase strictly");
+      throw FieldError("commands[" + std::to_string(i) + "].t_s", "command times must increase strictly");
     prev = s.commands[i].t_s;
   }
   const auto& px4 = s.vehicle.px4;
-  if (px4.MPC_THR_MIN >= px4.MPC_THR_MAX)
-    throw InputError(s.source_path + ": key 'px4.MPC_THR_MIN': must be below MPC_THR_MAX");
+  if (px4.MPC_THR_MIN >= px4.MPC_THR_MAX) throw FieldError("controller.MPC_THR_MIN", "must be below MPC_THR_MAX");
   if (px4.MPC_THR_HOVER <= px4.MPC_THR_MIN || px4.MPC_THR_HOVER >= px4.MPC_THR_MAX)
-    throw InputError(s.source_path +
-                     ": key 'px4.MPC_THR_HOVER': must lie between MPC_THR_MIN and MPC_THR_MAX");
-  try {
-    render::ValidateCameraConfig(s.camera);
-    render::ValidateSceneConfig(s.scene);
-  } catch (const InputError& e) {
-    throw InputError(s.source_path + ": " + e.what());
-  }
-  const double cam_rate = s.camera.rate_hz;
-  if (std::abs(cam_rate - std::round(cam_rate)) > 1e-9)
-    throw InputError(s.source_path + ": key 'camera.rate_hz': must be a whole number of hertz "
-                     "(loop ticks are integers of a base rate)");
+    throw FieldError("controller.MPC_THR_HOVER", "must lie between MPC_THR_MIN and MPC_THR_MAX");
   const double hover = s.vehicle.params.HoverCommand();
-  if (hover >= 1.0)
-    throw InputError(s.source_path + ": key 'vehicle': the rotors cannot lift this vehicle (hover "
-                     "command " + std::to_string(hover) + " >= 1)");
+  if (!(hover < 1.0))
+    throw FieldError("vehicle", "the rotors cannot lift this vehicle (hover command " + std::to_string(hover) + " >= 1)");
+  render::ValidateCameraConfig(s.camera);
+  render::ValidateSceneConfig(s.scene);
+  try {
+    render::ValidateDetectorConfig(s.sensor.detector);
+  } catch (const FieldError& e) {
+    throw FieldError("sensor." + e.key(), e.reason());
+  }
+  // The camera runs on the loops' common tick: a whole number of hertz within the loops' range.
+  const double cam_rate = s.camera.rate_hz;
+  if (!(cam_rate >= 1.0 && cam_rate <= 10000.0) || cam_rate != std::round(cam_rate))
+    throw FieldError("camera.rate_hz", "must be a whole number of hertz in [1, 10000], got " + ExactNumber(cam_rate));
+  try {
+    (void)sim::BaseRateHz(s.rates, std::vector<int>{static_cast<int>(cam_rate), 1});
+  } catch (const InputError&) {
+    throw FieldError("rates", "the least common multiple of the loop rates and camera.rate_hz exceeds 1 MHz; "
+                              "choose rates with a smaller common multiple");
+  }
+  // The files the policy loads.
+  const std::string dir = fs::path(s.source_path).parent_path().string();
+  auto need_file = [](const std::string& key, const std::string& given, const std::string& resolved,
+                      const char* what) {
+    if (given.empty()) throw FieldError(key, std::string("missing: the ") + what);
+    std::error_code ec;
+    if (!fs::is_regular_file(resolved, ec))
+      throw FieldError(key, "file not found: '" + given + "'" + (given == resolved ? "" : " (looked for " + resolved + ")"));
+  };
+  const auto& p = s.policy;
+  if (p.type == "paper_nn") {
+    need_file("policy.params.policy_file", p.paper_nn.policy_file, policy::PaperNnPolicyPath(p.paper_nn, dir),
+              "network file (JSON)");
+    try {
+      policy::ValidatePaperNnParams(p.paper_nn);
+    } catch (const FieldError& e) {
+      throw FieldError("policy.params." + e.key(), e.reason());
+    }
+  } else if (p.type == "plugin") {
+    need_file("policy.params.path", p.plugin.path, policy::PluginLibraryPath(p.plugin, dir),
+              "plug-in's shared library (.so)");
+  } else if (p.type == "torchscript") {
+    need_file("policy.params.path", p.torchscript.path, policy::TorchScriptModulePath(p.torchscript, dir),
+              "TorchScript module (.pt)");
+  }
 }
 
-Scenario LoadScenario(const std::string& path) { return LoadScenarioFromNode(LoadYamlNode(path), path); }
+}  // namespace
+
+void ValidateScenario(const Scenario& s, const YAML::Node& root) {
+  try {
+    CheckScenario(s);
+  } catch (const FieldError& e) {
+    throw InputError(Locate(s.source_path, root, e.key()) + ": key '" + e.key() + "': " + e.reason());
+  }
+}
 
 Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path) {
   if (!root.IsMap()) throw InputError(Where(path, root) + ": a scenario file must be a mapping");

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "isim/base/random.hpp"
+
 namespace isim::sim {
 
 TargetMotion::TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p0, double horizon,
@@ -16,7 +18,6 @@ TargetMotion::TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p
                                : Kind::kRandomWalk;
   if (kind_ != Kind::kRandomWalk) return;
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n01(0.0, 1.0);
   const double dt = c_.random_walk_step_s;
   const int n = static_cast<int>(std::ceil(std::max(horizon, dt) / dt)) + 1;
   Eigen::Vector3d p = p0, v = c_.velocity_ned_mps;
@@ -24,7 +25,7 @@ TargetMotion::TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p
     knots_p_.push_back(p);
     knots_v_.push_back(v);
     p += v * dt;
-    v += c_.random_walk_accel_sigma_mps2 * dt * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    v += c_.random_walk_accel_sigma_mps2 * dt * Eigen::Vector3d(Normal01(&rng), Normal01(&rng), Normal01(&rng));
     if (v.norm() > c_.max_speed_mps) v *= c_.max_speed_mps / v.norm();
   }
 }
@@ -56,11 +57,13 @@ Eigen::Vector3d TargetMotion::Velocity(double t) const {
 WindModel::WindModel(const Eigen::Vector3d& mean, const GustConfig& g, std::uint64_t seed) : mean_(mean) {
   if (g.type == "none") return;
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> phase(0, 2 * M_PI), f(g.min_frequency_hz, g.max_frequency_hz);
   for (int axis = 0; axis < 3; ++axis) {
     // Equal-amplitude components whose sum has standard deviation sigma.
     const double amp = g.sigma_mps[axis] * std::sqrt(2.0 / g.components);
-    for (int i = 0; i < g.components; ++i) comps_.push_back({axis, amp, 2 * M_PI * f(rng), phase(rng)});
+    for (int i = 0; i < g.components; ++i) {
+      const double f_hz = UniformReal(&rng, g.min_frequency_hz, g.max_frequency_hz);
+      comps_.push_back({axis, amp, 2 * M_PI * f_hz, UniformReal(&rng, 0.0, 2 * M_PI)});
+    }
   }
 }
 

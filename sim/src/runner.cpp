@@ -274,7 +274,7 @@ class ClosedLoop {
 
 }  // namespace
 
-std::int64_t BaseRateHz(const LoopRates& r, const std::vector<RunObserver*>& observers) {
+std::int64_t BaseRateHz(const LoopRates& r, const std::vector<int>& observer_rates_hz) {
   std::int64_t base = 1;
   auto add = [&base](std::int64_t hz, const char* what) {
     if (hz <= 0) throw InputError(std::string("rates.") + what + ": must be a positive integer");
@@ -288,8 +288,14 @@ std::int64_t BaseRateHz(const LoopRates& r, const std::vector<RunObserver*>& obs
   add(r.rate_hz, "rate_hz");
   add(r.command_hz, "command_hz");
   add(r.log_hz, "log_hz");
-  for (auto* o : observers) add(o->rate_hz(), "observer rate_hz");
+  for (int hz : observer_rates_hz) add(hz, "observer rate_hz");
   return base;
+}
+
+std::int64_t BaseRateHz(const LoopRates& r, const std::vector<RunObserver*>& observers) {
+  std::vector<int> rates;
+  for (auto* o : observers) rates.push_back(o->rate_hz());
+  return BaseRateHz(r, rates);
 }
 
 PlantState HoverState(const VehicleParams& v, const Eigen::Vector3d& p_W_m, double yaw_rad) {

@@ -1,5 +1,6 @@
-# base/: the YAML and JSON archives (and, through them, the Bounds every config uses).
-add_executable(test_base archive_test.cpp)
+# base/: the YAML and JSON archives (and, through them, the Bounds every config uses), and the
+# portable random distributions.
+add_executable(test_base archive_test.cpp random_test.cpp)
 target_link_libraries(test_base PRIVATE isim_base GTest::gtest_main)
 gtest_discover_tests(test_base PROPERTIES LABELS unit)
 

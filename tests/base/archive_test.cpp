@@ -88,7 +88,11 @@ TEST(YamlArchive, WrongTypesAndRangesAreRejected) {
   EXPECT_NE(ErrorOf("v: [1, 2]\n").find("3 numbers"), std::string::npos);
   EXPECT_NE(ErrorOf("inner: {mode: c}\n").find("not one of: a, b"), std::string::npos);
   EXPECT_NE(ErrorOf("inner: 3\n").find("expected a mapping"), std::string::npos);
-  EXPECT_NE(ErrorOf("inner: {gain: .nan}\n").find("out of range"), std::string::npos);
+  EXPECT_NE(ErrorOf("inner: {gain: .nan}\n").find("must be a number, got .nan"), std::string::npos);
+  // Infinity is refused wherever a number is read, even where the range is open above.
+  EXPECT_NE(ErrorOf("inner: {gain: .inf}\n").find("'inner.gain': must be finite, got .inf"), std::string::npos);
+  EXPECT_NE(ErrorOf("inner: {gain: infinity}\n").find("must be finite, got infinity"), std::string::npos);
+  EXPECT_NE(ErrorOf("inner: {gain: 1e400}\n").find("expected a number"), std::string::npos);
 }
 
 TEST(YamlArchive, RoundTripIsExact) {

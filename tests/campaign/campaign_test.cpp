@@ -19,6 +19,7 @@
 #include "isim/campaign/statistics.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace isim::campaign {
 using scenarios::LoadScenario;

@@ -43,6 +43,28 @@ TEST(Cli, BadScenariosExitTwoAndWriteNothing) {
   }
 }
 
+// A scenario file is valid or not whichever command reads it: each hostile file stops fly and
+// batch before the first run, exit 2, naming file:line:col and the key as the user wrote it.
+TEST(Cli, HostileScenariosStopEveryCommandNamingFileLineAndKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"camera_rate_inf.yaml", ":5:19: key 'camera.rate_hz': must be finite, got .inf"},
+      {"camera_latency_inf.yaml", ":7:14: key 'camera.latency_s': must be finite, got .inf"},
+      {"vary_nan_bound.yaml", ":9:46: key 'campaign.vary.target.position_ned_m[1]': values must be finite"},
+      {"camera_rate_fraction.yaml", ":5:19: key 'camera.rate_hz': must be a whole number of hertz in [1, 10000], got 12.5"},
+      {"missing_policy_file.yaml", ":7:25: key 'policy.params.policy_file': file not found: 'no_such_network.json'"},
+      {"rates_lcm.yaml", ":4:8: key 'rates': the least common multiple of the loop rates and camera.rate_hz exceeds 1 MHz"},
+  };
+  for (const auto& [file, message] : cases) {
+    for (const char* command : {"fly", "batch"}) {
+      const std::string out = FreshDir(std::string("hostile_") + command + file);
+      const Outcome r = RunCli(std::string(command) + " " + kData + "/" + file + " --out " + out);
+      EXPECT_EQ(r.code, 2) << command << " " << file << ": " << r.output;
+      EXPECT_NE(r.output.find(std::string(file) + message), std::string::npos) << command << " " << file << ": " << r.output;
+      EXPECT_FALSE(fs::exists(out)) << command << " " << file << ": output written despite bad input";
+    }
+  }
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(RunCli("fly").code, 2);
   EXPECT_EQ(RunCli("no-such-command").code, 2);

@@ -4,6 +4,7 @@
 
 #include "isim/flight/camera_loop.hpp"
 #include "isim/flight/fly.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace isim::flight {
 using scenarios::LoadScenario;

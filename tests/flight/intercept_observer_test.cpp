@@ -7,6 +7,7 @@
 
 #include "isim/flight/fly.hpp"
 #include "isim/flight/intercept.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace isim::flight {
 using scenarios::LoadScenario;

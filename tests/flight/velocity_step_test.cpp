@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "isim/flight/fly.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace isim::flight {
 using scenarios::LoadScenario;

@@ -5,6 +5,7 @@
 
 #include "isim/flight/fly.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 #include "tiny_modules.hpp"
 
 namespace isim::flight {

@@ -14,6 +14,7 @@
 
 #include "isim/campaign/campaign.hpp"
 #include "isim/base/yaml_archive.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace isim::campaign {
 using scenarios::LoadScenario;

@@ -10,6 +10,7 @@
 #include "isim/scenarios/campaign_spec.hpp"
 #include "isim/scenarios/scenario.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/scenarios/scenario_file.hpp"
 
 namespace isim::scenarios {
 namespace {

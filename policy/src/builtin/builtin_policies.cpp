@@ -134,16 +134,24 @@ Eigen::Vector3d LineOfSight_G(const Eigen::Vector2d& p_bar) {
   return Eigen::Vector3d(p_bar.x(), p_bar.y(), 1.0).normalized();
 }
 
-std::unique_ptr<Policy> MakePaperNnPolicy(const PaperNnParams& p, const std::string& base_dir) {
+std::string PaperNnPolicyPath(const PaperNnParams& p, const std::string& base_dir) {
   namespace fs = std::filesystem;
   fs::path path(p.policy_file);
   if (path.is_relative() && !fs::exists(path)) {
     const fs::path beside = fs::path(base_dir) / path;
     path = fs::exists(beside) ? beside : fs::path(ISIM_POLICY_SOURCE_DIR) / path;
   }
-  if (p.v_z_min_mps >= p.v_z_max_mps || p.c_z_min_m >= p.c_z_max_m)
-    throw InputError("policy.params: the input clamp ranges must have min < max");
-  return std::make_unique<PaperNnPolicy>(p, *method::LoadPolicyFileShared(path.string()));
+  return path.string();
+}
+
+void ValidatePaperNnParams(const PaperNnParams& p) {
+  if (!(p.v_z_min_mps < p.v_z_max_mps)) throw FieldError("v_z_max_mps", "must be greater than v_z_min_mps");
+  if (!(p.c_z_min_m < p.c_z_max_m)) throw FieldError("c_z_max_m", "must be greater than c_z_min_m");
+}
+
+std::unique_ptr<Policy> MakePaperNnPolicy(const PaperNnParams& p, const std::string& base_dir) {
+  ValidatePaperNnParams(p);
+  return std::make_unique<PaperNnPolicy>(p, *method::LoadPolicyFileShared(PaperNnPolicyPath(p, base_dir)));
 }
 
 std::unique_ptr<Policy> MakeIbvsPolicy(const IbvsParams& p) { return std::make_unique<IbvsPolicy>(p); }

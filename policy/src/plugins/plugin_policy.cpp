@@ -1,6 +1,8 @@
 // Shared-library policy plug-ins: dlopen, symbol and version checks, and the Policy adapter.
 #include "isim/policy/plugin_policy.hpp"
 
+#include "isim/base/paths.hpp"
+
 #include <dlfcn.h>
 
 #include <cmath>
@@ -97,12 +99,9 @@ std::string Terminated(char* err) {
 std::shared_ptr<Library> Open(const PluginParams& params, const std::string& base_dir) {
   namespace fs = std::filesystem;
   if (params.path.empty()) throw InputError("policy plug-in: params.path is empty");
-  fs::path p(params.path);
-  if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
   // An absolute path: dlopen must not search LD_LIBRARY_PATH for a bare file name.
+  const fs::path p = PluginLibraryPath(params, base_dir);
   std::error_code ec;
-  fs::path abs = fs::absolute(p, ec);
-  if (!ec) p = abs.lexically_normal();
   auto lib = std::make_shared<Library>();
   lib->file = p.string();
   if (!fs::is_regular_file(p, ec)) {
@@ -202,6 +201,10 @@ class PluginPolicy final : public Policy {
 };
 
 }  // namespace
+
+std::string PluginLibraryPath(const PluginParams& params, const std::string& base_dir) {
+  return ResolveAgainst(params.path, base_dir);
+}
 
 std::unique_ptr<Policy> MakePluginPolicy(const PluginParams& params, const std::string& base_dir) {
   return std::make_unique<PluginPolicy>(Open(params, base_dir), params.config);

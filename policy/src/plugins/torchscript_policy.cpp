@@ -2,6 +2,8 @@
 // back [v_x, v_y, v_z, omega_y].
 #include "isim/policy/torchscript_policy.hpp"
 
+#include "isim/base/paths.hpp"
+
 #include <ATen/Parallel.h>
 #include <c10/core/InferenceMode.h>
 #include <torch/script.h>
@@ -58,11 +60,8 @@ class TorchScriptPolicy final : public Policy {
   TorchScriptPolicy(const TorchScriptParams& params, const std::string& base_dir) {
     namespace fs = std::filesystem;
     if (params.path.empty()) throw InputError("TorchScript policy: params.path is empty");
-    fs::path p(params.path);
-    if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
+    const fs::path p = TorchScriptModulePath(params, base_dir);
     std::error_code ec;
-    fs::path abs = fs::absolute(p, ec);
-    if (!ec) p = abs.lexically_normal();
     file_ = p.string();
     name_ = "torchscript:" + p.filename().string();
     if (!fs::is_regular_file(p, ec)) {
@@ -155,6 +154,10 @@ class TorchScriptPolicy final : public Policy {
 };
 
 }  // namespace
+
+std::string TorchScriptModulePath(const TorchScriptParams& params, const std::string& base_dir) {
+  return ResolveAgainst(params.path, base_dir);
+}
 
 std::unique_ptr<Policy> MakeTorchScriptPolicy(const TorchScriptParams& params,
                                               const std::string& base_dir) {

@@ -123,7 +123,7 @@ class JsonReader : public ArchiveReader<JsonReader, const nlohmann::json*> {
 
  private:
   void CheckBounds(Node n, const std::string& key, double v, const Bounds& b) const {
-    if (!b.Contains(v)) Fail(n, key, "value " + std::to_string(v) + " out of range");
+    if (const std::string why = b.Violation(v); !why.empty()) Fail(n, key, why);
   }
 
   std::string source_;

@@ -10,17 +10,22 @@
 // so a resolved config holds all defaults.
 #pragma once
 
+#include <cmath>
 #include <limits>
+#include <string>
 
 namespace isim {
 
-// Allowed numeric range of a field; checked by readers, ignored by writers.
+// Allowed numeric range of a field; checked by readers, ignored by writers. Every field is finite
+// unless its Bounds allow infinity (none of the shipped config fields do): `.inf` where a
+// positive number is expected is an input error, not a value that breaks a loop later.
 struct Bounds {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;  // true: value must be > lo (not >=)
   bool hi_open = false;  // true: value must be < hi
   bool allow_nan = false; // true: NaN (YAML .nan) is accepted, e.g. as "not set"
+  bool allow_inf = false; // true: +-infinity is accepted when within [lo, hi]
 
   static Bounds Any() { return {}; }
   static Bounds Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
@@ -34,12 +39,13 @@ struct Bounds {
     return b;
   }
 
-  bool Contains(double v) const {
-    if (!(v == v)) return allow_nan;  // NaN only where it means "not set"
-    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
-    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
-    return true;
-  }
+  bool Contains(double v) const { return Violation(v).empty(); }
+
+  // Why `v` is not allowed ("" when it is), e.g. "must be finite, got .inf" or "value 3 is out
+  // of range (0, 1]"; `text` is the value as the user wrote it (empty: formatted from v).
+  std::string Violation(double v, const std::string& text = "") const;
+  // The range as a message shows it, e.g. "(0, inf)" or "[0.05, 0.9]".
+  std::string Describe() const;
 };
 
 }  // namespace isim

@@ -23,13 +23,6 @@ namespace isim {
 // Location prefix "file:line:col" for a node (yaml-cpp marks are 0-based).
 std::string Where(const std::string& file, const YAML::Node& node);
 
-namespace detail {
-
-// Formats a Bounds for an error message, e.g. "(0, inf)" or "[0.05, 0.9]".
-std::string Describe(const Bounds& b);
-
-}  // namespace detail
-
 class YamlReader : public ArchiveReader<YamlReader, YAML::Node> {
  public:
   static constexpr const char* kSequence = "a sequence";

@@ -83,6 +83,11 @@ struct PursuitParams {
 
 // policy_file is resolved against source_dir when relative and not found as given.
 std::unique_ptr<Policy> MakePaperNnPolicy(const PaperNnParams& p, const std::string& base_dir);
+// The network file the paper_nn policy loads: policy_file as given if it exists, else beside the
+// scenario (`base_dir`), else in the source tree's policy/ folder.
+std::string PaperNnPolicyPath(const PaperNnParams& p, const std::string& base_dir);
+// The checks across the params' fields (the clamp ranges); throws FieldError keyed like params.
+void ValidatePaperNnParams(const PaperNnParams& p);
 std::unique_ptr<Policy> MakeIbvsPolicy(const IbvsParams& p);
 std::unique_ptr<Policy> MakePnPolicy(const PnParams& p);
 std::unique_ptr<Policy> MakePursuitPolicy(const PursuitParams& p);

@@ -33,6 +33,8 @@ struct PluginParams {
 // Act throws std::runtime_error naming the file with the plug-in's message if act returns
 // non-zero or throws a C++ exception, or if the action is not finite.
 std::unique_ptr<Policy> MakePluginPolicy(const PluginParams& params, const std::string& base_dir);
+// The shared library MakePluginPolicy opens: params.path, relative to `base_dir`, made absolute.
+std::string PluginLibraryPath(const PluginParams& params, const std::string& base_dir);
 
 // The C mirrors of the policy structs (field by field; NaN/inf pass through unchanged).
 isim_observation ToC(const Observation& obs);

@@ -79,6 +79,8 @@ struct TorchScriptParams {
 // dtype is not float64/float32.
 // Act throws std::runtime_error naming the file if forward fails (with LibTorch's message) or
 // returns anything but 4 values (naming what it returned), or returns non-finite values.
+// The module MakeTorchScriptPolicy loads: params.path, relative to `base_dir`, made absolute.
+std::string TorchScriptModulePath(const TorchScriptParams& params, const std::string& base_dir);
 std::unique_ptr<Policy> MakeTorchScriptPolicy(const TorchScriptParams& params,
                                               const std::string& base_dir);
 

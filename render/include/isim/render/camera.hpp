@@ -47,7 +47,7 @@ struct CameraConfig {
     a->Visit("cx_px", &cx_px, Bounds::Any());
     a->Visit("cy_px", &cy_px, Bounds::Any());
     a->Visit("rate_hz", &rate_hz, Bounds::Positive());
-    a->Visit("latency_s", &latency_s, Bounds::NonNegative());
+    a->Visit("latency_s", &latency_s, Bounds::Closed(0.0, 10.0));
     a->Visit("mount_rpy_deg", &mount_rpy_deg, Bounds::Closed(-180.0, 180.0));
     a->Visit("mount_offset_B_m", &mount_offset_B_m, Bounds::Closed(-10.0, 10.0));
     a->Visit("near_m", &near_m, Bounds::Positive());

@@ -214,10 +214,10 @@ struct Scenario {
   sim::PlantState MakeInitialState() const;
 };
 
-// Loads and validates a scenario; `vehicle:` may name a file (relative to the scenario's
+// Reads and validates every section of a scenario document but `campaign:` (commands load a
+// file with LoadScenarioFile, scenario_file.hpp, which validates that too); `path` names it in
+// errors and anchors relative paths. `vehicle:` may name a file (relative to the scenario's
 // folder, then to the source tree's scenarios/) or hold the vehicle inline. Throws InputError.
-Scenario LoadScenario(const std::string& path);
-// The same from a parsed document; `path` names it in errors and anchors relative paths.
 Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path);
 
 // The checks across fields that follow reading (command times, thrust limits, camera, scene,

@@ -131,6 +131,8 @@ struct RunResult {
 
 // Least common multiple of all loop rates and observer rates (throws InputError if > 1 MHz).
 std::int64_t BaseRateHz(const LoopRates& rates, const std::vector<RunObserver*>& observers);
+// The same for observers running at `observer_rates_hz` (e.g. a camera's frame rate).
+std::int64_t BaseRateHz(const LoopRates& rates, const std::vector<int>& observer_rates_hz);
 
 // Flies one closed-loop run from `x0`. `observers` and `sink` may be empty / null.
 RunResult RunClosedLoop(const VehicleParams& vehicle, const control::Px4Params& px4,
