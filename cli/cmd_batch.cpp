@@ -18,6 +18,11 @@ isim::cli::Registrar reg{
     "DIR/traces/ (and DIR/videos/ with --videos)",
     [](CLI::App* app) {
       auto o = std::make_shared<isim::campaign::BatchOptions>();
+      app->footer(
+          "Exit status: 0 when the campaign finished (whatever its success rate); 1 on a runtime failure "
+          "(e.g. a full disk) or when every run ended in a run error (run_error, integrator_failure, "
+          "non_finite_state: runs the harness could not evaluate, not counted in the success rate); 2 on "
+          "bad input, found before the first run.");
       app->add_option("scenario", o->scenario_path, "Scenario YAML file (its campaign: section)")->required();
       app->add_option("--out", o->out_dir, "Output directory")->required();
       app->add_option("--runs", o->runs_override, "Runs per grid cell (overrides campaign.runs)")
@@ -44,10 +49,19 @@ isim::cli::Registrar reg{
           v->scenario_path = o->scenario_path;
           if (v->count > 0) isim::campaign::CheckCampaignVideos(*v);
           const auto s = isim::campaign::RunBatch(*o, procs);
-          if (procs.root())
-            std::cout << "batch: " << s.runs << " runs, " << s.hits << " hits, success rate "
-                      << s.success_rate << " (95 % CI " << s.ci95_lo << " - " << s.ci95_hi << ") -> "
-                      << o->out_dir << "/summary.json\n";
+          if (procs.root()) {
+            std::cout << "batch: " << s.runs << " runs";
+            if (s.run_errors > 0) std::cout << " (" << s.run_errors << " run errors, not counted)";
+            if (s.valid_runs > 0)
+              std::cout << ", " << s.hits << " hits, success rate " << s.success_rate << " (95 % CI " << s.ci95_lo
+                        << " - " << s.ci95_hi << ")";
+            std::cout << " -> " << o->out_dir << "/summary.json\n";
+            if (s.runs > 0 && s.valid_runs == 0) {
+              std::cerr << "error: every run ended in a run error, so there is no outcome to count; the first: "
+                        << s.first_run_error << "\n";
+              return 1;
+            }
+          }
           if (procs.root() && v->count > 0) {
             v->out_dir = o->out_dir;
             v->runs_override = o->runs_override;

@@ -2,6 +2,7 @@
 #include "campaign_summary.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -17,6 +18,14 @@ namespace isim::campaign {
 
 namespace fs = std::filesystem;
 
+namespace {
+constexpr std::size_t kListedRunErrors = 100;  // run errors listed one by one in summary.json
+}  // namespace
+
+bool IsRunError(const std::string& termination) {
+  return termination == "run_error" || termination == "integrator_failure" || termination == "non_finite_state";
+}
+
 CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario& base, const CampaignSpec& c,
                                      double radii) {
   const RunsTable t = ReadRunsCsv((fs::path(out_dir) / "runs.csv").string());
@@ -25,33 +34,48 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
   const std::size_t c_term = t.Column("termination"), c_hit = t.Column("hit"), c_miss = t.Column("miss_distance_m"),
                     c_ttc = t.Column("time_to_closest_s"), c_spd = t.Column("speed_at_closest_mps"),
                     c_cell = t.Column("cell");
+  const std::size_t c_run = t.Column("run"), c_msg = t.Column("message");
   CampaignSummary sum;
   std::vector<double> miss, ttc, spd;
   std::map<std::string, int> reasons;
-  std::map<int, std::pair<int, int>> cell_hits;  // cell -> (runs, hits)
+  std::map<int, std::array<int, 3>> cell_hits;  // cell -> (runs, valid runs, hits)
+  nlohmann::json error_list = nlohmann::json::array();
   for (const auto& f : t.rows) {
     ++sum.runs;
-    const bool hit = f[c_hit] == "1";
-    sum.hits += hit;
     ++reasons[f[c_term]];
     auto& ch = cell_hits[std::stoi(f[c_cell])];
-    ++ch.first;
-    ch.second += hit;
+    ++ch[0];
+    if (IsRunError(f[c_term])) {
+      if (++sum.run_errors == 1) sum.first_run_error = "run " + f[c_run] + ": " + f[c_term] + ": " + f[c_msg];
+      if (error_list.size() < kListedRunErrors)
+        error_list.push_back({{"run", std::stoi(f[c_run])}, {"termination", f[c_term]}, {"message", f[c_msg]}});
+      continue;  // no outcome to count
+    }
+    ++sum.valid_runs;
+    ++ch[1];
+    const bool hit = f[c_hit] == "1";
+    sum.hits += hit;
+    ch[2] += hit;
     if (!f[c_miss].empty()) miss.push_back(std::stod(f[c_miss]));
     if (!f[c_ih].empty() && !f[c_iv].empty()) radial.push_back(std::hypot(std::stod(f[c_ih]), std::stod(f[c_iv])));
     if (!f[c_ttc].empty()) ttc.push_back(std::stod(f[c_ttc]));
     if (!f[c_spd].empty()) spd.push_back(std::stod(f[c_spd]));
   }
-  sum.success_rate = sum.runs ? static_cast<double>(sum.hits) / sum.runs : 0.0;
-  WilsonInterval(sum.hits, sum.runs, &sum.ci95_lo, &sum.ci95_hi);
+  sum.success_rate = sum.valid_runs ? static_cast<double>(sum.hits) / sum.valid_runs : 0.0;
+  WilsonInterval(sum.hits, sum.valid_runs, &sum.ci95_lo, &sum.ci95_hi);
   nlohmann::json j;
   j["scenario"] = base.name;
   j["scenario_file"] = std::filesystem::absolute(base.source_path).lexically_normal().string();
   j["seed"] = c.seed;
   j["runs"] = sum.runs;
+  j["valid_runs"] = sum.valid_runs;
+  j["run_errors"] = sum.run_errors;
+  j["run_error_list"] = error_list;  // the first kListedRunErrors, in run order
+  j["run_error_list_complete"] = static_cast<int>(error_list.size()) == sum.run_errors;
   j["hits"] = sum.hits;
-  j["success_rate"] = sum.success_rate;
-  j["success_rate_ci95"] = {sum.ci95_lo, sum.ci95_hi};
+  // Over valid runs; null when there is none.
+  j["success_rate"] = sum.valid_runs ? nlohmann::json(sum.success_rate) : nlohmann::json(nullptr);
+  j["success_rate_ci95"] = sum.valid_runs ? nlohmann::json({sum.ci95_lo, sum.ci95_hi}) : nlohmann::json(nullptr);
   auto stats = [](const std::vector<double>& v) {
     nlohmann::json s;
     double mean = 0;
@@ -74,9 +98,10 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
     for (const auto& [cell, rh] : cell_hits) {
       nlohmann::json e;
       e["cell"] = cell;
-      e["runs"] = rh.first;
-      e["hits"] = rh.second;
-      e["success_rate"] = static_cast<double>(rh.second) / rh.first;
+      e["runs"] = rh[0];
+      e["valid_runs"] = rh[1];
+      e["hits"] = rh[2];
+      e["success_rate"] = rh[1] ? nlohmann::json(static_cast<double>(rh[2]) / rh[1]) : nlohmann::json(nullptr);
       const RunSpec spec = PlanRun(c, cell * c.runs);
       for (std::size_t i = 0; i < c.vary.size(); ++i)
         if (c.vary[i].kind == "grid") e[c.vary[i].path] = spec.values[i];

@@ -19,3 +19,14 @@ if(ISIM_MPI)
     set_tests_properties(batch_mpi_${mode} PROPERTIES LABELS integration TIMEOUT 300 PROCESSORS 2)
   endforeach()
 endif()
+
+# Faults in the loop (a policy plug-in that fails on purpose, CVODE failures, non-finite states,
+# invalid samples): contained in their runs and counted by the summary.
+add_library(isim_test_fault_plugin MODULE fault_plugin.cpp)
+target_include_directories(isim_test_fault_plugin PRIVATE ${PROJECT_SOURCE_DIR}/policy/include)
+add_executable(test_campaign_faults faults_test.cpp)
+target_link_libraries(test_campaign_faults PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_campaign_faults PRIVATE ISIM_CLI="$<TARGET_FILE:interceptsim>"
+  ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISIM_FAULT_PLUGIN="$<TARGET_FILE:isim_test_fault_plugin>")
+add_dependencies(test_campaign_faults interceptsim isim_test_fault_plugin)
+gtest_discover_tests(test_campaign_faults PROPERTIES LABELS integration)

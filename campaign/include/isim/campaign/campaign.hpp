@@ -43,9 +43,20 @@ struct BatchOptions {
   bool traces = true;           // write DIR/traces/run_NNNNN.csv (policy ticks) per run
 };
 
+// Terminations that say the run could not be evaluated (the harness failed, not the policy):
+// run_error (the run's sampled scenario is invalid, its set-up or a sensor threw, or the process
+// died during it), integrator_failure and non_finite_state. They are not misses: the success
+// rate is over the other runs (policy_error, a policy that threw or returned NaN, is the
+// policy's own failure and counts as a miss).
+bool IsRunError(const std::string& termination);
+
 struct CampaignSummary {
-  int runs = 0, hits = 0;
-  double success_rate = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;
+  int runs = 0;        // rows of runs.csv
+  int valid_runs = 0;  // runs - run_errors: the success rate's denominator
+  int run_errors = 0;
+  int hits = 0;
+  double success_rate = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;  // over valid runs
+  std::string first_run_error;  // "run N: termination: message" of the first run error
 };
 
 // Runs (or resumes) a campaign in this process alone. Throws InputError for bad input before
