@@ -5,7 +5,7 @@ The package never imports or runs the simulator. Modules:
   method_maps       -- the paper's method: D-sign maps (verify) and particle trajectories over them
   campaign_report   -- the HTML report of a campaign folder (`interceptsim report DIR`), built from
     campaign_data     reading and checking runs.csv, summary.json, traces, videos/index.json
-    campaign_stats    quantile / Wilson / mean-median-p95-max with summary.json's definitions
+    campaign_stats    run errors, quantile / Wilson / mean-median-p95-max with summary.json's definitions
     campaign_summary  the report's numbers from runs.csv, cross-checked against summary.json
     campaign_figures  campaign figures (miss distance, impact points, sweep cells, p̄ bundle, ...)
     run_figures       per-run figures (velocity response, detection, trajectory views)

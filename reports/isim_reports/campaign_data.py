@@ -3,7 +3,8 @@
 Everything here only reads; a file that cannot be used raises ReportInputError naming it.
 
   DIR/runs.csv                 one row per run, read by column name (csv module: `message` is quoted)
-  DIR/summary.json             the batch's summary (cross-checked against runs.csv by the report)
+  DIR/summary.json             the batch's summary (cross-checked against runs.csv by the report;
+                               valid_runs, run_errors, run_error_list are checked when present)
   DIR/scenario.resolved.yaml   shown verbatim (optional)
   DIR/traces/run_NNNNN.csv     per-run policy traces (optional: `batch --no-traces`)
   DIR/videos/index.json        rendered videos (optional: `batch --videos K`)
@@ -34,7 +35,8 @@ TRACE_COLUMNS = (
     "yaw_rate_radps", "p_n_m", "p_e_m", "p_d_m", "target_n_m", "target_e_m", "target_d_m",
     "speed_mps")
 
-CELL_KEYS = ("cell", "runs", "hits", "success_rate")
+# Keys of a summary.json cell that are not grid dimensions.
+CELL_KEYS = ("cell", "runs", "valid_runs", "hits", "success_rate")
 
 
 class ReportInputError(Exception):
@@ -109,12 +111,31 @@ def read_summary(path):
     for key in ("runs", "hits"):
         if not isinstance(doc.get(key), int):
             raise ReportInputError(path, "key '%s': expected a whole number" % key)
+    # Written since run errors are left out of the success rate; older files lack them.
+    for key in ("valid_runs", "run_errors"):
+        if key in doc and not isinstance(doc[key], int):
+            raise ReportInputError(path, "key '%s': expected a whole number" % key)
+    for key in ("success_rate", "cep_m"):
+        if doc.get(key) is not None and not isinstance(doc[key], (int, float)):
+            raise ReportInputError(path, "key '%s': expected a number or null" % key)
+    ci = doc.get("success_rate_ci95")
+    if ci is not None and not (isinstance(ci, list) and len(ci) == 2 and all(isinstance(x, (int, float)) for x in ci)):
+        raise ReportInputError(path, "key 'success_rate_ci95': expected [lo, hi] or null")
+    listed = doc.get("run_error_list", [])
+    if not isinstance(listed, list) or not all(
+            isinstance(e, dict) and isinstance(e.get("run"), int) and isinstance(e.get("termination"), str)
+            and isinstance(e.get("message"), str) for e in listed):
+        raise ReportInputError(path, "key 'run_error_list': expected a list of objects with an integer 'run' "
+                                     "and strings 'termination', 'message'")
     if not isinstance(doc.get("hit_radius_m"), (int, float)) or not doc["hit_radius_m"] > 0:
         raise ReportInputError(path, "key 'hit_radius_m': expected a positive number")
     cells = doc.get("cells", [])
     if not isinstance(cells, list) or not all(isinstance(c, dict) and isinstance(c.get("cell"), int)
                                               for c in cells):
         raise ReportInputError(path, "key 'cells': expected a list of objects with an integer 'cell'")
+    for c in cells:
+        if "valid_runs" in c and not isinstance(c["valid_runs"], int):
+            raise ReportInputError(path, "cell %d: key 'valid_runs': expected a whole number" % c["cell"])
     return doc
 
 

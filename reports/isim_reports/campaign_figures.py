@@ -1,4 +1,6 @@
 """Campaign-level figures of the report, drawn from runs.csv rows and the policy traces.
+The caller passes the valid runs (no run errors, campaign_stats.is_run_error) to the miss
+distance, impact point and time figures; the cell figure counts hits over each cell's valid runs.
 
 Each function draws one PNG at `path` (through results.save_figure) and returns True, or
 returns False without writing when there is nothing to draw.
@@ -17,7 +19,7 @@ from matplotlib.patches import Circle  # noqa: E402
 from isim_reports import campaign_stats, results  # noqa: E402
 
 DPI = 110
-HIT_COLOUR, MISS_COLOUR = "#2a9d3f", "#d1495b"
+HIT_COLOUR, MISS_COLOUR, RUN_ERROR_COLOUR = "#2a9d3f", "#d1495b", "#9a9a9a"
 
 
 def _save(fig, path):
@@ -110,10 +112,14 @@ def impact_points(runs, hit_radius_m, cep_m, path):
 
 
 def _cell_counts(runs):
+    """{cell: (valid runs, hits)}; a cell whose runs all errored has (0, 0)."""
     counts = {}
     for r in runs:
         n, k = counts.get(r["cell"], (0, 0))
-        counts[r["cell"]] = (n + 1, k + int(r["hit"]))
+        if campaign_stats.is_run_error(r["termination"]):
+            counts[r["cell"]] = (n, k)
+        else:
+            counts[r["cell"]] = (n + 1, k + int(r["hit"]))
     return counts
 
 
@@ -143,8 +149,9 @@ def _heat(ax, rows, cols, grid, ylabel, xlabel, title):
 
 
 def cell_success(runs, dims, cell_values, path):
-    """Success rate over the grid cells: bars (1 grid dimension), a heat map (2), one heat map
-    per value of the first dimension (3), or the first two dimensions pooled over the rest."""
+    """Success rate (hits / valid runs) over the grid cells: bars (1 grid dimension), a heat map
+    (2), one heat map per value of the first dimension (3), or the first two dimensions pooled
+    over the rest."""
     counts = _cell_counts(runs)
     if len(counts) < 2 and len(cell_values) < 2:
         return False
@@ -186,8 +193,8 @@ def cell_success(runs, dims, cell_values, path):
                  for b in axes_values[cdim]] for a in axes_values[rdim]]
         img = _heat(ax, axes_values[rdim], axes_values[cdim], grid, dims[rdim] if p == 0 else None,
                     dims[cdim], title)
-    fig.colorbar(img, ax=list(axes[0]), label="success rate (hits / runs)", shrink=0.9)
-    fig.suptitle("Success rate per sweep cell (labels: hits/runs)", fontsize=10)
+    fig.colorbar(img, ax=list(axes[0]), label="success rate (hits / valid runs)", shrink=0.9)
+    fig.suptitle("Success rate per sweep cell (labels: hits/valid runs)", fontsize=10)
     results.save_figure(fig, path, dpi=DPI)
     plt.close(fig)
     return True
@@ -205,8 +212,8 @@ def _bars(labels, n, k, xlabel, path):
                   rotation=0 if len(labels) < 10 else 60, fontsize=8)
     ax.set_ylim(0, 1.08)
     ax.set_xlabel(_short(xlabel))
-    ax.set_ylabel("success rate (hits / runs)")
-    ax.set_title("Success rate per sweep cell, 95 % Wilson intervals (labels: hits/runs)", fontsize=9)
+    ax.set_ylabel("success rate (hits / valid runs)")
+    ax.set_title("Success rate per sweep cell, 95 % Wilson intervals (labels: hits/valid runs)", fontsize=9)
     return _save(fig, path)
 
 
@@ -275,14 +282,15 @@ def time_to_closest(runs, path):
 
 
 def terminations(counts, path):
-    """Horizontal bars of the termination reasons, annotated with counts."""
+    """Horizontal bars of the termination reasons (every run; run errors grey), annotated with counts."""
     if not counts:
         return False
     items = sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
     fig, ax = plt.subplots(figsize=(7, 0.9 + 0.45 * len(items)))
     names = [k for k, _ in items]
     vals = [v for _, v in items]
-    colours = [HIT_COLOUR if k == "hit" else "#5b8fd1" for k in names]
+    colours = [HIT_COLOUR if k == "hit" else RUN_ERROR_COLOUR if campaign_stats.is_run_error(k) else "#5b8fd1"
+               for k in names]
     ax.barh(range(len(items)), vals, color=colours)
     total = sum(vals)
     for i, v in enumerate(vals):
@@ -291,5 +299,6 @@ def terminations(counts, path):
     ax.invert_yaxis()
     ax.set_xlim(0, max(vals) * 1.25)
     ax.set_xlabel("runs")
-    ax.set_title("Termination reasons (%d runs)" % total)
+    errors = sum(v for k, v in items if campaign_stats.is_run_error(k))
+    ax.set_title("Termination reasons (%d runs%s)" % (total, ", %d run errors in grey" % errors if errors else ""))
     return _save(fig, path)

@@ -5,7 +5,9 @@
 Reads only the result files of `interceptsim batch` in DIR (runs.csv, summary.json,
 scenario.resolved.yaml, traces/, videos/index.json, verify/, particle/) and the --method folders.
 The summary numbers are recomputed from runs.csv (campaign_stats, the definitions of
-summary.json) and checked against summary.json; a difference is shown in the report.
+summary.json) and checked against summary.json; a difference is shown in the report. Run errors
+(run_error, integrator_failure, non_finite_state) are listed in their own section and left out
+of the success rate, the statistics and their figures (valid runs only).
 Nothing is written until every input has been read: the figures go to a temporary folder that
 replaces DIR/report/ whole, and report.html is renamed into place.
 Exit status: 0 ok, 2 unusable input (the message names the file), 3 matplotlib/jinja2 missing.
@@ -28,9 +30,9 @@ except ImportError as e:  # pragma: no cover - depends on the machine
     sys.exit(3)
 
 from isim_reports import campaign_data as data  # noqa: E402
-from isim_reports import campaign_figures, method_maps, report_output, run_figures  # noqa: E402
+from isim_reports import campaign_figures, campaign_stats, method_maps, report_output, run_figures  # noqa: E402
 from isim_reports.campaign_data import ReportInputError  # noqa: E402
-from isim_reports.campaign_summary import cell_table, cross_check, fmt, recompute, summary_rows  # noqa: E402
+from isim_reports.campaign_summary import cell_table, cross_check, fmt, recompute, run_error_table, summary_rows  # noqa: E402
 from isim_reports.report_output import FIG_DIR  # noqa: E402
 
 # Traces read for the p̄ bundle at most (evenly spaced over the runs).
@@ -69,27 +71,30 @@ class FigureSet:
 
 def campaign_section(figs, runs, summary, mine, dims, cell_values, bundle, total):
     r = summary["hit_radius_m"]
+    # The statistics' runs: run errors are no outcome (campaign_stats.is_run_error).
+    valid = [x for x in runs if not campaign_stats.is_run_error(x["termination"])]
     out = [
-        figs.draw("miss_histogram.png", "Miss distance", "Histogram of the closest-approach distance, hits "
-                  "and misses stacked; dashed: hit radius.", campaign_figures.miss_histogram, runs, r),
-        figs.draw("miss_cdf.png", "Miss distance CDF", "Fraction of runs with a miss distance up to d; "
+        figs.draw("miss_histogram.png", "Miss distance", "Histogram of the closest-approach distance of the "
+                  "valid runs, hits and misses stacked; dashed: hit radius.", campaign_figures.miss_histogram, valid, r),
+        figs.draw("miss_cdf.png", "Miss distance CDF", "Fraction of valid runs with a miss distance up to d; "
                   "median and p95 marked (same quantile definition as summary.json).",
-                  campaign_figures.miss_cdf, runs, r),
-        figs.draw("impact_points.png", "Impact points", "Closest-approach offset in the target plane "
-                  "(normal to the relative velocity); solid circle: hit radius, dashed: CEP.",
-                  campaign_figures.impact_points, runs, r, mine["cep_m"]),
+                  campaign_figures.miss_cdf, valid, r),
+        figs.draw("impact_points.png", "Impact points", "Closest-approach offset of the valid runs in the target "
+                  "plane (normal to the relative velocity); solid circle: hit radius, dashed: CEP.",
+                  campaign_figures.impact_points, valid, r, mine["cep_m"]),
     ]
     if len(mine["cells"]) > 1 or len(cell_values) > 1:
         out.append(figs.draw("success_by_cell.png", "Success rate per sweep cell",
-                             "Grid sweep dimensions: %s." % (", ".join(dims) or "unknown (summary.json has no cells)"),
+                             "Hits over each cell's valid runs. Grid sweep dimensions: %s."
+                             % (", ".join(dims) or "unknown (summary.json has no cells)"),
                              campaign_figures.cell_success, runs, dims, cell_values, wide=len(dims) == 3))
     out += [
         figs.draw("pbar_bundle.png", "Image error vs time", "p̄_x, p̄_y of every traced run (grey) "
                   "and the median over runs (red); policy ticks without a valid target are left out.",
                   campaign_figures.pbar_bundle, bundle, total),
-        figs.draw("time_to_closest.png", "Time to closest approach", "Simulation time of the closest approach.",
-                  campaign_figures.time_to_closest, runs),
-        figs.draw("terminations.png", "Termination reasons", "How the runs ended.",
+        figs.draw("time_to_closest.png", "Time to closest approach", "Simulation time of the closest approach "
+                  "(valid runs).", campaign_figures.time_to_closest, valid),
+        figs.draw("terminations.png", "Termination reasons", "How the runs ended (every run; run errors grey).",
                   campaign_figures.terminations, mine["terminations"]),
     ]
     return out
@@ -198,6 +203,7 @@ def build(args):
             "folder": os.path.abspath(folder),
             "summary_rows": summary_rows(mine, summary),
             "warnings": warnings,
+            "run_errors": run_error_table(mine, summary),
             "campaign_figures": campaign_section(figs, runs, summary, mine, dims, cell_values, bundle, len(runs)),
             "cells": cell_table(mine, dims, cell_values),
             "dims": dims,

@@ -1,6 +1,9 @@
 """Campaign statistics recomputed from runs.csv, with the definitions that
 campaign/src/campaign_summary.cpp and campaign/src/statistics.cpp uses for summary.json (so the two can be cross-checked).
 
+  is_run_error  -- campaign_summary.cpp IsRunError: run_error, integrator_failure, non_finite_state
+                   (the harness could not evaluate the run: not a miss, left out of the success
+                   rate and the statistics; policy_error is the policy's failure, a valid miss)
   quantile      -- linear interpolation between order statistics at q (n - 1)
   wilson        -- Wilson score interval, z = 1.959963984540054 (95 %)
   describe      -- {mean, median, p95, max} of the finite values, None when there are none
@@ -11,6 +14,14 @@ import math
 import numpy as np
 
 Z95 = 1.959963984540054
+
+# Terminations that are run errors (campaign_summary.cpp IsRunError).
+RUN_ERROR_TERMINATIONS = ("run_error", "integrator_failure", "non_finite_state")
+
+
+def is_run_error(termination):
+    """True for a run the harness could not evaluate (its termination is a run error)."""
+    return termination in RUN_ERROR_TERMINATIONS
 
 
 def quantile(values, q):

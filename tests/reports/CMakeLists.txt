@@ -5,11 +5,11 @@
 set(_test /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py)
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
-# One full report (2-D sweep, traces, videos, the method's maps) shared by three checks.
+# One full report (2-D sweep with run errors, traces, videos, the method's maps) shared by four checks.
 add_test(NAME reports.SyntheticCampaignReport COMMAND ${_test} build ${_work})
 set_tests_properties(reports.SyntheticCampaignReport PROPERTIES FIXTURES_SETUP reports_full)
 set(_names reports.SyntheticCampaignReport)
-foreach(case numbers:NumbersMatchRunsCsv links:EveryLinkResolves chromium:HeadlessChromiumLoadsReport)
+foreach(case numbers:NumbersMatchRunsCsv errors:RunErrorsListed links:EveryLinkResolves chromium:HeadlessChromiumLoadsReport)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 arg)
   list(GET parts 1 name)
@@ -20,7 +20,8 @@ endforeach()
 # Without chromium the headless check is skipped (exit 77), not passed.
 set_tests_properties(reports.HeadlessChromiumLoadsReport PROPERTIES SKIP_RETURN_CODE 77)
 
-foreach(case mismatch:SummaryMismatchIsFlagged grids:GridSweepShapes badinput:BadInputExits2)
+foreach(case mismatch:SummaryMismatchIsFlagged grids:GridSweepShapes allerrors:AllRunsErroredRenders
+             legacy:OlderSummaryJsonAccepted badinput:BadInputExits2)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 arg)
   list(GET parts 1 name)

@@ -4,6 +4,12 @@ videos/index.json with tiny H.264 files, verify/ and particle/ outputs).
 
 The miss distances are fixed by a seeded generator; summary.json is computed here with the
 definitions of campaign/src/campaign_summary.cpp and campaign/src/statistics.cpp so that it agrees with runs.csv (unless `corrupt`).
+
+Run errors (terminations run_error, integrator_failure, non_finite_state) are not outcomes:
+hits, the success rate and its Wilson interval are over the valid runs, the statistics come
+from the valid runs only, summary.json lists them (run_error_list). A policy_error is a valid
+miss. `legacy` writes the summary.json of before that definition (no valid_runs, run_errors,
+run_error_list; every row counted).
 """
 
 import csv
@@ -22,6 +28,16 @@ GRIDS = {  # path -> values, first varying slowest (campaign_spec.cpp PlanRun)
     "camera.rate_hz": [10.0, 30.0],
 }
 UNIFORM = "target.position_ned_m[1]"
+RUN_ERRORS = ("run_error", "integrator_failure", "non_finite_state")  # campaign_summary.cpp IsRunError
+LISTED_RUN_ERRORS = 100  # campaign_summary.cpp kListedRunErrors
+# Run errors put into the campaign by default, at these row indices when it has them:
+# (termination, message, whether the row keeps its closest-approach values). An integrator
+# failure can end a run after its closest approach was measured; summary.json ignores the values.
+DEFAULT_RUN_ERRORS = {
+    3: ("run_error", 'scenario for this run: key "camera.rate_hz": expected > 0, got -3 <invalid>', False),
+    5: ("integrator_failure", "CVODE error flag -4 (CV_CONV_FAILURE) at t = 3.25 s", True),
+    7: ("non_finite_state", "plant state became non-finite", False),
+}
 HEADER = ("run,cell,seed,termination,hit,miss_distance_m,miss_minus_radii_m,time_to_closest_s,"
           "speed_at_closest_mps,impact_h_m,impact_v_m,image_error_at_closest,convergence_time_s,"
           "steady_image_error,lyapunov_violation_fraction,peak_lateral_accel_mps2,detection_dropouts,"
@@ -43,6 +59,8 @@ def quantile(v, q):
 
 
 def wilson(k, n, z=1.959963984540054):
+    if n == 0:
+        return None
     p = k / n
     den = 1 + z * z / n
     c = (p + z * z / (2.0 * n)) / den
@@ -90,8 +108,11 @@ def write_trace(path, rng, t_cpa, target, miss, dropout=0.05):
             f.write(",".join("%.9g" % x for x in row) + "\n")
 
 
-def build(out, grid_dims=2, runs_per_cell=4, seed=3, traces=True, corrupt=None):
-    """Writes the campaign into `out`; returns the list of run rows (dicts) it wrote."""
+def build(out, grid_dims=2, runs_per_cell=4, seed=3, traces=True, corrupt=None, run_errors=None, legacy=False):
+    """Writes the campaign into `out`; returns the list of run rows (dicts) it wrote.
+    run_errors: {row index: (termination, message, keeps values)}, DEFAULT_RUN_ERRORS when
+    None (indices past the end ignored), or "all": every run errored (integrator_failure with
+    values on even rows, run_error on odd ones)."""
     rng = np.random.default_rng(seed)
     os.makedirs(os.path.join(out, "traces"), exist_ok=True)
     grids = list(GRIDS.items())[:grid_dims]
@@ -117,6 +138,17 @@ def build(out, grid_dims=2, runs_per_cell=4, seed=3, traces=True, corrupt=None):
                    speed_at_closest_mps=None, impact_h_m=None, impact_v_m=None,
                    message='policy returned NaN, "v_x" at t=2.1 s')
     rows[2].update(termination="max_time", hit=0, impact_h_m=None, impact_v_m=None)
+    if run_errors == "all":
+        run_errors = {i: (("integrator_failure", "CVODE error flag -3, run %d" % i, True) if i % 2 == 0 else
+                          ("run_error", "sensor set-up threw: run %d" % i, False)) for i in range(len(rows))}
+    elif run_errors is None:
+        run_errors = DEFAULT_RUN_ERRORS
+    for i, (term, message, keeps) in run_errors.items():
+        if i < len(rows):
+            rows[i].update(termination=term, hit=0, message=message)
+            if not keeps:
+                rows[i].update(miss_distance_m=None, time_to_closest_s=None, speed_at_closest_mps=None,
+                               impact_h_m=None, impact_v_m=None)
     with open(os.path.join(out, "runs.csv"), "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(HEADER + varied + ["message"])
@@ -132,25 +164,39 @@ def build(out, grid_dims=2, runs_per_cell=4, seed=3, traces=True, corrupt=None):
                             r["time_to_closest_s"], (r["vary"][varied.index("target.position_ned_m[0]")]
                                                      if "target.position_ned_m[0]" in varied else 40.0,
                                                      r["vary"][-1], -13.0), m)
-    n, k = len(rows), sum(r["hit"] for r in rows)
-    lo, hi = wilson(k, n)
-    miss = [r["miss_distance_m"] for r in rows if r["miss_distance_m"] is not None]
-    radial = [math.hypot(r["impact_h_m"], r["impact_v_m"]) for r in rows if r["impact_h_m"] is not None]
+    errors = [r for r in rows if r["termination"] in RUN_ERRORS]
+    # The outcomes' rows: the valid runs (every row in the summary.json of before run errors).
+    valid = rows if legacy else [r for r in rows if r["termination"] not in RUN_ERRORS]
+    n, k = len(valid), sum(r["hit"] for r in valid)
+    miss = [r["miss_distance_m"] for r in valid if r["miss_distance_m"] is not None]
+    radial = [math.hypot(r["impact_h_m"], r["impact_v_m"]) for r in valid if r["impact_h_m"] is not None]
     terms = {}
     for r in rows:
         terms[r["termination"]] = terms.get(r["termination"], 0) + 1
-    summary = {"scenario": "synthetic_sweep", "seed": 11, "runs": n, "hits": k, "success_rate": k / n,
-               "success_rate_ci95": [lo, hi], "miss_distance_m": stats(miss), "cep_m": quantile(radial, 0.5),
+    ci = wilson(k, n)
+    summary = {"scenario": "synthetic_sweep", "seed": 11, "runs": len(rows), "hits": k,
+               "success_rate": k / n if n else None, "success_rate_ci95": list(ci) if ci else None,
+               "miss_distance_m": stats(miss), "cep_m": quantile(radial, 0.5),
                "hit_radius_m": HIT_RADIUS_M,
-               "time_to_closest_s": stats([r["time_to_closest_s"] for r in rows if r["time_to_closest_s"] is not None]),
-               "speed_at_closest_mps": stats([r["speed_at_closest_mps"] for r in rows if r["speed_at_closest_mps"] is not None]),
+               "time_to_closest_s": stats([r["time_to_closest_s"] for r in valid if r["time_to_closest_s"] is not None]),
+               "speed_at_closest_mps": stats([r["speed_at_closest_mps"] for r in valid if r["speed_at_closest_mps"] is not None]),
                "terminations": terms}
+    if not legacy:
+        summary.update({"valid_runs": n, "run_errors": len(errors),
+                        "run_error_list": [{"run": r["run"], "termination": r["termination"], "message": r["message"]}
+                                           for r in errors[:LISTED_RUN_ERRORS]],
+                        "run_error_list_complete": len(errors) <= LISTED_RUN_ERRORS})
     if len(cells) > 1:
         summary["cells"] = []
         for c, values in enumerate(cells):
             cr = [r for r in rows if r["cell"] == c]
-            e = {"cell": c, "runs": len(cr), "hits": sum(r["hit"] for r in cr),
-                 "success_rate": sum(r["hit"] for r in cr) / len(cr)}
+            cv = [r for r in valid if r["cell"] == c]
+            ck = sum(r["hit"] for r in cv)
+            e = {"cell": c, "runs": len(cr), "hits": ck}
+            if legacy:
+                e["success_rate"] = ck / len(cr)
+            else:
+                e.update(valid_runs=len(cv), success_rate=ck / len(cv) if cv else None)
             e.update({p: v for (p, _), v in zip(grids, values)})
             summary["cells"].append(e)
     if corrupt:

@@ -4,7 +4,11 @@ usage: report_test.py CASE WORK [--cli INTERCEPTSIM]
 
   build     make WORK/full (2-D sweep, traces, videos, verify/particle) and its report (fixture)
   numbers   the summary numbers printed in WORK/full/report.html equal those computed here from
-            runs.csv with numpy (acceptance 4)
+            runs.csv with numpy (acceptance 4): runs, valid runs, run errors, and the success rate,
+            its interval and the statistics over the valid runs only
+  errors    WORK/full/report.html has a Run errors section listing every run error of runs.csv
+            (run, termination, message; escaped), the cells table counts valid runs, and the
+            fixture tells the definitions apart (run errors change the rate and the statistics)
   links     every <img>/<video>/<source> of WORK/full/report.html is a relative link to an existing
             non-empty file, and the figures listed in the issue are there (acceptance 1)
   chromium  headless Chromium loads WORK/full/report.html: no broken image, as many images as
@@ -12,6 +16,9 @@ usage: report_test.py CASE WORK [--cli INTERCEPTSIM]
   mismatch  a summary.json that disagrees with runs.csv: the report prints runs.csv's numbers and
             lists each difference
   grids     1-D sweep (bars), 3-D sweep (panels), no sweep (no cell figure); the cells table
+  allerrors every run errored: the report renders, success rate and interval n/a, every run listed
+  legacy    a summary.json of before run errors (no valid_runs): accepted, its numbers checked with
+            its own definition (every row), the report's over the valid runs
   badinput  missing folder/runs.csv/summary.json, malformed files, unknown --run: exit 2 naming
             the file, nothing written, a previous report left as it was
   cli       `interceptsim report`: prints the report's path; exit 2 (file named) for bad input
@@ -19,7 +26,9 @@ usage: report_test.py CASE WORK [--cli INTERCEPTSIM]
 
 import csv
 import hashlib
+import html
 import html.parser
+import json
 import math
 import os
 import re
@@ -109,28 +118,42 @@ def numbers_in(text):
     return [float(x) for x in re.findall(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?", text)]
 
 
-def truth(folder):
-    """The summary computed here from runs.csv (numpy, linear percentiles = campaign_summary.cpp Quantile)."""
+RUN_ERRORS = ("run_error", "integrator_failure", "non_finite_state")  # not evaluated: not misses
+
+
+def read_rows(folder):
     with open(os.path.join(folder, "runs.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
+        return list(csv.DictReader(f))
+
+
+def truth(folder):
+    """The summary computed here from runs.csv (numpy, linear percentiles = campaign_summary.cpp
+    Quantile). Outcomes over the valid runs (rows that are not run errors); None without any."""
+    rows = read_rows(folder)
+    valid = [r for r in rows if r["termination"] not in RUN_ERRORS]
     fl = lambda r, k: float(r[k]) if r[k] != "" else math.nan  # noqa: E731
-    n = len(rows)
-    k = sum(r["hit"] == "1" for r in rows)
+    n = len(valid)
+    k = sum(r["hit"] == "1" for r in valid)
     z = 1.959963984540054
-    p = k / n
-    centre, half = (p + z * z / (2 * n)) / (1 + z * z / n), z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    out = {"runs": n, "hits": k, "success_rate": p, "ci": (max(0, centre - half), min(1, centre + half))}
+    out = {"runs": len(rows), "valid_runs": n, "run_errors": len(rows) - n, "hits": k,
+           "success_rate": None, "ci": None}
+    if n:
+        p = k / n
+        centre, half = (p + z * z / (2 * n)) / (1 + z * z / n), z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+        out.update(success_rate=p, ci=(max(0, centre - half), min(1, centre + half)))
     for key in ("miss_distance_m", "time_to_closest_s", "speed_at_closest_mps"):
-        v = np.array([fl(r, key) for r in rows])
+        v = np.array([fl(r, key) for r in valid])
         v = v[np.isfinite(v)]
-        out[key] = {"mean": v.mean(), "median": np.percentile(v, 50), "p95": np.percentile(v, 95), "max": v.max()}
-    h = np.array([fl(r, "impact_h_m") for r in rows])
-    vv = np.array([fl(r, "impact_v_m") for r in rows])
+        out[key] = ({"mean": v.mean(), "median": np.percentile(v, 50), "p95": np.percentile(v, 95), "max": v.max()}
+                    if v.size else dict.fromkeys(("mean", "median", "p95", "max")))
+    h = np.array([fl(r, "impact_h_m") for r in valid])
+    vv = np.array([fl(r, "impact_v_m") for r in valid])
     ok = np.isfinite(h) & np.isfinite(vv)
-    out["cep_m"] = float(np.median(np.hypot(h[ok], vv[ok])))
+    out["cep_m"] = float(np.median(np.hypot(h[ok], vv[ok]))) if ok.any() else None
     out["terminations"] = {}
     for r in rows:
         out["terminations"][r["termination"]] = out["terminations"].get(r["termination"], 0) + 1
+    out["errors"] = [(int(r["run"]), r["termination"], r["message"]) for r in rows if r["termination"] in RUN_ERRORS]
     return out
 
 
@@ -140,7 +163,10 @@ def printed(page, key):
 
 
 def near4(text, want, what):
-    """The first number in `text` equals `want` to the 4 significant digits printed."""
+    """The first number in `text` equals `want` to the 4 significant digits printed (n/a for None)."""
+    if want is None:
+        check(text == "n/a", "%s: report prints '%s', runs.csv has no value (n/a)" % (what, text))
+        return
     got = numbers_in(text)
     check(got, "%s: no number in '%s'" % (what, text))
     check(abs(got[0] - want) <= 5.001e-4 * abs(want) + 1e-12,
@@ -150,14 +176,20 @@ def near4(text, want, what):
 def check_numbers(folder):
     page = parse(os.path.join(folder, "report.html"))
     t = truth(folder)
-    check(numbers_in(printed(page, "runs")) == [t["runs"]], "run count: %s != %d" % (page.rows.get("runs"), t["runs"]))
-    check(numbers_in(printed(page, "hits")) == [t["hits"]], "hits: %s != %d" % (page.rows.get("hits"), t["hits"]))
-    sr = numbers_in(printed(page, "success_rate"))
-    check(abs(sr[0] - t["success_rate"]) <= 5.001e-5 and sr[1:] == [t["hits"], t["runs"]],
-          "success rate: '%s' vs %.6f (%d/%d)" % (page.rows["success_rate"], t["success_rate"], t["hits"], t["runs"]))
-    ci = numbers_in(printed(page, "success_rate_ci95"))
-    check(len(ci) == 2 and all(abs(a - b) <= 5.001e-5 for a, b in zip(ci, t["ci"])),
-          "Wilson interval: '%s' vs %.5f - %.5f" % (page.rows["success_rate_ci95"], *t["ci"]))
+    for key in ("runs", "valid_runs", "run_errors", "hits"):
+        check(numbers_in(printed(page, key)) == [t[key]], "%s: %s != %d" % (key, page.rows.get(key), t[key]))
+    if t["success_rate"] is None:
+        check(printed(page, "success_rate").startswith("n/a") and printed(page, "success_rate_ci95") == "n/a",
+              "no valid run: success rate '%s', interval '%s', expected n/a"
+              % (page.rows["success_rate"], page.rows["success_rate_ci95"]))
+    else:
+        sr = numbers_in(printed(page, "success_rate"))
+        check(abs(sr[0] - t["success_rate"]) <= 5.001e-5 and sr[1:] == [t["hits"], t["valid_runs"]],
+              "success rate: '%s' vs %.6f (%d/%d valid runs)"
+              % (page.rows["success_rate"], t["success_rate"], t["hits"], t["valid_runs"]))
+        ci = numbers_in(printed(page, "success_rate_ci95"))
+        check(len(ci) == 2 and all(abs(a - b) <= 5.001e-5 for a, b in zip(ci, t["ci"])),
+              "Wilson interval: '%s' vs %.5f - %.5f" % (page.rows["success_rate_ci95"], *t["ci"]))
     near4(printed(page, "cep_m"), t["cep_m"], "CEP")
     for group in ("miss_distance_m", "time_to_closest_s", "speed_at_closest_mps"):
         for stat in ("mean", "median", "p95", "max"):
@@ -167,7 +199,39 @@ def check_numbers(folder):
     for reason, count in t["terminations"].items():
         check(re.search(r"\b%s %d\b" % (re.escape(reason), count), terms),
               "terminations: '%s' lacks '%s %d'" % (terms, reason, count))
+    listed = run_error_rows(folder)
+    if not t["errors"]:
+        check(listed is None, "a Run errors section without run errors in runs.csv")
+    else:
+        check(listed == t["errors"][:1000], "Run errors table %s, runs.csv has %s" % (listed, t["errors"]))
     return page
+
+
+def run_error_rows(folder):
+    """[(run, termination, message)] of report.html's Run errors table (None without one)."""
+    raw = open(os.path.join(folder, "report.html"), encoding="utf-8").read()
+    table = re.search(r'<table id="run-errors-table">(.*?)</table>', raw, re.S)
+    if not table:
+        check('id="run-errors"' not in raw, "a Run errors heading without its table")
+        return None
+    rows = re.findall(r'<tr data-run="(\d+)"><td>(\d+)</td><td>(.*?)</td><td>(.*?)</td></tr>', table.group(1))
+    check(all(a == b for a, b, _, _ in rows), "run-errors-table: data-run differs from the run shown")
+    check(len(rows) == len(re.findall(r"<tr", table.group(1))) - 1, "run-errors-table: unparsed rows")
+    return [(int(run), html.unescape(term), html.unescape(msg)) for run, _, term, msg in rows]
+
+
+def cells_rows(folder):
+    """{cell: {column header: text}} of report.html's sweep-cells table."""
+    raw = open(os.path.join(folder, "report.html"), encoding="utf-8").read()
+    table = re.search(r'<table id="cells-table">(.*?)</table>', raw, re.S)
+    check(table, "no cells table")
+    head = [html.unescape(x) for x in re.findall(r"<th>(.*?)</th>", table.group(1))]
+    out = {}
+    for tr in re.findall(r"<tr><td>(.*?)</td></tr>", table.group(1)):
+        cols = [html.unescape(x) for x in tr.split("</td><td>")]
+        check(len(cols) == len(head), "cells table: %d columns, header %d" % (len(cols), len(head)))
+        out[int(cols[0])] = dict(zip(head, cols))
+    return out
 
 
 def case_build(work):
@@ -277,14 +341,18 @@ def case_mismatch(work):
         s["success_rate"] = 0.99
         s["miss_distance_m"]["median"] = 0.001
         s["cells"][0]["hits"] += 1
+        s["valid_runs"] += 1
+        s["cells"][1]["valid_runs"] -= 1
+        s["run_error_list"][1]["message"] = "another message"
     make_campaign.build(folder, grid_dims=2, traces=False, corrupt=corrupt)
     r = run_report(folder)
     check(r.returncode == 0, "report failed: " + r.stderr)
     page = check_numbers(folder)
     joined = " | ".join(page.warnings)
-    for what in ("success_rate", "miss_distance_m.median", "cell 0"):
+    for what in ("success_rate:", "miss_distance_m.median", "cell 0:", "valid_runs:", "cell 1: runs.csv has 2 valid runs",
+                 "run_error_list[1]"):
         check(what in joined, "the difference in %s is not reported: %s" % (what, joined))
-    check(len(page.warnings) == 3, "expected 3 differences, got %s" % page.warnings)
+    check(len(page.warnings) == 6, "expected 6 differences, got %s" % page.warnings)
     check("warning" in r.stderr, "no warning on stderr")
     imgs = [s for t, s in page.links if t == "img"]
     check(not any("run_" in s or "pbar_bundle" in s for s in imgs), "trace figures without traces: %s" % imgs)
@@ -303,6 +371,100 @@ def case_grids(work):
         rows = len(re.findall(r"<tr>", table.group(1))) - 1 if table else 0
         check(rows == want_cells, "%d-D sweep: cells table has %d rows, expected %d" % (dims, rows, want_cells))
         check_numbers(folder)
+
+
+def case_errors(work):
+    folder = os.path.join(work, "full")
+    t = truth(folder)
+    rows = read_rows(folder)
+    # The fixture tells the definitions apart: each kind of run error, a policy_error counted as
+    # a valid miss, a rate over valid runs unlike hits/runs, and a run error with a miss distance.
+    check(sorted({term for _, term, _ in t["errors"]}) == sorted(RUN_ERRORS), "fixture run errors: %s" % t["errors"])
+    check(t["valid_runs"] == t["runs"] - 3 and t["terminations"].get("policy_error") == 1,
+          "fixture: %d valid of %d runs, terminations %s" % (t["valid_runs"], t["runs"], t["terminations"]))
+    check(abs(t["hits"] / t["runs"] - t["success_rate"]) > 1e-3, "fixture: run errors do not change the rate")
+    every = np.array([float(r["miss_distance_m"]) for r in rows if r["miss_distance_m"]])
+    check(abs(every.mean() - t["miss_distance_m"]["mean"]) > 1e-6, "fixture: no run error with a miss distance")
+    page = check_numbers(folder)
+    check(not page.warnings, "a consistent summary.json was flagged: %s" % page.warnings)
+    raw = open(os.path.join(folder, "report.html"), encoding="utf-8").read()
+    m = re.search(r'<p id="run-errors-count" data-run-errors="(\d+)">(.*?)</p>', raw, re.S)
+    check(m and int(m.group(1)) == 3, "run errors count: %s" % (m.group(0) if m else "missing"))
+    text = " ".join(m.group(2).split())
+    check(text.startswith("3 of %d runs" % t["runs"]), "run errors sentence: %s" % text)
+    for term in RUN_ERRORS:
+        check("%s 1" % term in text, "run errors sentence lacks '%s 1': %s" % (term, text))
+    check(make_campaign.DEFAULT_RUN_ERRORS[3][1] in [msg for _, _, msg in run_error_rows(folder)],
+          "the quoted run_error message is not shown whole")
+    check("<invalid>" not in raw and "&lt;invalid&gt;" in raw, "a run error message is not HTML-escaped")
+    # Sweep cells: valid runs and hits / valid runs, from runs.csv.
+    cells = cells_rows(folder)
+    check(sorted(cells) == sorted({int(r["cell"]) for r in rows}), "cells table: cells %s" % sorted(cells))
+    columns = (["cell"] + list(make_campaign.GRIDS)[:2]
+               + ["runs", "valid runs", "hits", "success rate (hits / valid runs)", "95 % Wilson"])
+    check(all(list(c) == columns for c in cells.values()), "cells table columns %s, expected %s"
+          % (list(cells[0]), columns))
+    for c, got in cells.items():
+        cr = [r for r in rows if int(r["cell"]) == c]
+        cv = [r for r in cr if r["termination"] not in RUN_ERRORS]
+        k = sum(r["hit"] == "1" for r in cv)
+        want = {"runs": str(len(cr)), "valid runs": str(len(cv)), "hits": str(k),
+                "success rate (hits / valid runs)": "%.3f" % (k / len(cv))}
+        check(all(got.get(h) == v for h, v in want.items()), "cell %d: %s, expected %s" % (c, got, want))
+    check(any(cells[c]["runs"] != cells[c]["valid runs"] for c in cells), "fixture: no cell with a run error")
+
+
+def case_allerrors(work):
+    for dims in (1, 0):
+        folder = fresh(os.path.join(work, "allerrors%d" % dims))
+        rows = make_campaign.build(folder, grid_dims=dims, runs_per_cell=3, traces=False, run_errors="all")
+        summary = json.load(open(os.path.join(folder, "summary.json")))
+        check(summary["valid_runs"] == 0 and summary["success_rate"] is None, "fixture: %s" % summary)
+        r = run_report(folder)
+        check(r.returncode == 0 and "Traceback" not in r.stderr, "every run errored: report failed (%d): %s"
+              % (r.returncode, r.stderr))
+        page = check_numbers(folder)
+        check(not page.warnings, "a consistent summary.json was flagged: %s" % page.warnings)
+        t = truth(folder)
+        check(t["valid_runs"] == 0 and t["run_errors"] == len(rows), "every run should have errored: %s" % t)
+        check(len(run_error_rows(folder)) == len(rows), "not every run is listed as a run error")
+        # Integrator failures keep their miss distances in runs.csv; no figure draws them.
+        check(any(row["miss_distance_m"] for row in read_rows(folder)), "fixture: no run error with a miss distance")
+        for name in ("miss_histogram.png", "miss_cdf.png", "impact_points.png", "time_to_closest.png"):
+            check(not os.path.exists(os.path.join(folder, "report", name)), "%s drawn without a valid run" % name)
+        check(os.path.isfile(os.path.join(folder, "report", "terminations.png")), "no terminations figure")
+        if dims:
+            cells = cells_rows(folder)
+            check(len(cells) == 2 and all(c["valid runs"] == "0" and c["success rate (hits / valid runs)"] == "n/a"
+                                          and c["95 % Wilson"] == "n/a" for c in cells.values()),
+                  "cells table without valid runs: %s" % cells)
+
+
+def case_legacy(work):
+    folder = fresh(os.path.join(work, "legacy"))
+    make_campaign.build(folder, grid_dims=2, traces=False, legacy=True)
+    summary = json.load(open(os.path.join(folder, "summary.json")))
+    check("valid_runs" not in summary and "run_error_list" not in summary, "fixture is not an older summary.json")
+    r = run_report(folder)
+    check(r.returncode == 0, "older summary.json: report failed: " + r.stderr)
+    page = check_numbers(folder)
+    # Checked with its own definition (every row): no difference, although the rates differ.
+    check(not page.warnings, "an older, consistent summary.json was flagged: %s" % page.warnings)
+    t = truth(folder)
+    check(abs(summary["success_rate"] - t["success_rate"]) > 1e-3, "fixture: the definitions agree")
+    raw = open(os.path.join(folder, "report.html"), encoding="utf-8").read()
+    check("predates the run-error definition" in raw, "no note that summary.json counts run errors as misses")
+    # ... and still checked.
+    folder = fresh(os.path.join(work, "legacy_mismatch"))
+
+    def corrupt(s):
+        s["miss_distance_m"]["mean"] += 0.01
+    make_campaign.build(folder, grid_dims=2, traces=False, legacy=True, corrupt=corrupt)
+    r = run_report(folder)
+    check(r.returncode == 0, "older summary.json: report failed: " + r.stderr)
+    page = check_numbers(folder)
+    check(len(page.warnings) == 1 and "miss_distance_m.mean" in page.warnings[0],
+          "expected the one difference in miss_distance_m.mean, got %s" % page.warnings)
 
 
 def expect_exit2(folder, needle, *extra, before=None):
@@ -356,6 +518,13 @@ def case_badinput(work):
                  "runs.csv: header lacks column(s) termination")
     expect_exit2(variant("bad_json", lambda d: open(os.path.join(d, "summary.json"), "w").write("{\"runs\": 3,")),
                  "summary.json: not valid JSON")
+
+    def bad_error_list(d):
+        p = os.path.join(d, "summary.json")
+        doc = json.load(open(p))
+        doc["run_error_list"] = [{"run": "3", "termination": "run_error", "message": ""}]
+        json.dump(doc, open(p, "w"))
+    expect_exit2(variant("bad_error_list", bad_error_list), "summary.json: key 'run_error_list'")
     expect_exit2(variant("bad_index", lambda d: (os.makedirs(os.path.join(d, "videos")),
                                                  open(os.path.join(d, "videos", "index.json"), "w").write('{"videos": [{"run": 1, "onboard": "../x.mp4"}]}'))),
                  "index.json: videos[0].onboard")
@@ -391,7 +560,8 @@ def case_cli(work, cli):
 
 
 CASES = {"build": case_build, "numbers": case_numbers, "links": case_links, "chromium": case_chromium,
-         "mismatch": case_mismatch, "grids": case_grids, "badinput": case_badinput}
+         "errors": case_errors, "mismatch": case_mismatch, "grids": case_grids, "allerrors": case_allerrors,
+         "legacy": case_legacy, "badinput": case_badinput}
 
 
 def main(argv):
