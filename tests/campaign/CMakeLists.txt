@@ -39,3 +39,14 @@ target_compile_definitions(test_campaign_crash PRIVATE
   ISIM_NOCRASH_PLUGIN="$<TARGET_FILE:isim_test_plugin_nocrash>")
 add_dependencies(test_campaign_crash interceptsim isim_test_plugin_crash isim_test_plugin_nocrash)
 gtest_discover_tests(test_campaign_crash PROPERTIES LABELS integration)
+
+# Faults in the loop (a policy plug-in that fails on purpose, CVODE failures, non-finite states,
+# invalid samples): contained in their runs and counted by the summary.
+add_library(isim_test_fault_plugin MODULE fault_plugin.cpp)
+target_include_directories(isim_test_fault_plugin PRIVATE ${PROJECT_SOURCE_DIR}/policy/include)
+add_executable(test_campaign_faults faults_test.cpp)
+target_link_libraries(test_campaign_faults PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_campaign_faults PRIVATE ISIM_CLI="$<TARGET_FILE:interceptsim>"
+  ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISIM_FAULT_PLUGIN="$<TARGET_FILE:isim_test_fault_plugin>")
+add_dependencies(test_campaign_faults interceptsim isim_test_fault_plugin)
+gtest_discover_tests(test_campaign_faults PROPERTIES LABELS integration)
