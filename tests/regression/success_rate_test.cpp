@@ -66,10 +66,11 @@ Figures Campaign(const std::string& scenario, int runs, const std::function<void
   return f;
 }
 
-// Reduced offset sweep: measured 27/27 hits, median miss 0.081 m, slowest hit 15.02 m/s; the
-// floor lets 2 of the 27 cells change outcome. Rendered camera: measured 10/10 hits, median
-// 0.115 m, slowest 15.17 m/s; the floor lets 1 run change (llvmpipe and OpenCV versions shift
-// detections by fractions of a pixel).
+// Reduced offset sweep: measured 26/27 hits, median miss 0.085 m, slowest hit 14.73 m/s (with
+// the portable distributions of base/random.hpp; the miss is the hardest cell, README
+// Performance); the floor lets 1 more of the 27 cells change outcome. Rendered camera: measured
+// 10/10 hits, median 0.106 m, slowest 15.17 m/s; the floor lets 1 run change (llvmpipe and
+// OpenCV versions shift detections by fractions of a pixel).
 constexpr double kOffsetSweepMinSuccess = 25.0 / 27.0, kOffsetSweepMaxMedianMiss = 0.16;
 constexpr double kRenderedMinSuccess = 0.9, kRenderedMaxMedianMiss = 0.23;
 
@@ -82,9 +83,9 @@ struct Case {
 class SuccessRate : public ::testing::TestWithParam<Case> {};
 
 // paper_balloon_15ms: balloon anywhere in a 10 x 16 x 4 m box 35-45 m ahead; oracle sensor with
-// 1 px noise and 2 % dropout. Measured: all runs hit for every policy; median miss 0.095 m
-// paper_nn, 0.033 ibvs, 0.055 pn, 0.042 pursuit; slowest closest approach 15.06, 15.04, 14.90,
-// 15.49 m/s. The floor 0.95 lets ~5 % of the runs change outcome.
+// 1 px noise and 2 % dropout. Measured: all runs hit for every policy; median miss 0.090 m
+// paper_nn, 0.041 ibvs, 0.060 pn, 0.045 pursuit; slowest closest approach 15.08, 15.04, 14.96,
+// 15.48 m/s. The floor 0.95 lets ~5 % of the runs change outcome.
 TEST_P(SuccessRate, PaperBalloonCampaign) {
   const Case c = GetParam();
   const Figures f = Campaign("paper_balloon_15ms.yaml", c.runs, [&](Scenario* s) { s->policy.type = c.policy; });
