@@ -116,13 +116,20 @@ YAML::Node LoadYamlNode(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(path + ": file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read file");
+  return ParseYamlText(text.str(), path);
+}
+
+YAML::Node ParseYamlText(const std::string& text, const std::string& path) {
   try {
-    return YAML::LoadFile(path);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot read file");
   }
 }
 

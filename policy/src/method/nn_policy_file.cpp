@@ -42,18 +42,22 @@ PolicyFile ParsePolicyFile(const nlohmann::json& doc, const std::string& source)
   return f;
 }
 
+PolicyFile ParsePolicyJson(const std::string& text, const std::string& source) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(source + ": malformed JSON: " + e.what());
+  }
+  return ParsePolicyFile(doc, source);
+}
+
 PolicyFile LoadPolicyFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open policy file");
   std::stringstream ss;
   ss << in.rdbuf();
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": malformed JSON: " + e.what());
-  }
-  return ParsePolicyFile(doc, path);
+  return ParsePolicyJson(ss.str(), path);
 }
 
 std::shared_ptr<const PolicyFile> LoadPolicyFileShared(const std::string& path) {

@@ -119,6 +119,8 @@ class YamlWriter : public ArchiveWriter<YamlWriter, YAML::Node> {
 
 // Parses a YAML file (InputError naming the path when missing or malformed).
 YAML::Node LoadYamlNode(const std::string& path);
+// Parses YAML text; `path` names it in errors (InputError "path:line:col: YAML syntax error").
+YAML::Node ParseYamlText(const std::string& text, const std::string& path);
 
 // Reads T from a node that came from `file`.
 template <class T>

@@ -37,6 +37,9 @@ struct PolicyFile {
 
 // Parses a policy document; throws isim::InputError naming `source` on any defect.
 PolicyFile ParsePolicyFile(const nlohmann::json& doc, const std::string& source);
+// Parses the JSON text of a policy file; throws isim::InputError naming `source` when it is
+// malformed or invalid.
+PolicyFile ParsePolicyJson(const std::string& text, const std::string& source);
 // Reads and parses a file; throws isim::InputError when missing, malformed or invalid.
 PolicyFile LoadPolicyFile(const std::string& path);
 // The same, parsed once per process for a given file (path, size and modification time): the
