@@ -19,6 +19,21 @@ add_compile_options(-Wall -Wextra)
 set(ISIM_WITH_MPI AUTO CACHE STRING "MPI scale-out for batch campaigns: AUTO, ON or OFF")
 set_property(CACHE ISIM_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 option(ISIM_BUILD_TESTS "Build the test suite" ON)
+# libFuzzer targets (tests/fuzz/, clang only): every library is compiled with coverage
+# instrumentation, ASan and UBSan so the fuzzers see and check the project's code. Build only the
+# fuzz_* targets in such a build tree (tests/fuzz/run.sh).
+option(ISIM_FUZZ "Build the libFuzzer targets (clang; instruments everything)" OFF)
+if(ISIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ISIM_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(NOT ISIM_BUILD_TESTS)
+    message(FATAL_ERROR "ISIM_FUZZ needs ISIM_BUILD_TESTS=ON (the fuzz targets live in tests/fuzz/)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Dependencies.cmake)
 

@@ -1,6 +1,7 @@
-# Tests mirror the source folders. Labels: unit, integration, smoke, regression, reports.
+# Tests mirror the source folders. Labels: unit, integration, smoke, regression, reports; fuzz
+# (the fuzz targets' corpus replayed, tests/fuzz/).
 include(GoogleTest)
 foreach(dir base sim control render policy policy_builtin policy_plugins scenarios flight campaign cli
-            regression reports)
+            regression reports fuzz)
   add_subdirectory(${dir})
 endforeach()
