@@ -114,6 +114,18 @@ TEST(ShippedPolicy, ViolationFractionAtThePapersPlaneIsBelowTwoPercentPerAxis) {
   }
 }
 
+// Found by fuzzing (tests/fuzz/): a "problem" section of another JSON type, or a non-string
+// name, is refused with InputError (json::value() threw type_error).
+TEST(ShippedPolicy, ConfigFromPolicyRefusesAProblemOfAnotherType) {
+  PolicyFile f = LoadPolicyFile(kShipped);
+  EXPECT_NO_THROW(ConfigFromPolicy(f));
+  for (const nlohmann::json& problem : {nlohmann::json::array({1}), nlohmann::json(7), nlohmann::json(nullptr),
+                                        nlohmann::json{{"name", 7}}, nlohmann::json::object()}) {
+    f.problem = problem;
+    EXPECT_THROW(ConfigFromPolicy(f), InputError) << problem.dump();
+  }
+}
+
 TEST(ShippedPolicy, ParticleSimulationConvergesWithTrueAndFixedDistance) {
   const PolicyFile f = LoadPolicyFile(kShipped);
   const PaperIbvsConfig cfg = ConfigFromPolicy(f);

@@ -193,6 +193,24 @@ TEST(PolicyFile, RejectsForeignDocuments) {
   EXPECT_THROW(IbvsNetworkPolicy{wrong}, InputError);
 }
 
+// Found by fuzzing (tests/fuzz/): defects of the document's types end in InputError, and a
+// version that only wraps round to 1 as an int is not version 1.
+TEST(PolicyFile, RejectsWrongTypesAndWrappedVersions) {
+  nlohmann::json doc = PolicyFileToJson(TwoLinearNetworks());
+  doc["format"] = 1;
+  EXPECT_THROW(ParsePolicyFile(doc, "f"), InputError);
+  doc = PolicyFileToJson(TwoLinearNetworks());
+  doc["version"] = 4294967297ULL;  // 2^32 + 1
+  EXPECT_THROW(ParsePolicyFile(doc, "f"), InputError);
+  doc["version"] = -4294967295LL;  // -(2^32 - 1)
+  EXPECT_THROW(ParsePolicyFile(doc, "f"), InputError);
+  doc["version"] = 1;
+  EXPECT_NO_THROW(ParsePolicyFile(doc, "f"));
+  EXPECT_THROW(ParsePolicyJson(R"({"format": "interceptsim.mlp_policy", "version": 1e400})", "f"), InputError);
+  EXPECT_THROW(ParsePolicyJson("{\"format\": ", "f"), InputError);
+  EXPECT_NO_THROW(ParsePolicyJson(PolicyFileToJson(TwoLinearNetworks()).dump(), "f"));
+}
+
 TEST(PolicyFile, ShippedCaseStudyFileHasThePapersArchitecture) {
   const PolicyFile f = LoadPolicyFile(std::string(ISIM_POLICY_DIR) + "/networks/paper_ibvs.json");
   for (const std::string ax : {"x", "y"}) {

@@ -19,11 +19,14 @@ const MlpSpec& PolicyFile::Network(const std::string& name) const {
 
 PolicyFile ParsePolicyFile(const nlohmann::json& doc, const std::string& source) {
   if (!doc.is_object()) throw InputError(source + ": policy file must be a JSON object");
-  if (doc.value("format", std::string()) != kPolicyFileFormat)
+  // No json::value() or get<int>() here: the first throws type_error for a non-string format,
+  // the second wraps a version such as 4294967297 round to 1.
+  const auto format = doc.find("format");
+  if (format == doc.end() || !format->is_string() || format->get<std::string>() != kPolicyFileFormat)
     throw InputError(source + ": not an InterceptSim policy file (format must be '" +
                      std::string(kPolicyFileFormat) + "')");
-  if (!doc.contains("version") || !doc["version"].is_number_integer() ||
-      doc["version"].get<int>() != kPolicyFileVersion)
+  const auto version = doc.find("version");
+  if (version == doc.end() || !version->is_number_integer() || *version != kPolicyFileVersion)
     throw InputError(source + ": unsupported policy file version (expected " +
                      std::to_string(kPolicyFileVersion) + ")");
   PolicyFile f;
@@ -46,7 +49,7 @@ PolicyFile ParsePolicyJson(const std::string& text, const std::string& source) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw InputError(source + ": malformed JSON: " + e.what());
   }
   return ParsePolicyFile(doc, source);

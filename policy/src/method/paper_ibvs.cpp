@@ -201,7 +201,9 @@ BatchPolicy NetworkBatchPolicy(const MlpSpec& net, double fixed_c_z_m) {
 }
 
 PaperIbvsConfig ConfigFromPolicy(const PolicyFile& file) {
-  if (file.problem.value("name", std::string()) != kPaperIbvsProblemName)
+  // find(), not value(): "problem" may be any JSON value, its "name" too (value() throws type_error).
+  const auto name = file.problem.find("name");
+  if (name == file.problem.end() || !name->is_string() || name->get<std::string>() != kPaperIbvsProblemName)
     throw InputError(file.source + ": policy was not trained for the '" + std::string(kPaperIbvsProblemName) +
                      "' problem");
   PaperIbvsConfig cfg = FromJson<PaperIbvsConfig>(file.config, file.source + " (config)");
