@@ -7,7 +7,6 @@
 #include <optional>
 #include <type_traits>
 #include <random>
-#include <regex>
 #include <sstream>
 
 #include "isim/base/yaml_archive.hpp"
@@ -26,15 +25,32 @@ struct Segment {
   int index = -1;
 };
 
+// Segments "key" or "key[i]" (key: [A-Za-z0-9_]+, i: decimal digits) joined by '.'; empty if the
+// path has another form. Parsed by hand: std::regex recursed once per character (a key of ~25k
+// characters overflowed the stack), and std::stoi threw std::out_of_range for a long index.
 std::vector<Segment> ParsePath(const std::string& path) {
-  static const std::regex seg(R"(^([A-Za-z0-9_]+)(\[(\d+)\])?$)");
+  auto is_key_char = [](char ch) {
+    return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_';
+  };
   std::vector<Segment> out;
   std::stringstream ss(path);
   std::string part;
   while (std::getline(ss, part, '.')) {
-    std::smatch m;
-    if (!std::regex_match(part, m, seg)) return {};
-    out.push_back({m[1].str(), m[3].matched ? std::stoi(m[3].str()) : -1});
+    std::size_t i = 0;
+    while (i < part.size() && is_key_char(part[i])) ++i;
+    if (i == 0) return {};
+    Segment s{part.substr(0, i), -1};
+    if (i < part.size()) {
+      if (part[i] != '[' || part.back() != ']' || i + 2 >= part.size()) return {};
+      long long index = 0;
+      for (std::size_t k = i + 1; k + 1 < part.size(); ++k) {
+        if (part[k] < '0' || part[k] > '9') return {};
+        index = index * 10 + (part[k] - '0');
+        if (index > std::numeric_limits<int>::max()) return {};  // no sequence is that long
+      }
+      s.index = static_cast<int>(index);
+    }
+    out.push_back(s);
   }
   return out;
 }
@@ -272,6 +288,9 @@ CampaignSpec LoadCampaign(const YAML::Node& root, const std::string& path, const
           vfail(dist.second, "uniform low " + Num(d.values[0]) + " is above high " + Num(d.values[1]));
         if (d.kind == "normal" && d.values[1] < 0) vfail(dist.second, "normal sd must be >= 0");
         if (d.values.empty()) vfail(dist.second, "needs at least one value");
+        // Checked per grid: the product of the grid sizes (cells(), an int) must not overflow.
+        if (d.kind == "grid" && static_cast<long long>(c.cells()) * static_cast<long long>(d.values.size()) > 10000000)
+          vfail(dist.second, "the grids make more than 10^7 cells");
         c.vary.push_back(d);
       }
     } else {

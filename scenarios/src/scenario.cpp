@@ -20,9 +20,10 @@ std::string ResolveVehiclePath(const std::string& scenario_path, const std::stri
   const fs::path p(name);
   if (p.is_absolute()) return name;
   const fs::path beside = fs::path(scenario_path).parent_path() / p;
-  if (fs::exists(beside)) return beside.lexically_normal().string();
+  std::error_code ec;  // e.g. a name too long for the file system: not there (fs::exists threw)
+  if (fs::exists(beside, ec)) return beside.lexically_normal().string();
   const fs::path tree = fs::path(ISIM_SOURCE_DIR) / "scenarios" / p;
-  if (fs::exists(tree)) return tree.string();
+  if (fs::exists(tree, ec)) return tree.string();
   return beside.lexically_normal().string();  // reported as missing by the loader
 }
 

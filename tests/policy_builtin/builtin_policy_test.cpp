@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "isim/base/errors.hpp"
 #include "isim/policy/builtin.hpp"
 #include "isim/policy/method/policy_file.hpp"
 
@@ -102,6 +103,14 @@ TEST(PaperNn, ReproducesTheNetworkAndTheYawLaw) {
 TEST(PaperNn, NeedsADistanceEstimate) {
   auto p = MakePaperNnPolicy(PaperNnParams{}, ISIM_SOURCE_DIR);
   EXPECT_THROW(p->Act(Obs(0.1, 0.1, 15, std::nan(""))), std::runtime_error);
+}
+
+// A policy file name longer than the file system allows is a missing file (InputError), not a
+// std::filesystem_error (the scenario fuzz target found the same in the vehicle file lookup).
+TEST(PaperNn, OverlongPolicyFileNameIsAnInputError) {
+  PaperNnParams params;
+  params.policy_file = "networks/" + std::string(300, 'a') + ".json";
+  EXPECT_THROW(MakePaperNnPolicy(params, ISIM_SOURCE_DIR), InputError);
 }
 
 TEST(Ibvs, MatchesTheReducedInteractionMatrixLaw) {

@@ -137,9 +137,10 @@ Eigen::Vector3d LineOfSight_G(const Eigen::Vector2d& p_bar) {
 std::unique_ptr<Policy> MakePaperNnPolicy(const PaperNnParams& p, const std::string& base_dir) {
   namespace fs = std::filesystem;
   fs::path path(p.policy_file);
-  if (path.is_relative() && !fs::exists(path)) {
+  std::error_code ec;  // e.g. a name too long for the file system: not there (fs::exists threw)
+  if (path.is_relative() && !fs::exists(path, ec)) {
     const fs::path beside = fs::path(base_dir) / path;
-    path = fs::exists(beside) ? beside : fs::path(ISIM_POLICY_SOURCE_DIR) / path;
+    path = fs::exists(beside, ec) ? beside : fs::path(ISIM_POLICY_SOURCE_DIR) / path;
   }
   if (p.v_z_min_mps >= p.v_z_max_mps || p.c_z_min_m >= p.c_z_max_m)
     throw InputError("policy.params: the input clamp ranges must have min < max");
