@@ -1,8 +1,11 @@
 #include "runs_csv.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -21,6 +24,25 @@ std::string CsvQuote(const std::string& s) {
     else out += c;
   }
   return out + "\"";
+}
+
+// Whether a kept row's field reads back as CsvRow wrote it, so that the summary and the videos
+// (std::stoi, std::stod) can read it: run indices are checked by the caller; the whole-number
+// columns are digits; termination and message are text; every other column (metrics, varied
+// values) is a number that strtod reads to its end, or empty where the run measured none.
+bool FieldAsWritten(const std::string& column, const std::string& v) {
+  if (column == "termination" || column == "message") return true;
+  if (column == "cell") return !v.empty() && v.size() <= 9 && v.find_first_not_of("0123456789") == std::string::npos;
+  if (column == "hit") return v == "0" || v == "1";
+  if (column == "seed" || column == "detection_dropouts")
+    return v.size() <= 20 && v.find_first_not_of("0123456789") == std::string::npos &&
+           (!v.empty() || column == "detection_dropouts");
+  if (v.empty()) return true;
+  if (std::isspace(static_cast<unsigned char>(v[0]))) return false;  // strtod would skip it
+  char* end = nullptr;
+  errno = 0;
+  std::strtod(v.c_str(), &end);
+  return end == v.c_str() + v.size() && errno != ERANGE;
 }
 
 }  // namespace
@@ -111,7 +133,8 @@ ResumeRows ParseResumeRows(const std::string& text, const std::string& header, i
   std::string line;
   if (!std::getline(f, line) || line + "\n" != header)
     throw InputError(path + ": its columns differ from this scenario's; cannot resume");
-  const std::size_t columns = CsvSplit(line).size();
+  const std::vector<std::string> names = CsvSplit(line);
+  const std::size_t columns = names.size();
   ResumeRows r;
   r.done.assign(static_cast<std::size_t>(std::max(total, 0)), 0);
   r.kept = header;
@@ -123,6 +146,9 @@ ResumeRows ParseResumeRows(const std::string& text, const std::string& header, i
     if (first.empty() || first.size() > 9 || first.find_first_not_of("0123456789") != std::string::npos) break;
     const int idx = std::stoi(first);
     if (idx >= total || r.done[static_cast<std::size_t>(idx)]) break;
+    bool as_written = true;  // a garbled number is damage too (the summary would throw on it)
+    for (std::size_t i = 1; i < columns && as_written; ++i) as_written = FieldAsWritten(names[i], fields[i]);
+    if (!as_written) break;
     r.done[static_cast<std::size_t>(idx)] = 1;
     r.kept += line + "\n";
   }

@@ -34,8 +34,9 @@ RunsTable ReadRunsCsv(const std::string& path);
 RunsTable ParseRunsCsv(const std::string& text, const std::string& path);
 
 // What --resume keeps of a previous runs.csv: its complete rows, in file order, up to the first
-// row that is cut (no newline), damaged (another field count, a bad or out-of-range run index)
-// or a repeat of an earlier run; that row and all after it are redone.
+// row that is cut (no newline), damaged (another field count, a bad or out-of-range run index, a
+// field that does not read back as CsvRow writes it) or a repeat of an earlier run; that row and
+// all after it are redone.
 struct ResumeRows {
   std::string kept;        // header + the kept rows
   std::vector<char> done;  // done[i]: run i has a kept row (size `total`)

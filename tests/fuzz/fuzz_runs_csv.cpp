@@ -29,6 +29,25 @@ std::string HeaderFor(const std::vector<std::string>& paths) {
   return ca::CsvHeader(c);
 }
 
+// What the campaign summary (campaign_summary.cpp) and the videos (campaign_videos.cpp) do with
+// the rows of the runs.csv a resumed campaign ends with: the kept rows must read back so
+// (std::stoi / std::stod throwing here is a crash of `batch --resume` at its end).
+void ReadLikeTheSummary(const ca::RunsTable& t) {
+  auto column = [&](const char* name) -> long {
+    const auto it = std::find(t.columns.begin(), t.columns.end(), name);
+    return it == t.columns.end() ? -1 : it - t.columns.begin();
+  };
+  const long c_cell = column("cell"), c_run = column("run");
+  for (const auto& row : t.rows) {
+    if (c_cell >= 0) (void)std::stoi(row[static_cast<std::size_t>(c_cell)]);
+    if (c_run >= 0) (void)std::stoi(row[static_cast<std::size_t>(c_run)]);
+    for (const char* name : {"miss_distance_m", "impact_h_m", "impact_v_m", "time_to_closest_s", "speed_at_closest_mps"}) {
+      const long c = column(name);
+      if (c >= 0 && !row[static_cast<std::size_t>(c)].empty()) (void)std::stod(row[static_cast<std::size_t>(c)]);
+    }
+  }
+}
+
 void Resume(const std::string& text, const std::string& header, int total) {
   ca::ResumeRows r;
   try {
@@ -55,6 +74,7 @@ void Resume(const std::string& text, const std::string& header, int total) {
     ISIM_FUZZ_REQUIRE(idx >= 0 && idx < total && r.done[static_cast<std::size_t>(idx)] && runs.insert(idx).second,
                       "a kept row's run index is done and unique");
   }
+  ReadLikeTheSummary(t);
 }
 
 }  // namespace
