@@ -33,8 +33,7 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
   std::vector<double> radial;
   const std::size_t c_term = t.Column("termination"), c_hit = t.Column("hit"), c_miss = t.Column("miss_distance_m"),
                     c_ttc = t.Column("time_to_closest_s"), c_spd = t.Column("speed_at_closest_mps"),
-                    c_cell = t.Column("cell");
-  const std::size_t c_run = t.Column("run"), c_msg = t.Column("message");
+                    c_run = t.Column("run"), c_msg = t.Column("message");
   CampaignSummary sum;
   std::vector<double> miss, ttc, spd;
   std::map<std::string, int> reasons;
@@ -43,7 +42,10 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
   for (const auto& f : t.rows) {
     ++sum.runs;
     ++reasons[f[c_term]];
-    auto& ch = cell_hits[std::stoi(f[c_cell])];
+    // The run's grid cell from its index, as PlanRun gives it, not from the cell column: a row
+    // kept by --resume may hold any number there, and PlanRun(c, cell * c.runs) below indexes
+    // the grids with it (a cell past the last read beyond the grid's values).
+    auto& ch = cell_hits[std::stoi(f[c_run]) / c.runs];
     ++ch[0];
     if (IsRunError(f[c_term])) {
       if (++sum.run_errors == 1) sum.first_run_error = "run " + f[c_run] + ": " + f[c_term] + ": " + f[c_msg];

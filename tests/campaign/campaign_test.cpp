@@ -193,6 +193,44 @@ TEST(Batch, ResumeAfterInterruptionGivesTheSameRunsCsv) {
   EXPECT_EQ(Slurp(cut + "/summary.json"), Slurp(full + "/summary.json"));
 }
 
+// Kept rows whose fields do not read back as written (found by fuzzing, tests/fuzz/): a cell
+// 'x' is damage, so --resume redoes that row and the rest (it used to end in "failure: stoi");
+// a cell past the grid's last (50 of 27) no longer indexes the summary's grids (it read beyond
+// them): the summary takes each run's cell from its index.
+TEST(Batch, ResumeRedoesGarbledRowsAndTheSummaryTakesCellsFromRunIndices) {
+  const std::string sweep = std::string(ISIM_SOURCE_DIR) + "/scenarios/offset_sweep.yaml";
+  const std::string full = Fresh("grid_full");
+  ASSERT_EQ(Cli("batch " + sweep + " --runs 1 --no-traces --no-progress --out " + full), 0);
+  const std::string csv = Slurp(full + "/runs.csv");
+  std::vector<std::string> lines;
+  std::istringstream in(csv);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 28u);  // header + 27 cells
+  auto with_cell = [&](std::size_t row, const std::string& cell) {
+    std::string l = lines[row];
+    const std::size_t a = l.find(',') + 1, b = l.find(',', a);
+    return l.replace(a, b - a, cell);
+  };
+  for (const std::string cell : {"x", "50"}) {
+    const std::string cut = Fresh("grid_cut_" + cell);
+    fs::create_directories(cut);
+    fs::copy_file(full + "/scenario.resolved.yaml", cut + "/scenario.resolved.yaml");
+    {
+      std::ofstream f(cut + "/runs.csv", std::ios::binary);
+      f << lines[0] << "\n" << lines[1] << "\n" << with_cell(2, cell) << "\n";
+      for (std::size_t i = 3; i <= 10; ++i) f << lines[i] << "\n";
+    }
+    std::string out;
+    ASSERT_EQ(Cli("batch " + sweep + " --runs 1 --resume --no-traces --no-progress --out " + cut, &out), 0) << out;
+    if (cell == "x") {
+      EXPECT_EQ(Slurp(cut + "/runs.csv"), csv);
+      EXPECT_EQ(Slurp(cut + "/summary.json"), Slurp(full + "/summary.json"));
+    } else {  // a number: kept as it is, but the summary counts the run in its own cell
+      EXPECT_EQ(Slurp(cut + "/summary.json"), Slurp(full + "/summary.json"));
+    }
+  }
+}
+
 TEST(Batch, RenderedRunsDoNotDependOnRendererReuse) {
   // One thread flies all three runs on one reused renderer; three threads fly one each on
   // renderers of their own: the same rows.

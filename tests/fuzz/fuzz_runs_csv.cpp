@@ -31,7 +31,8 @@ std::string HeaderFor(const std::vector<std::string>& paths) {
 
 // What the campaign summary (campaign_summary.cpp) and the videos (campaign_videos.cpp) do with
 // the rows of the runs.csv a resumed campaign ends with: the kept rows must read back so
-// (std::stoi / std::stod throwing here is a crash of `batch --resume` at its end).
+// (std::stoi / std::stod throwing here is a crash of `batch --resume` at its end). The cell
+// column, which the summary once read too, must still be a whole number.
 void ReadLikeTheSummary(const ca::RunsTable& t) {
   auto column = [&](const char* name) -> long {
     const auto it = std::find(t.columns.begin(), t.columns.end(), name);
