@@ -19,6 +19,11 @@ add_compile_options(-Wall -Wextra)
 set(ISIM_WITH_MPI AUTO CACHE STRING "MPI scale-out for batch campaigns: AUTO, ON or OFF")
 set_property(CACHE ISIM_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 option(ISIM_BUILD_TESTS "Build the test suite" ON)
+# Sanitizer build (cmake/Sanitizers.cmake; preset "asan"): "" (none) or e.g. "address,undefined".
+set(ISIM_SANITIZE "" CACHE STRING "Sanitizers for every target: empty, or e.g. address,undefined")
+if(ISIM_SANITIZE)
+  include(cmake/Sanitizers.cmake)
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -42,3 +47,6 @@ include(cmake/LinkClosure.cmake)
 isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
   isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
   isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign)
+if(ISIM_SANITIZE)  # link tests/support/keep_libraries_loaded.c into every executable
+  isim_sanitize_executables(${PROJECT_SOURCE_DIR})
+endif()
