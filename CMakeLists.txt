@@ -36,6 +36,14 @@ if(ISIM_FUZZ)
                       -fno-omit-frame-pointer -D_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Sanitizer build (cmake/Sanitizers.cmake; preset "asan"): "" (none) or e.g. "address,undefined".
+set(ISIM_SANITIZE "" CACHE STRING "Sanitizers for every target: empty, or e.g. address,undefined")
+if(ISIM_SANITIZE)
+  if(ISIM_FUZZ)
+    message(FATAL_ERROR "ISIM_SANITIZE and ISIM_FUZZ exclude each other (ISIM_FUZZ instruments with ASan and UBSan itself)")
+  endif()
+  include(cmake/Sanitizers.cmake)
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -59,3 +67,6 @@ include(cmake/LinkClosure.cmake)
 isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
   isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
   isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign)
+if(ISIM_SANITIZE)  # link tests/support/keep_libraries_loaded.c into every executable
+  isim_sanitize_executables(${PROJECT_SOURCE_DIR})
+endif()
