@@ -38,7 +38,16 @@ target_compile_definitions(test_campaign_crash PRIVATE
   ISIM_CRASH_PLUGIN="$<TARGET_FILE:isim_test_plugin_crash>"
   ISIM_NOCRASH_PLUGIN="$<TARGET_FILE:isim_test_plugin_nocrash>")
 add_dependencies(test_campaign_crash interceptsim isim_test_plugin_crash isim_test_plugin_nocrash)
-gtest_discover_tests(test_campaign_crash PROPERTIES LABELS integration)
+if(ISIM_SANITIZE)
+  # The crash plug-in crashes on purpose (a null store, a runaway recursion, abort()): built
+  # uninstrumented, and ASan leaves the fatal signals to the batch's crash journal (which these
+  # tests test) instead of reporting them itself. Leak checking and the other checks stay on.
+  target_compile_options(isim_test_plugin_crash PRIVATE -fno-sanitize=all)
+  gtest_discover_tests(test_campaign_crash PROPERTIES LABELS integration ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:handle_segv=0:handle_sigbus=0:handle_sigfpe=0:handle_sigill=0:handle_abort=0")
+else()
+  gtest_discover_tests(test_campaign_crash PROPERTIES LABELS integration)
+endif()
 
 # Faults in the loop (a policy plug-in that fails on purpose, CVODE failures, non-finite states,
 # invalid samples): contained in their runs and counted by the summary.
