@@ -21,6 +21,10 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 set(ISIM_WITH_MPI AUTO CACHE STRING "MPI scale-out for batch campaigns: AUTO, ON or OFF")
 set_property(CACHE ISIM_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 option(ISIM_BUILD_TESTS "Build the test suite" ON)
+# The Python package (python/): a shared module linking the static (position-independent)
+# libraries. Sanitizer and fuzz builds leave it out: an instrumented module cannot load into an
+# uninstrumented python3.
+option(ISIM_PYTHON "Build the interceptsim Python package (pybind11)" ON)
 # libFuzzer targets (tests/fuzz/, clang only): every library is compiled with coverage
 # instrumentation, ASan and UBSan so the fuzzers see and check the project's code. Build only the
 # fuzz_* targets in such a build tree (tests/fuzz/run.sh).
@@ -44,6 +48,9 @@ if(ISIM_SANITIZE)
   endif()
   include(cmake/Sanitizers.cmake)
 endif()
+if(ISIM_SANITIZE OR ISIM_FUZZ)
+  set(ISIM_PYTHON OFF CACHE BOOL "" FORCE)
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -57,6 +64,9 @@ add_subdirectory(flight)     # the closed loop of one run: sim + sensor + policy
 add_subdirectory(campaign)   # Monte-Carlo campaigns: threads, MPI, runs.csv, summary, videos
 add_subdirectory(cli)        # the interceptsim command (thin)
 add_subdirectory(reports)    # Python: figures and the HTML report from result files
+if(ISIM_PYTHON)
+  add_subdirectory(python)   # the interceptsim Python package (pybind11): runs, campaigns, RL envs
+endif()
 if(ISIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -4,6 +4,8 @@
 add_library(isim_flight
   src/camera_loop.cpp
   src/fly.cpp
+  src/policy_run.cpp
+  src/agent_run.cpp
   src/intercept.cpp
   src/policy_trace.cpp
   src/renderer_cache.cpp

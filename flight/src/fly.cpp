@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "isim/flight/intercept.hpp"
+#include "isim/flight/policy_run.hpp"
 #include "isim/base/atomic_file.hpp"
-#include "isim/flight/run_metrics.hpp"
 #include "isim/sim/scripted_commands.hpp"
 
 namespace isim::flight {
@@ -20,30 +20,6 @@ std::vector<sim::ScriptStep> MakeScript(const Scenario& s) {
   return steps;
 }
 
-namespace {
-
-// The per-run figures of issue "Runs and metrics" from the policy trace, the camera track and
-// the closest approach (run_metrics.hpp).
-void FillMetrics(const Scenario& s, const PolicyCommandSource& cmd, const CameraObserver& cam,
-                 const InterceptObserver& icpt, InterceptSummary* out) {
-  const Eigen::Vector2d impact = ImpactPoint(icpt.offset_at_closest(), icpt.relative_velocity_at_closest());
-  out->impact_h_m = impact.x();
-  out->impact_v_m = impact.y();
-  const TraceFigures f = TraceMetrics(cmd.trace(), s.policy.start_s, icpt.time_to_closest_s());
-  out->image_error_at_closest = f.image_error_at_closest;
-  out->convergence_time_s = f.convergence_time_s;
-  out->steady_image_error = f.steady_image_error;
-  out->lyapunov_violation_fraction = f.lyapunov_violation_fraction;
-  long last_frame = -1;
-  for (const auto& o : cam.track())
-    if (o.has_frame && o.frame_index != last_frame && o.capture_time_s >= s.policy.start_s) {
-      last_frame = o.frame_index;
-      out->detection_dropouts += !o.detected;
-    }
-}
-
-}  // namespace
-
 sim::RunResult FlyScenario(const Scenario& s, TrajectoryRecorder* trajectory,
                            InterceptSummary* intercept, std::uint64_t seed) {
   FlyRecord rec;
@@ -53,6 +29,16 @@ sim::RunResult FlyScenario(const Scenario& s, TrajectoryRecorder* trajectory,
 }
 
 sim::RunResult FlyScenario(const Scenario& s, std::uint64_t seed, const FlyRecord& rec) {
+  if (s.policy.type != "none") {
+    PolicyRun run(s, seed, nullptr, rec.trajectory);
+    while (run.loop().Resume()) {
+    }
+    if (rec.intercept) run.FillSummary(rec.intercept);
+    if (rec.policy_trace) *rec.policy_trace = run.commands().trace();
+    if (rec.camera_track) *rec.camera_track = run.camera().track();
+    return run.loop().result();
+  }
+  // Scripted commands.
   const RunWorld world = MakeRunWorld(s, seed);
   sim::RunConfig cfg = s.MakeRunConfig();
   if (s.wind.gust.type != "none") cfg.wind_at = [&world](double t) { return world.wind.At(t); };
@@ -62,66 +48,61 @@ sim::RunResult FlyScenario(const Scenario& s, std::uint64_t seed, const FlyRecor
     icpt.emplace(s, world);
     observers.push_back(&*icpt);
   }
-  InterceptSummary* intercept = rec.intercept;
-  sim::RunResult r;
-  if (s.policy.type == "none") {
-    sim::ScriptedCommands commands(MakeScript(s));
-    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, cfg, s.MakeInitialState(), &commands,
-                           observers, rec.trajectory);
-  } else {
-    CameraObserver camera(s, world, seed);
-    PolicyCommandSource commands(s, world, MakePolicy(s), &camera, seed ^ 0x9e3779b97f4a7c15ULL);
-    observers.insert(observers.begin(), &camera);
-    r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, cfg, s.MakeInitialState(), &commands,
-                           observers, rec.trajectory);
-    if (intercept && icpt) FillMetrics(s, commands, camera, *icpt, intercept);
-    if (rec.policy_trace) *rec.policy_trace = commands.trace();
-    if (rec.camera_track) *rec.camera_track = camera.track();
-  }
-  if (intercept && icpt) {
-    intercept->measured = true;
-    intercept->miss_distance_m = icpt->miss_distance_m();
-    intercept->time_to_closest_s = icpt->time_to_closest_s();
-    intercept->speed_at_closest_mps = icpt->speed_at_closest_mps();
-    intercept->hit = icpt->hit();
-    intercept->hit_radius_m = icpt->hit_radius_m();
-    intercept->peak_lateral_accel_mps2 = icpt->peak_lateral_accel_mps2();
+  sim::ScriptedCommands commands(MakeScript(s));
+  const sim::RunResult r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, cfg, s.MakeInitialState(),
+                                              &commands, observers, rec.trajectory);
+  if (rec.intercept && icpt) {
+    rec.intercept->measured = true;
+    rec.intercept->miss_distance_m = icpt->miss_distance_m();
+    rec.intercept->time_to_closest_s = icpt->time_to_closest_s();
+    rec.intercept->speed_at_closest_mps = icpt->speed_at_closest_mps();
+    rec.intercept->hit = icpt->hit();
+    rec.intercept->hit_radius_m = icpt->hit_radius_m();
+    rec.intercept->peak_lateral_accel_mps2 = icpt->peak_lateral_accel_mps2();
   }
   return r;
 }
 
+const std::vector<std::string>& TrajectoryColumns() {
+  static const std::vector<std::string> columns = {
+      "t_s",       "p_n_m",     "p_e_m",     "p_d_m",      "v_n_mps",   "v_e_mps",
+      "v_d_mps",   "roll_rad",  "pitch_rad", "yaw_rad",    "p_radps",   "q_radps",
+      "r_radps",   "vsp_n_mps", "vsp_e_mps", "vsp_d_mps",  "yaw_rate_sp_radps",
+      "u0",        "u1",        "u2",        "u3",         "thrust_sp", "landed"};
+  return columns;
+}
+
+void TrajectoryRow(const sim::TrajectorySample& s, double* row) {
+  int i = 0;
+  row[i++] = s.t_s;
+  for (int k = 0; k < 3; ++k) row[i++] = s.state.p_W_m[k];
+  for (int k = 0; k < 3; ++k) row[i++] = s.state.v_W_mps[k];
+  for (int k = 0; k < 3; ++k) row[i++] = s.rpy_rad[k];
+  for (int k = 0; k < 3; ++k) row[i++] = s.state.w_B_radps[k];
+  for (int k = 0; k < 3; ++k) row[i++] = s.setpoint.v_W_mps[k];
+  row[i++] = s.setpoint.yaw_rate_radps;
+  for (int k = 0; k < 4; ++k) row[i++] = s.u[k];
+  row[i++] = s.thrust_sp;
+  row[i++] = s.landed ? 1.0 : 0.0;
+}
+
 std::string TrajectoryCsv(const std::vector<sim::TrajectorySample>& samples) {
-  std::string out =
-      "t_s,p_n_m,p_e_m,p_d_m,v_n_mps,v_e_mps,v_d_mps,roll_rad,pitch_rad,yaw_rad,"
-      "p_radps,q_radps,r_radps,vsp_n_mps,vsp_e_mps,vsp_d_mps,yaw_rate_sp_radps,"
-      "u0,u1,u2,u3,thrust_sp,landed\n";
+  const std::vector<std::string>& cols = TrajectoryColumns();
+  std::string out;
+  for (std::size_t i = 0; i < cols.size(); ++i) out += cols[i] + (i + 1 < cols.size() ? "," : "\n");
+  std::vector<double> row(cols.size());
   char buf[64];
-  auto num = [&](double v, bool last = false) {
-    std::snprintf(buf, sizeof buf, "%.10g%c", v, last ? '\n' : ',');
-    out += buf;
-  };
   for (const auto& s : samples) {
-    num(s.t_s);
-    for (int i = 0; i < 3; ++i) num(s.state.p_W_m[i]);
-    for (int i = 0; i < 3; ++i) num(s.state.v_W_mps[i]);
-    for (int i = 0; i < 3; ++i) num(s.rpy_rad[i]);
-    for (int i = 0; i < 3; ++i) num(s.state.w_B_radps[i]);
-    for (int i = 0; i < 3; ++i) num(s.setpoint.v_W_mps[i]);
-    num(s.setpoint.yaw_rate_radps);
-    for (int i = 0; i < 4; ++i) num(s.u[i]);
-    num(s.thrust_sp);
-    num(s.landed ? 1.0 : 0.0, true);
+    TrajectoryRow(s, row.data());
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%.10g%c", row[i], i + 1 < row.size() ? ',' : '\n');
+      out += buf;
+    }
   }
   return out;
 }
 
-void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunResult& r,
-                     const std::vector<sim::TrajectorySample>& samples,
-                     const InterceptSummary& intercept, const PolicyTrace* trace) {
-  EnsureDirectory(dir);
-  WriteFileAtomic(dir + "/scenario.resolved.yaml", ResolvedScenarioYaml(s));
-  WriteFileAtomic(dir + "/trajectory.csv", TrajectoryCsv(samples));
-  if (trace) WriteFileAtomic(dir + "/trace.csv", PolicyTraceCsv(*trace));
+nlohmann::json FlyResultJson(const Scenario& s, const sim::RunResult& r, const InterceptSummary& intercept) {
   nlohmann::json j;
   j["scenario"] = s.name;
   j["termination"] = r.termination;
@@ -147,7 +128,17 @@ void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunRe
     j["peak_lateral_accel_mps2"] = intercept.peak_lateral_accel_mps2;
     j["detection_dropouts"] = intercept.detection_dropouts;
   }
-  WriteFileAtomic(dir + "/result.json", j.dump(2) + "\n");
+  return j;
+}
+
+void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunResult& r,
+                     const std::vector<sim::TrajectorySample>& samples,
+                     const InterceptSummary& intercept, const PolicyTrace* trace) {
+  EnsureDirectory(dir);
+  WriteFileAtomic(dir + "/scenario.resolved.yaml", ResolvedScenarioYaml(s));
+  WriteFileAtomic(dir + "/trajectory.csv", TrajectoryCsv(samples));
+  if (trace) WriteFileAtomic(dir + "/trace.csv", PolicyTraceCsv(*trace));
+  WriteFileAtomic(dir + "/result.json", FlyResultJson(s, r, intercept).dump(2) + "\n");
 }
 
 }  // namespace isim::flight

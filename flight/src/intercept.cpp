@@ -35,6 +35,14 @@ void PolicyCommandSource::Reset() {
   trace_.clear();
   have_valid_ = false;
   t_last_valid_ = -1e9;
+  observed_tick_ = -1;
+}
+
+bool PolicyCommandSource::PauseBeforeCommand(const sim::TickContext& ctx) {
+  if (!pause_for_agent_) return false;
+  obs_ = Observe(ctx);
+  observed_tick_ = ctx.tick;
+  return ctx.t_s >= s_.policy.start_s && obs_.target_valid;
 }
 
 double PolicyCommandSource::ForwardSpeed(double t) const {
@@ -50,6 +58,7 @@ policy::Observation PolicyCommandSource::Observe(const sim::TickContext& ctx) {
   const render::SensorOutput out = camera_->sensor().Latest(ctx.t_s);
   policy::Observation o;
   o.t_s = ctx.t_s;
+  obs_p_W_m_ = x.p_W_m;
   o.target_valid = out.has_frame && out.detected;
   o.target_age_s = out.has_frame ? ctx.t_s - out.capture_time_s : std::numeric_limits<double>::infinity();
   o.p_bar = out.p_bar_g;
@@ -82,7 +91,8 @@ policy::Observation PolicyCommandSource::Observe(const sim::TickContext& ctx) {
 
 control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& ctx,
                                                       std::optional<sim::Termination>* stop) {
-  obs_ = Observe(ctx);
+  if (observed_tick_ != ctx.tick) obs_ = Observe(ctx);  // else observed before the pause
+  observed_tick_ = -1;
   const auto& p = s_.policy;
   control::OffboardSetpoint sp;
   sp.v_W_mps.setZero();

@@ -74,45 +74,70 @@ class ClosedLoop {
     input_.u = x0.rotor;
     landed_ = cfg.ground.enabled && x0.p_W_m.z() >= ground_d_;
     if (commands_) commands_->Reset();
+    NoteTilt(state_);
   }
 
-  RunResult Run() {
-    std::int64_t k = 0;
-    NoteTilt(state_);
+  // Runs until the command source asks for a pause (CommandSource::PauseBeforeCommand) or the
+  // run ends; true while paused. Calling it again goes on from exactly where it paused, so a
+  // run paused any number of times does the same arithmetic as one never paused.
+  bool Resume() {
+    if (ended_) return false;
     for (;;) {
-      if (auto stop = Tick(k, state_)) {
-        End(stop->reason, stop->message, Time(k), state_);
-        return res_;
+      if (!in_interval_) {
+        std::optional<Termination> stop;
+        const TickStatus ts = Tick(k_, state_, &stop);
+        if (ts == TickStatus::kPause) return true;
+        if (ts == TickStatus::kStop) return !End(stop->reason, stop->message, Time(k_), state_);
+        if (k_ >= n_ticks_) {
+          Finish("completed", "", Time(k_));
+          return false;
+        }
+        // The input grid: the next rate tick (or the end). Everything between reads the state
+        // from the integrator's dense output; nothing there changes the integration.
+        BeginInterval(k_, std::min(rate_.next, n_ticks_));
       }
-      if (k >= n_ticks_) return Finish("completed", "", Time(k));
-      // The input grid: the next rate tick (or the end). Everything between reads the state
-      // from the integrator's dense output; nothing there changes the integration.
-      const std::int64_t k1 = std::min(rate_.next, n_ticks_);
-      if (Integrate(k, k1)) return res_;
-      k = k1;
+      const IntervalStatus is = ContinueInterval();
+      if (is == IntervalStatus::kPaused) return true;
+      if (is == IntervalStatus::kEnded) return false;
+      in_interval_ = false;
+      k_ = k1_;
     }
   }
+
+  const RunResult& result() const { return res_; }
+  bool ended() const { return ended_; }
 
  private:
+  enum class TickStatus { kDone, kStop, kPause };
+  enum class IntervalStatus { kDone, kEnded, kPaused };
+
   double Time(std::int64_t k) const { return static_cast<double>(k) / base_; }
 
-  // The work of base tick k at state x, top to bottom; a reason to end the run there.
-  std::optional<Termination> Tick(std::int64_t k, const PlantState& x) {
+  // The work of base tick k at state x, top to bottom. kStop with *stop set: a reason to end
+  // the run there. kPause: the observers have run and the command source asked to pause before
+  // its command; the next call for the same tick goes on from the command.
+  TickStatus Tick(std::int64_t k, const PlantState& x, std::optional<Termination>* stop) {
     const double t = Time(k);
     TickContext ctx{k, t, &x, &ctrl_, landed_};
-    // 1. Observers (sensors, collision, metrics), each at its rate.
-    for (std::size_t i = 0; i < observers_.size(); ++i) {
-      if (!obs_[i].Due(k)) continue;
-      obs_[i].Done();
-      if (auto stop = observers_[i]->Tick(ctx)) return stop;
+    if (!tick_paused_) {
+      // 1. Observers (sensors, collision, metrics), each at its rate.
+      for (std::size_t i = 0; i < observers_.size(); ++i) {
+        if (!obs_[i].Due(k)) continue;
+        obs_[i].Done();
+        if ((*stop = observers_[i]->Tick(ctx))) return TickStatus::kStop;
+      }
+      if (cmd_.Due(k) && commands_ && commands_->PauseBeforeCommand(ctx)) {
+        tick_paused_ = true;
+        return TickStatus::kPause;
+      }
     }
+    tick_paused_ = false;
     // 2. Command source -> offboard setpoint.
     if (cmd_.Due(k)) {
       cmd_.Done();
       if (commands_) {
-        std::optional<Termination> stop;
-        const control::OffboardSetpoint sp = commands_->Command(ctx, &stop);
-        if (stop) return stop;
+        const control::OffboardSetpoint sp = commands_->Command(ctx, stop);
+        if (*stop) return TickStatus::kStop;
         ctrl_.SetOffboardSetpoint(sp);
       }
     }
@@ -149,15 +174,17 @@ class ClosedLoop {
       s.landed = landed_;
       sink_->Append(s);
     }
-    return std::nullopt;
+    return TickStatus::kDone;
   }
 
-  // Integrates from base tick k0 (the state there is state_) to k1 with the rotor commands and
-  // the wind held, running the ticks of the other loops that fall inside on the dense output,
-  // and the observers' interval checks at the end. True when the run ended.
-  bool Integrate(std::int64_t k0, std::int64_t k1) {
-    const double t0 = Time(k0), t1 = Time(k1);
-    if (cfg_.wind_at) input_.wind_W_mps = cfg_.wind_at(t0);
+  // Starts the integration from base tick k0 (the state there is state_) to k1 with the rotor
+  // commands and the wind held: lists the other loops' ticks that fall inside.
+  void BeginInterval(std::int64_t k0, std::int64_t k1) {
+    in_interval_ = true;
+    k1_ = k1;
+    t0_ = Time(k0);
+    t1_ = Time(k1);
+    if (cfg_.wind_at) input_.wind_W_mps = cfg_.wind_at(t0_);
     // The other loops' ticks strictly inside (k0, k1), in time order (none in most intervals).
     inner_k_.clear();
     auto add = [&](const Loop& l) {
@@ -175,46 +202,70 @@ class ClosedLoop {
     inner_t_.resize(inner_k_.size());
     inner_x_.resize(inner_k_.size() * kStateSize);
     for (std::size_t i = 0; i < inner_k_.size(); ++i) inner_t_[i] = Time(inner_k_[i]);
+    before_ = state_;
+    done_ = 0;
+    filled_ = 0;
+    next_filled_ = 0;
+    advanced_ = false;
+  }
 
-    const PlantState before = state_;
-    std::size_t done = 0;  // inner ticks run so far
-    while (integ_->time() < t1) {
-      input_.landed = landed_;
-      int filled = 0;
-      const DenseRequest dense{inner_t_.data() + done, static_cast<int>(inner_t_.size() - done),
-                               inner_x_.data() + done * kStateSize, &filled};
-      const AdvanceStatus st = integ_->Advance(t1, input_, landed_ ? kInf : ground_d_, dense);
-      if (st == AdvanceStatus::kFailure) {
-        const bool finite = AllFinite(integ_->state());
-        return End(finite ? "integrator_failure" : "non_finite_state", integ_->last_error(), integ_->time(),
-                   PlantState::Unpack(integ_->state()));
+  // Integrates the interval begun by BeginInterval, running the ticks of the other loops that
+  // fall inside on the dense output, and the observers' interval checks at the end.
+  IntervalStatus ContinueInterval() {
+    for (;;) {
+      if (!advanced_) {
+        if (!(integ_->time() < t1_)) break;
+        input_.landed = landed_;
+        filled_ = 0;
+        next_filled_ = 0;
+        const DenseRequest dense{inner_t_.data() + done_, static_cast<int>(inner_t_.size() - done_),
+                                 inner_x_.data() + done_ * kStateSize, &filled_};
+        status_ = integ_->Advance(t1_, input_, landed_ ? kInf : ground_d_, dense);
+        if (status_ == AdvanceStatus::kFailure) {
+          const bool finite = AllFinite(integ_->state());
+          End(finite ? "integrator_failure" : "non_finite_state", integ_->last_error(), integ_->time(),
+              PlantState::Unpack(integ_->state()));
+          return IntervalStatus::kEnded;
+        }
+        advanced_ = true;
       }
       // The inner ticks the interval reached, in order; any of them may end the run. Then the
       // observers' checks of the interval up to that tick come first (a hit before a policy
       // error is a hit).
-      for (int i = 0; i < filled; ++i, ++done) {
-        const PlantState x = PlantState::Unpack(inner_x_.data() + done * kStateSize);
-        if (auto stop = Tick(inner_k_[done], x)) {
-          const double tk = Time(inner_k_[done]);
+      for (; next_filled_ < filled_; ++next_filled_, ++done_) {
+        const PlantState x = PlantState::Unpack(inner_x_.data() + done_ * kStateSize);
+        std::optional<Termination> stop;
+        const TickStatus ts = Tick(inner_k_[done_], x, &stop);
+        if (ts == TickStatus::kPause) return IntervalStatus::kPaused;
+        if (ts == TickStatus::kStop) {
+          const double tk = Time(inner_k_[done_]);
           for (auto* o : observers_)
-            if (auto first = o->AfterInterval(t0, before, tk, x)) return End(first->reason, first->message, tk, x);
-          return End(stop->reason, stop->message, tk, x);
+            if (auto first = o->AfterInterval(t0_, before_, tk, x)) {
+              End(first->reason, first->message, tk, x);
+              return IntervalStatus::kEnded;
+            }
+          End(stop->reason, stop->message, tk, x);
+          return IntervalStatus::kEnded;
         }
       }
-      if (st == AdvanceStatus::kGroundContact) {
+      advanced_ = false;
+      if (status_ == AdvanceStatus::kGroundContact) {
         PlantState c = PlantState::Unpack(integ_->state());
         const double speed = c.v_W_mps.norm();
-        if (speed > cfg_.ground.crash_speed_mps)
-          return End("ground_crash", "touched the ground at " + std::to_string(speed) + " m/s", integ_->time(), c);
+        if (speed > cfg_.ground.crash_speed_mps) {
+          End("ground_crash", "touched the ground at " + std::to_string(speed) + " m/s", integ_->time(), c);
+          return IntervalStatus::kEnded;
+        }
         SettleOnGround(ground_d_, &c);
         c.Pack(x_);
         integ_->Reset(integ_->time(), x_);
         landed_ = true;
       }
     }
-    if (!AllFinite(integ_->state()))
-      return End("non_finite_state", "plant state became non-finite", integ_->time(),
-                 PlantState::Unpack(integ_->state()));
+    if (!AllFinite(integ_->state())) {
+      End("non_finite_state", "plant state became non-finite", integ_->time(), PlantState::Unpack(integ_->state()));
+      return IntervalStatus::kEnded;
+    }
     state_ = PlantState::Unpack(integ_->state());
     NoteTilt(state_);
     // Lift-off: the vehicle rose off the ground by its own thrust. The right-hand side changes
@@ -222,11 +273,14 @@ class ClosedLoop {
     if (landed_ && state_.p_W_m.z() < ground_d_ - 1e-6) {
       landed_ = false;
       state_.Pack(x_);
-      integ_->Reset(t1, x_);
+      integ_->Reset(t1_, x_);
     }
     for (auto* o : observers_)
-      if (auto stop = o->AfterInterval(t0, before, t1, state_)) return End(stop->reason, stop->message, t1, state_);
-    return false;
+      if (auto stop = o->AfterInterval(t0_, before_, t1_, state_)) {
+        End(stop->reason, stop->message, t1_, state_);
+        return IntervalStatus::kEnded;
+      }
+    return IntervalStatus::kDone;
   }
 
   // The largest tilt on the input grid, as its cosine (no acos per tick).
@@ -240,6 +294,7 @@ class ClosedLoop {
   }
 
   const RunResult& Finish(const std::string& reason, const std::string& msg, double t) {
+    ended_ = true;
     res_.termination = reason;
     res_.message = msg;
     res_.t_end_s = t;
@@ -267,9 +322,19 @@ class ClosedLoop {
   bool landed_ = false;
   double min_cos_tilt_ = 1.0;
   RunResult res_;
-  // Inner ticks of the current interval: base ticks, times, dense states.
+  // Where the run is: at base tick k_ (on the input grid), or inside the interval to k1_.
+  std::int64_t k_ = 0, k1_ = 0;
+  bool in_interval_ = false, tick_paused_ = false, ended_ = false;
+  // The current interval: its ends, the state at its start, the inner ticks (base ticks, times,
+  // dense states), how many of them have run (done_), and those the last Advance reached.
+  double t0_ = 0.0, t1_ = 0.0;
+  PlantState before_;
   std::vector<std::int64_t> inner_k_;
   std::vector<double> inner_t_, inner_x_;
+  std::size_t done_ = 0;
+  int filled_ = 0, next_filled_ = 0;
+  bool advanced_ = false;
+  AdvanceStatus status_ = AdvanceStatus::kOk;
 };
 
 }  // namespace
@@ -309,7 +374,23 @@ PlantState HoverState(const VehicleParams& v, const Eigen::Vector3d& p_W_m, doub
 RunResult RunClosedLoop(const VehicleParams& vehicle, const control::Px4Params& px4, const RunConfig& cfg,
                         const PlantState& x0, CommandSource* commands, const std::vector<RunObserver*>& observers,
                         TrajectorySink* sink) {
-  return ClosedLoop(vehicle, px4, cfg, x0, commands, observers, sink).Run();
+  ClosedLoop loop(vehicle, px4, cfg, x0, commands, observers, sink);
+  while (loop.Resume()) {
+  }
+  return loop.result();
 }
+
+struct SteppedClosedLoop::Impl {
+  ClosedLoop loop;
+};
+
+SteppedClosedLoop::SteppedClosedLoop(const VehicleParams& vehicle, const control::Px4Params& px4,
+                                     const RunConfig& config, const PlantState& x0, CommandSource* commands,
+                                     const std::vector<RunObserver*>& observers, TrajectorySink* sink)
+    : impl_(new Impl{ClosedLoop(vehicle, px4, config, x0, commands, observers, sink)}) {}
+SteppedClosedLoop::~SteppedClosedLoop() = default;
+bool SteppedClosedLoop::Resume() { return impl_->loop.Resume(); }
+bool SteppedClosedLoop::ended() const { return impl_->loop.ended(); }
+const RunResult& SteppedClosedLoop::result() const { return impl_->loop.result(); }
 
 }  // namespace isim::sim

@@ -189,6 +189,57 @@ TEST(Runner, ObserversCheckTheIntervalBeforeAStopBetweenRateTicks) {
   EXPECT_DOUBLE_EQ(r2.t_end_s, 16.0 / 30.0);
 }
 
+// A loop paused before commands and resumed (SteppedClosedLoop, as the RL environments drive
+// it) does the same arithmetic as one run straight through: bit-identical samples and result,
+// with a 37 Hz command source (its ticks fall between the 800 Hz rate ticks, inside integration
+// intervals) and a 37 Hz log, on both integrators.
+TEST(Runner, SteppedLoopPausedAtCommandsEqualsARunStraightThrough) {
+  // Scripted commands that ask for a pause at every other command tick, counting the pauses.
+  class Pausing final : public CommandSource {
+   public:
+    explicit Pausing(bool pause) : pause_(pause), script_({{0.0, {10, 0, 0}, 1.0}, {1.5, {-5, 8, -2}, -1.5}}) {}
+    bool PauseBeforeCommand(const TickContext&) override { return pause_ && (calls_++ % 2 == 0); }
+    control::OffboardSetpoint Command(const TickContext& ctx, std::optional<Termination>* stop) override {
+      return script_.Command(ctx, stop);
+    }
+    int calls_ = 0;
+
+   private:
+    bool pause_;
+    ScriptedCommands script_;
+  };
+  for (const IntegratorConfig& c : {IntegratorConfig(), Cvode()}) {
+    const VehicleParams v;
+    RunConfig cfg;
+    cfg.duration_s = 3.0;
+    cfg.integrator = c;
+    cfg.rates.command_hz = 37;
+    cfg.rates.log_hz = 37;
+    Pausing straight(false), paused(true);
+    Recorder ra, rb;
+    CountingObserver oa(10), ob(10);
+    const RunResult a = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -30}, 0), &straight, {&oa}, &ra);
+    std::vector<RunObserver*> observers{&ob};
+    SteppedClosedLoop loop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -30}, 0), &paused, observers, &rb);
+    int pauses = 0;
+    while (loop.Resume()) ++pauses;
+    EXPECT_FALSE(loop.Resume());  // ended: stays ended
+    const RunResult& b = loop.result();
+    EXPECT_EQ(pauses, (3 * 37 + 2) / 2) << c.type;  // every other of the 112 command ticks (0..3 s)
+    EXPECT_EQ(a.termination, b.termination);
+    EXPECT_EQ(a.rate_ticks, b.rate_ticks);
+    EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations);
+    EXPECT_EQ(a.final_state.p_W_m, b.final_state.p_W_m) << c.type;
+    EXPECT_EQ(a.final_state.q_WB.coeffs(), b.final_state.q_WB.coeffs()) << c.type;
+    ASSERT_EQ(ra.samples.size(), rb.samples.size());
+    for (std::size_t i = 0; i < ra.samples.size(); ++i) {
+      EXPECT_EQ(ra.samples[i].state.v_W_mps, rb.samples[i].state.v_W_mps);
+      EXPECT_EQ(ra.samples[i].u, rb.samples[i].u);
+    }
+    EXPECT_EQ(oa.times, ob.times);
+  }
+}
+
 TEST(Runner, FastGroundContactIsACrash) {
   const VehicleParams v;
   RunConfig cfg;

@@ -9,9 +9,9 @@
 
 namespace isim::policy {
 
-namespace {
-
 double YawLaw(double k, const Observation& o) { return k * o.p_px.x(); }
+
+namespace {
 
 double RequireDistance(const Observation& o, const char* who) {
   if (!(o.c_z_m > 0) || !std::isfinite(o.c_z_m))

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "isim/render/sensor.hpp"
 #include "isim/flight/policy_trace.hpp"
 #include "isim/scenarios/scenario.hpp"
@@ -65,8 +67,15 @@ struct FlyRecord {
 };
 sim::RunResult FlyScenario(const Scenario& s, std::uint64_t seed, const FlyRecord& record);
 
-// trajectory.csv text: header and one row per sample (columns documented in README).
+// The columns of trajectory.csv (documented in README), and one sample's row of them.
+const std::vector<std::string>& TrajectoryColumns();
+void TrajectoryRow(const sim::TrajectorySample& sample, double* row);
+
+// trajectory.csv text: header and one row per sample.
 std::string TrajectoryCsv(const std::vector<sim::TrajectorySample>& samples);
+
+// result.json of a run: its termination, final state, counters and interception figures.
+nlohmann::json FlyResultJson(const Scenario& s, const sim::RunResult& r, const InterceptSummary& intercept);
 
 // Writes DIR/trajectory.csv, DIR/scenario.resolved.yaml and DIR/result.json (and DIR/trace.csv
 // when `trace` is given).

@@ -25,9 +25,16 @@ class PolicyCommandSource final : public sim::CommandSource {
   void Reset() override;
   control::OffboardSetpoint Command(const sim::TickContext& ctx,
                                     std::optional<sim::Termination>* stop) override;
+  // With pausing on (SetPauseForAgent), the loop pauses before every tick at which the policy
+  // acts (from policy.start_s, with a detection): last_observation() is then that tick's
+  // observation, and the policy's Act runs when the loop resumes.
+  bool PauseBeforeCommand(const sim::TickContext& ctx) override;
+  void SetPauseForAgent(bool on) { pause_for_agent_ = on; }
 
   // The observation of the latest tick (for logging and tests).
   const policy::Observation& last_observation() const { return obs_; }
+  // The vehicle's true position at that observation's tick, NED.
+  const Eigen::Vector3d& observed_position_W_m() const { return obs_p_W_m_; }
   // Every policy tick after start_s.
   const PolicyTrace& trace() const { return trace_; }
   const policy::Action& last_action() const { return act_; }
@@ -42,7 +49,10 @@ class PolicyCommandSource final : public sim::CommandSource {
   std::unique_ptr<policy::Policy> policy_;
   CameraObserver* camera_;
   std::uint64_t seed_;
+  bool pause_for_agent_ = false;
+  std::int64_t observed_tick_ = -1;  // the tick obs_ was observed at by PauseBeforeCommand
   policy::Observation obs_;
+  Eigen::Vector3d obs_p_W_m_ = Eigen::Vector3d::Zero();
   policy::Action act_;
   bool have_valid_ = false;
   double t_last_valid_ = -1e9;

@@ -92,6 +92,9 @@ std::unique_ptr<Policy> MakeIbvsPolicy(const IbvsParams& p);
 std::unique_ptr<Policy> MakePnPolicy(const PnParams& p);
 std::unique_ptr<Policy> MakePursuitPolicy(const PursuitParams& p);
 
+// The paper's yaw law ω_y = k·p_x (p_x: the detection's gimbal x coordinate in pixels), rad/s.
+double YawLaw(double k_radps_per_px, const Observation& o);
+
 // ViSP-style adaptive gain λ(‖e‖).
 double AdaptiveGain(const IbvsParams& p, double error_norm);
 // Unit line of sight in the gimbal frame for normalised gimbal coordinates p̄.

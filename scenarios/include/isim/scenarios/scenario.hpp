@@ -17,6 +17,7 @@
 #include "isim/render/camera.hpp"
 #include "isim/render/scene.hpp"
 #include "isim/render/sensor.hpp"
+#include "isim/scenarios/rl_config.hpp"
 #include "isim/sim/environment.hpp"
 #include "isim/sim/runner.hpp"
 #include "isim/sim/vehicle.hpp"
@@ -186,6 +187,7 @@ struct Scenario {
   render::SceneConfig scene;     // what the renderer draws besides the target
   PolicyConfig policy;           // the onboard policy (type none: scripted commands)
   TerminationConfig termination;
+  RlConfig rl;                   // what the RL environments observe, do and earn (rl_config.hpp)
 
   // Everything but vehicle/controller, which LoadScenario handles itself.
   template <class Archive>
@@ -207,6 +209,7 @@ struct Scenario {
     a->Visit("scene", &scene);
     a->Visit("policy", &policy);
     a->Visit("termination", &termination);
+    a->Visit("rl", &rl);
     a->Ignore("campaign");  // Monte-Carlo settings: read by LoadCampaign
   }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +85,10 @@ class CommandSource {
   virtual void Reset() {}
   // May set *stop to end the run (e.g. a policy error).
   virtual control::OffboardSetpoint Command(const TickContext& ctx, std::optional<Termination>* stop) = 0;
+  // At a command tick, after the observers and before Command(): true pauses the loop there
+  // (SteppedClosedLoop::Resume returns), so that an outside agent can decide the command.
+  // RunClosedLoop never pauses: it resumes at once. Default: no pause.
+  virtual bool PauseBeforeCommand(const TickContext& /*ctx*/) { return false; }
 };
 
 // Runs at its own rate before the command source: sensors, collision checks, metrics.
@@ -138,6 +143,28 @@ std::int64_t BaseRateHz(const LoopRates& rates, const std::vector<int>& observer
 RunResult RunClosedLoop(const VehicleParams& vehicle, const control::Px4Params& px4,
                         const RunConfig& config, const PlantState& x0, CommandSource* commands,
                         const std::vector<RunObserver*>& observers, TrajectorySink* sink);
+
+// The same closed loop, driven from outside: Resume() runs it until the command source asks
+// for a pause (CommandSource::PauseBeforeCommand) or the run ends. A run paused and resumed any
+// number of times gives the result RunClosedLoop gives. `config`, `observers` and everything
+// they point to must outlive the loop.
+class SteppedClosedLoop {
+ public:
+  SteppedClosedLoop(const VehicleParams& vehicle, const control::Px4Params& px4, const RunConfig& config,
+                    const PlantState& x0, CommandSource* commands, const std::vector<RunObserver*>& observers,
+                    TrajectorySink* sink);
+  ~SteppedClosedLoop();
+  SteppedClosedLoop(const SteppedClosedLoop&) = delete;
+  SteppedClosedLoop& operator=(const SteppedClosedLoop&) = delete;
+  // True: paused before a command (call again to go on); false: the run has ended.
+  bool Resume();
+  bool ended() const;
+  const RunResult& result() const;  // complete once ended()
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // A hover state at `p_W_m` with heading `yaw_rad`: rotors at the hover command, at rest.
 PlantState HoverState(const VehicleParams& vehicle, const Eigen::Vector3d& p_W_m, double yaw_rad);

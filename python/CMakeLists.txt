@@ -1,0 +1,31 @@
+# python/: the `interceptsim` Python package (pybind11): scenario files, runs and campaigns,
+# policy files, and the Gymnasium-style RL environments (InterceptEnv, VectorInterceptEnv).
+# Built into <build>/python/interceptsim/, importable with
+#   PYTHONPATH=<build>/python /usr/bin/python3 -c "import interceptsim"
+# and installed by `cmake --install` into the interpreter's site-packages layout under the prefix.
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+pybind11_add_module(isim_python_core MODULE NO_EXTRAS
+  src/module.cpp
+  src/env_core.cpp
+  src/vector_core.cpp)
+target_link_libraries(isim_python_core PRIVATE isim_campaign isim_flight)
+set(ISIM_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/interceptsim)
+set_target_properties(isim_python_core PROPERTIES
+  OUTPUT_NAME _core
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${ISIM_PYTHON_PACKAGE_DIR})
+
+# The pure-Python part, copied beside the module at build time (edits take effect on rebuild).
+set(ISIM_PYTHON_SOURCES __init__.py spaces.py env.py bench.py)
+foreach(f ${ISIM_PYTHON_SOURCES})
+  add_custom_command(OUTPUT ${ISIM_PYTHON_PACKAGE_DIR}/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/interceptsim/${f}
+            ${ISIM_PYTHON_PACKAGE_DIR}/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/interceptsim/${f})
+  list(APPEND ISIM_PYTHON_COPIES ${ISIM_PYTHON_PACKAGE_DIR}/${f})
+endforeach()
+add_custom_target(isim_python ALL DEPENDS ${ISIM_PYTHON_COPIES} isim_python_core)

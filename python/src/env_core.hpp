@@ -1,0 +1,85 @@
+// The C++ side of the RL environments (interceptsim.InterceptEnv and VectorInterceptEnv): one
+// environment = one scenario file; each episode is one run of the scenario's campaign, flown by
+// the agent through flight::AgentRun, with the observation, action and reward of the scenario's
+// `rl:` section (scenarios/rl_config.hpp). Everything here is plain C++ (no Python), so that
+// the vector environment steps its environments on worker threads with the GIL released.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "isim/flight/agent_run.hpp"
+#include "isim/scenarios/scenario_file.hpp"
+
+namespace isim::python {
+
+// What one step (or reset) tells besides the observation.
+struct StepInfo {
+  double reward = 0.0;
+  bool terminated = false;  // the episode reached a terminal state (hit, passed, lost, crash, ...)
+  bool truncated = false;   // cut short: duration reached, or a run error (the harness, not the agent)
+  double t_s = 0.0;
+  std::string termination;  // the run's termination once it ended, else ""
+  std::string message;
+  double miss_distance_m = 0.0;  // closest approach so far
+  bool hit = false;
+  int episode = 0;               // episode index since the last seeded reset
+  int run_index = 0;             // the campaign run the episode flies (PlanRun index)
+  std::uint64_t run_seed = 0;
+  int cell = 0;
+};
+
+// Episode plan: episode e after reset(seed) flies campaign run e of the scenario's campaign
+// with its seed replaced by `seed` (the file's campaign seed when never seeded), exactly the
+// run `interceptsim batch` flies as its row e. Past the campaign's last run, the runs repeat
+// with a fresh seed per pass (DeriveSeed(seed, pass)), so samples never repeat.
+class EnvCore {
+ public:
+  explicit EnvCore(const std::string& scenario_path);
+  EnvCore(const scenarios::ScenarioFile& file);
+
+  int observation_size() const { return rl().observation.size(); }
+  int action_size() const { return rl().action.size(); }
+  std::vector<double> observation_low() const;
+  std::vector<double> observation_high() const;
+  std::vector<double> action_low() const;
+  std::vector<double> action_high() const;
+
+  // Starts an episode: with a seed, the episode stream restarts at episode 0 of that seed;
+  // without, the next episode. Writes the first observation.
+  StepInfo Reset(std::optional<std::uint64_t> seed, double* obs);
+  // One agent tick: acts (the action is clipped to the action space), runs to the next agent
+  // tick or the end. Throws std::logic_error when the episode has ended (reset first).
+  StepInfo Step(const double* action, double* obs);
+
+  bool episode_over() const { return !run_ || done_; }
+  const scenarios::Scenario& base() const { return file_.scenario; }
+  const scenarios::Scenario& episode_scenario() const { return episode_scenario_; }
+  std::uint64_t episode_seed() const { return run_seed_; }
+  flight::AgentRun* run() { return run_.get(); }
+  const scenarios::RlConfig& rl() const { return file_.scenario.rl; }
+  // The action the scenario's own policy (policy.type) takes at the current agent tick, in the
+  // action space's terms; called at every agent tick, it flies the episode as `fly` does.
+  std::vector<double> ScenarioPolicyAction();
+  // The action the scenario's built-in mapping makes of an agent action (clipped), as flown.
+  policy::Action MapAction(const double* action) const;
+
+ private:
+  void Observe(double* obs) const;
+  void FillEnd(StepInfo* info) const;
+
+  scenarios::ScenarioFile file_;
+  std::uint64_t seed_;
+  int episode_ = -1;
+  scenarios::Scenario episode_scenario_;
+  std::uint64_t run_seed_ = 0;
+  int run_index_ = 0, cell_ = 0;
+  std::unique_ptr<flight::AgentRun> run_;
+  std::unique_ptr<policy::Policy> scenario_policy_;  // made on first use in an episode
+  bool done_ = false;
+};
+
+}  // namespace isim::python
