@@ -46,6 +46,11 @@ if(ISIM_SANITIZE)
 endif()
 
 include(cmake/Dependencies.cmake)
+# Install layout: GNU directories; the shipped data under
+# ${CMAKE_INSTALL_DATADIR}/interceptsim (base/ compiles in where that is, see data_dir.hpp).
+include(GNUInstallDirs)
+set(ISIM_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/interceptsim)
+set(ISIM_INSTALL_FULL_DATADIR ${CMAKE_INSTALL_FULL_DATADIR}/interceptsim)
 
 # The floors, bottom up (arrows point down only; README "Architecture"):
 add_subdirectory(base)       # errors, archives, seeds and random numbers, atomic files, units

@@ -1,8 +1,9 @@
 # base/: the floor below everything: the three error tiers, config Bounds and the YAML/JSON
 # archives, seeds and portable random numbers, exact number formatting, atomic file output (and
-# its test-only fault points), units. No physics, no GL, no CVODE.
+# its test-only fault points), units, where the shipped data lives. No physics, no GL, no CVODE.
 add_library(isim_base
   src/atomic_file.cpp
+  src/data_dir.cpp
   src/fault_point.cpp
   src/format.cpp
   src/random.cpp
@@ -10,3 +11,12 @@ add_library(isim_base
   src/yaml_archive.cpp)
 target_include_directories(isim_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(isim_base PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)
+# DataDir() (data_dir.hpp): the source tree, the installed data folder and the way from the
+# installed executables to it (relative, so a moved prefix still works).
+if(IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_DATADIR}")
+  set(_isim_data_from_bin ${ISIM_INSTALL_FULL_DATADIR})
+else()
+  file(RELATIVE_PATH _isim_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${ISIM_INSTALL_FULL_DATADIR})
+endif()
+set_source_files_properties(src/data_dir.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ISIM_BUILD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";ISIM_INSTALL_DATA_DIR=\"${ISIM_INSTALL_FULL_DATADIR}\";ISIM_DATA_DIR_FROM_BINDIR=\"${_isim_data_from_bin}\"")

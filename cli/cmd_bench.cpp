@@ -16,6 +16,7 @@
 #include "isim/policy/builtin.hpp"
 #include "isim/render/bench.hpp"
 #include "isim/base/atomic_file.hpp"
+#include "isim/base/data_dir.hpp"
 #include "isim/base/stopwatch.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/campaign/campaign.hpp"
@@ -28,8 +29,8 @@ namespace {
 
 struct BenchOptions {
   bool json = false;
-  std::string scenario = std::string(ISIM_SOURCE_DIR) + "/scenarios/velocity_step.yaml";
-  std::string campaign = std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml";
+  std::string scenario = isim::DataDir() + "/scenarios/velocity_step.yaml";
+  std::string campaign = isim::DataDir() + "/scenarios/paper_balloon_15ms.yaml";
   bool no_campaign = false;
   int repeats = 3;
   bool no_render = false;
@@ -208,7 +209,7 @@ isim::cli::Registrar reg{
         }
         // Policy inference cost per call (the shipped paper network through the Eigen evaluator).
         {
-          auto nn = isim::policy::MakePaperNnPolicy(isim::policy::PaperNnParams{}, ISIM_SOURCE_DIR);
+          auto nn = isim::policy::MakePaperNnPolicy(isim::policy::PaperNnParams{}, isim::DataDir());
           isim::policy::Observation ob;
           ob.target_valid = true;
           ob.forward_speed_cmd_mps = 15;

@@ -6,6 +6,8 @@
 
 #include <stdexcept>
 
+#include "isim/base/data_dir.hpp"
+
 extern char** environ;
 
 namespace isim::cli {
@@ -14,7 +16,7 @@ int RunReportsModule(const std::string& python, const std::string& module,
                      const std::vector<std::string>& args) {
   if (::access(python.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run the Python interpreter '" + python + "'");
-  const std::string reports = std::string(ISIM_SOURCE_DIR) + "/reports";
+  const std::string reports = DataDir() + "/reports";
   std::vector<std::string> env;
   std::string pythonpath = reports;
   for (char** e = environ; *e; ++e) {

@@ -42,8 +42,8 @@ add_library(isim_policy
   src/builtin/frames.cpp)
 target_include_directories(isim_policy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics Eigen3::Eigen)
-# Relative policy files (e.g. policy/networks/paper_ibvs.json) resolve against the source tree.
-target_compile_definitions(isim_policy PRIVATE ISIM_POLICY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Relative policy files (e.g. policy/networks/paper_ibvs.json) not found as given or beside the
+# scenario resolve against isim::DataDir() (the source tree, or the installed data folder).
 
 # Policy plug-ins:
 #   isim_policy_plugin   - loads shared-library policies (C ABI of plugin_abi.h) with dlopen.

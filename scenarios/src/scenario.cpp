@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "isim/base/data_dir.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/base/units.hpp"
 #include "isim/base/errors.hpp"
@@ -17,14 +18,15 @@ namespace {
 
 
 // Finds a vehicle file named in a scenario: relative to the scenario's folder first, then to
-// the source tree's scenarios/ folder (so `vehicles/paper_quad.yaml` works from anywhere).
+// the data folder's scenarios/ (isim::DataDir(): the source tree, or the installed data; so
+// `vehicles/paper_quad.yaml` works from anywhere).
 std::string ResolveVehiclePath(const std::string& scenario_path, const std::string& name) {
   const fs::path p(name);
   if (p.is_absolute()) return name;
   const fs::path beside = fs::path(scenario_path).parent_path() / p;
   std::error_code ec;  // e.g. a name too long for the file system: not there (fs::exists threw)
   if (fs::exists(beside, ec)) return beside.lexically_normal().string();
-  const fs::path tree = fs::path(ISIM_SOURCE_DIR) / "scenarios" / p;
+  const fs::path tree = fs::path(DataDir()) / "scenarios" / p;
   if (fs::exists(tree, ec)) return tree.string();
   return beside.lexically_normal().string();  // reported as missing by the loader
 }

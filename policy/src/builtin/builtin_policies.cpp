@@ -4,6 +4,7 @@
 
 #include "isim/policy/builtin.hpp"
 #include "isim/policy/method/policy_file.hpp"
+#include "isim/base/data_dir.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/render/image_kinematics.hpp"
 
@@ -140,7 +141,7 @@ std::string PaperNnPolicyPath(const PaperNnParams& p, const std::string& base_di
   std::error_code ec;  // e.g. a name too long for the file system: not there (fs::exists threw)
   if (path.is_relative() && !fs::exists(path, ec)) {
     const fs::path beside = fs::path(base_dir) / path;
-    path = fs::exists(beside, ec) ? beside : fs::path(ISIM_POLICY_SOURCE_DIR) / path;
+    path = fs::exists(beside, ec) ? beside : fs::path(DataDir()) / path;
   }
   return path.string();
 }

@@ -81,10 +81,11 @@ struct PursuitParams {
   }
 };
 
-// policy_file is resolved against source_dir when relative and not found as given.
+// policy_file is resolved as PaperNnPolicyPath does.
 std::unique_ptr<Policy> MakePaperNnPolicy(const PaperNnParams& p, const std::string& base_dir);
 // The network file the paper_nn policy loads: policy_file as given if it exists, else beside the
-// scenario (`base_dir`), else in the source tree's policy/ folder.
+// scenario (`base_dir`), else under the data folder (isim::DataDir(): the source tree, or the
+// installed share/interceptsim; e.g. policy/networks/paper_ibvs.json).
 std::string PaperNnPolicyPath(const PaperNnParams& p, const std::string& base_dir);
 // The checks across the params' fields (the clamp ranges); throws FieldError keyed like params.
 void ValidatePaperNnParams(const PaperNnParams& p);

@@ -217,7 +217,8 @@ struct Scenario {
 // Reads and validates every section of a scenario document but `campaign:` (commands load a
 // file with LoadScenarioFile, scenario_file.hpp, which validates that too); `path` names it in
 // errors and anchors relative paths. `vehicle:` may name a file (relative to the scenario's
-// folder, then to the source tree's scenarios/) or hold the vehicle inline. Throws InputError.
+// folder, then to the data folder's scenarios/, isim/base/data_dir.hpp) or hold the vehicle
+// inline. Throws InputError.
 Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path);
 
 // The checks across fields that follow reading (command times, thrust limits, camera, scene,
