@@ -46,7 +46,7 @@ if(ISIM_SANITIZE)
 endif()
 
 include(cmake/Dependencies.cmake)
-# Install layout: GNU directories; the shipped data under
+# Install layout (cmake/Install.cmake): GNU directories; the shipped data under
 # ${CMAKE_INSTALL_DATADIR}/interceptsim (base/ compiles in where that is, see data_dir.hpp).
 include(GNUInstallDirs)
 set(ISIM_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/interceptsim)
@@ -72,6 +72,8 @@ include(cmake/LinkClosure.cmake)
 isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
   isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
   isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign)
+# cmake --install: the CLI, the libraries, their headers, the shipped data, the CMake package.
+include(cmake/Install.cmake)
 if(ISIM_SANITIZE)  # link tests/support/keep_libraries_loaded.c into every executable
   isim_sanitize_executables(${PROJECT_SOURCE_DIR})
 endif()

@@ -9,10 +9,10 @@ add_library(isim_base
   src/random.cpp
   src/serialize.cpp
   src/yaml_archive.cpp)
-target_include_directories(isim_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(isim_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_base PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)
 # DataDir() (data_dir.hpp): the source tree, the installed data folder and the way from the
-# installed executables to it (relative, so a moved prefix still works).
+# installed executables to it (relative, so a moved prefix still works; see cmake/Install.cmake).
 if(IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_DATADIR}")
   set(_isim_data_from_bin ${ISIM_INSTALL_FULL_DATADIR})
 else()

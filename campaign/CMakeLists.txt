@@ -13,7 +13,7 @@ add_library(isim_campaign
   src/run_pool.cpp
   src/runs_csv.cpp
   src/statistics.cpp)
-target_include_directories(isim_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(isim_campaign PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isim_campaign PUBLIC isim_flight isim_scenarios PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
 # The batch runner's MPI transport (src/batch_mpi.cpp); only this library sees mpi.h.
 if(ISIM_MPI)

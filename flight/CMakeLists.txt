@@ -9,5 +9,5 @@ add_library(isim_flight
   src/renderer_cache.cpp
   src/run_metrics.cpp
   src/run_video.cpp)
-target_include_directories(isim_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(isim_flight PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_flight PUBLIC isim_scenarios isim_sim isim_render isim_policy nlohmann_json::nlohmann_json)

@@ -12,7 +12,7 @@
 add_library(isim_nn
   src/method/nn_mlp.cpp
   src/method/nn_policy_file.cpp)
-target_include_directories(isim_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(isim_nn PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_nn PUBLIC isim_base Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_library(isim_method_core
@@ -22,7 +22,7 @@ add_library(isim_method_core
   src/method/problem.cpp
   src/method/solver.cpp
   src/method/verification.cpp)
-target_include_directories(isim_method_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(isim_method_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_method_core PUBLIC isim_nn isim_image_kinematics PRIVATE Threads::Threads)
 
 add_library(isim_method
@@ -40,7 +40,7 @@ endif()
 add_library(isim_policy
   src/builtin/builtin_policies.cpp
   src/builtin/frames.cpp)
-target_include_directories(isim_policy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(isim_policy PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics Eigen3::Eigen)
 # Relative policy files (e.g. policy/networks/paper_ibvs.json) not found as given or beside the
 # scenario resolve against isim::DataDir() (the source tree, or the installed data folder).
@@ -61,9 +61,15 @@ if(_torch_inc)
   target_include_directories(isim_policy_torch SYSTEM PRIVATE ${_torch_inc})
 endif()
 
+# isim_plugin_abi: the plug-in C ABI alone (include/isim/policy/plugin_abi.h), header only, no
+# dependencies; exported as InterceptSim::plugin_abi for plug-ins built outside (cmake/Install.cmake).
+add_library(isim_plugin_abi INTERFACE)
+target_include_directories(isim_plugin_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+set_target_properties(isim_plugin_abi PROPERTIES EXPORT_NAME plugin_abi)
+
 # A plain C shared object, built exactly as README-plugins.md tells users to build theirs.
 add_library(isim_example_plugin MODULE examples/example_plugin.c)
-target_include_directories(isim_example_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(isim_example_plugin PRIVATE isim_plugin_abi)
 set_target_properties(isim_example_plugin PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
   C_VISIBILITY_PRESET hidden

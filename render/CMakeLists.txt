@@ -7,7 +7,7 @@
 # The image kinematics (projection, L_s, L_s', the case study's D) alone: Eigen only, so the
 # paper's method and the policies use it without linking OpenCV or GL.
 add_library(isim_image_kinematics src/image_kinematics.cpp)
-target_include_directories(isim_image_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(isim_image_kinematics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_image_kinematics PUBLIC Eigen3::Eigen)
 
 add_library(isim_render
@@ -22,7 +22,7 @@ add_library(isim_render
   src/hud.cpp
   src/video_writer.cpp)
 target_include_directories(isim_render
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isim_render PUBLIC isim_base isim_image_kinematics Eigen3::Eigen ${OpenCV_LIBS})
 
