@@ -1,7 +1,7 @@
-# Tests mirror the source folders. Labels: unit, integration, smoke, regression, reports; fuzz
-# (the fuzz targets' corpus replayed, tests/fuzz/).
+# Tests mirror the source folders, plus install/ (cmake --install and outside projects on it). Labels:
+# unit, integration, smoke, regression, reports; fuzz (the fuzz targets' corpus replayed, tests/fuzz/).
 include(GoogleTest)
 foreach(dir base sim control render policy policy_builtin policy_plugins scenarios flight campaign cli
-            regression reports fuzz)
+            regression reports fuzz install)
   add_subdirectory(${dir})
 endforeach()
