@@ -47,12 +47,12 @@ def _native_rate(path, episodes, seed):
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python3 -m interceptsim.bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("--scenario", default=None,
-                    help="scenario file (default: the source tree's scenarios/paper_balloon_15ms.yaml)")
+                    help="scenario file (default: the shipped scenarios/paper_balloon_15ms.yaml)")
     ap.add_argument("--steps", type=int, default=20000, help="environment steps per measurement (default 20000)")
     ap.add_argument("--repeats", type=int, default=3, help="repetitions; the best is reported (default 3)")
     ap.add_argument("--seed", type=int, default=1, help="episode seed (default 1)")
     args = ap.parse_args(argv)
-    path = args.scenario or os.path.join(_core.source_dir, "scenarios", "paper_balloon_15ms.yaml")
+    path = args.scenario or os.path.join(_core.data_dir, "scenarios", "paper_balloon_15ms.yaml")
     if not os.path.exists(path):
         ap.error(f"no scenario file {path} (give --scenario)")
     if args.steps < 1 or args.repeats < 1:

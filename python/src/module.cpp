@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "env_core.hpp"
+#include "isim/base/data_dir.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/campaign/campaign.hpp"
 #include "isim/flight/fly.hpp"
@@ -89,7 +90,7 @@ py::tuple Fly(const std::string& path, std::uint64_t seed, int run) {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "InterceptSim's C++ core (use the interceptsim package, not this module)";
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
-  m.attr("source_dir") = ISIM_SOURCE_DIR;  // the source tree this build came from (shipped scenarios)
+  m.attr("data_dir") = DataDir();  // where the shipped scenarios and policies are (base/data_dir.hpp)
 
   // --- scenario files -------------------------------------------------------------------------
   m.def("load_scenario",

@@ -160,6 +160,23 @@ if(at_name EQUAL -1 OR at_data EQUAL -1)
   message(FATAL_ERROR "outside_cxx printed something else:\n${step_out}")
 endif()
 
+# 5. The Python package from the install (when built): it flies the installed scenario with the
+# installed data, as the installed CLI did in step 3. (Its code has newlines, not semicolons:
+# step() passes its arguments on as a CMake list.)
+if(PYTHON_DIR)
+  step("python from the install" ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ISIM_DATA_DIR=${data}
+       /usr/bin/python3 -c "import interceptsim, json
+r, _ = interceptsim.fly('${data}/scenarios/paper_balloon_15ms.yaml')
+cli = json.load(open('${WORK}/fly_shipped/result.json'))
+print(interceptsim.__file__)
+print('same miss' if r['miss_distance_m'] == cli['miss_distance_m'] else 'miss %r != %r' % (r['miss_distance_m'], cli['miss_distance_m']))")
+  string(FIND "${step_out}" "${prefix}/${PYTHON_DIR}/interceptsim/__init__.py" at_py)
+  string(FIND "${step_out}" "same miss" at_same)
+  if(at_py EQUAL -1 OR at_same EQUAL -1)
+    message(FATAL_ERROR "the installed Python package (imported from the install, flying as the installed CLI):\n${step_out}")
+  endif()
+endif()
+
 string(TIMESTAMP t1 "%s")
 math(EXPR dt "${t1} - ${t0}")
 message(STATUS "install test ok in ${dt} s")
