@@ -1,0 +1,20 @@
+# Tests of policy/rl (the isim_rl package: the paper actor in PyTorch, its policy-file export,
+# PPO, evaluation, the CLI), pytest run by Debian's /usr/bin/python3 against the interceptsim
+# package in the build tree; labels python and integration. One ctest per file. Needs Debian's
+# python3-torch, python3-scipy and python3-yaml; without them the tests are not registered.
+if(NOT ISIM_PYTHON)
+  return()
+endif()
+execute_process(COMMAND /usr/bin/python3 -c "import torch, scipy, yaml, pytest"
+                RESULT_VARIABLE isim_rl_deps OUTPUT_QUIET ERROR_QUIET)
+if(NOT isim_rl_deps EQUAL 0)
+  message(STATUS "tests/rl: /usr/bin/python3 lacks torch, scipy, yaml or pytest; the rl tests are not registered")
+  return()
+endif()
+foreach(name actor export ppo evaluate cli)
+  add_test(NAME rl.${name}
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
+  set_tests_properties(rl.${name} PROPERTIES
+    LABELS "python;integration"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/policy/rl;ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISIM_CLI=$<TARGET_FILE:interceptsim>;OMP_NUM_THREADS=1")
+endforeach()
