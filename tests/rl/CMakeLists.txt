@@ -13,7 +13,7 @@ if(NOT isim_rl_deps EQUAL 0)
   message(FATAL_ERROR "tests/rl: /usr/bin/python3 cannot import torch, scipy, yaml and pytest (${isim_rl_err}); "
                       "apt-get install python3-torch python3-scipy python3-yaml python3-pytest, or configure with -DISIM_RL_TESTS=OFF")
 endif()
-foreach(name actor export ppo evaluate cli)
+foreach(name actor export ppo evaluate cli experiment)
   add_test(NAME rl.${name}
            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
   set_tests_properties(rl.${name} PROPERTIES
