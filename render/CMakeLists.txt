@@ -18,6 +18,8 @@ add_library(isim_render
   src/detector.cpp
   src/oracle.cpp
   src/sensor.cpp
+  src/camera_effects.cpp
+  src/world_sample.cpp
   src/bench.cpp
   src/hud.cpp
   src/video_writer.cpp)

@@ -17,8 +17,11 @@ render::WorldSample MakeWorldSample(const Scenario& s, const RunWorld& world, do
   w.t_s = t_s;
   w.p_WB_W = x.p_W_m;
   w.q_WB = x.q_WB.normalized();
+  w.v_WB_W = x.v_W_mps;
+  w.w_WB_B = x.w_B_radps;
   w.target_present = s.target.present;
   w.p_WT_W = world.target.Position(t_s);
+  w.v_WT_W = world.target.Velocity(t_s);
   w.target_radius_m = s.target.radius_m;
   return w;
 }

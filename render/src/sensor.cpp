@@ -31,6 +31,17 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const SensorConfig& senso
     if (!renderer_) throw InvariantError("CameraSensor: source 'render' needs a renderer");
     detector_ = std::make_unique<RedBalloonDetector>(config_.detector);
   }
+  // Camera effects act on rendered images; the clean path stays as it is when all are off.
+  try {
+    ValidateCameraEffectsConfig(config_.effects, camera_);
+  } catch (const FieldError& e) {
+    throw FieldError("sensor." + e.key(), e.reason());
+  }
+  if (config_.effects.any()) {
+    if (config_.source != "render")
+      throw FieldError("sensor.effects", "camera effects need sensor.source 'render'");
+    effects_ = std::make_unique<EffectsCamera>(camera_, config_.effects);
+  }
 }
 
 CameraSensor::~CameraSensor() = default;
@@ -70,10 +81,7 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
     throw InvariantError("CameraSensor::Capture: time went backwards");
   last_capture_time_s_ = sample.t_s;
   const CameraPose pose = StrapdownPose(camera_, sample.q_WB, sample.p_WB_W);
-  SceneState state;
-  state.target_present = sample.target_present;
-  state.p_WT_W = sample.p_WT_W;
-  state.target_radius_m = sample.target_radius_m;
+  const SceneState state = SceneStateOf(sample);
 
   SensorOutput out;
   out.has_frame = true;
@@ -83,8 +91,16 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
   if (config_.source == "oracle") {
     out.strapdown = OracleDetect(config_.oracle, K_, pose, state, rng);
   } else {
-    renderer_->RenderBgra(state, pose, &frame_);
+    if (effects_) {
+      effects_->Render(renderer_.get(), sample, rng, &frame_);
+    } else {
+      renderer_->RenderBgra(state, pose, &frame_);
+    }
     out.strapdown = detector_->Detect(frame_);
+    // A calibrated camera measures in the pinhole model.
+    const DistortionConfig& distortion = config_.effects.distortion;
+    if (effects_ && distortion.enabled() && distortion.undistort_detections)
+      out.strapdown = UndistortDetection(K_, distortion, out.strapdown);
     if (config_.keep_frames) cv::cvtColor(frame_, last_frame_, cv::COLOR_BGRA2BGR);
   }
   out.p_bar_s = PixelToNormalised(K_, out.strapdown.centre_px);
@@ -127,11 +143,7 @@ SensorOutput CameraSensor::Latest(double t_s) {
 cv::Mat RenderSnapshot(const CameraConfig& camera, const SensorConfig& sensor,
                        const SceneConfig& scene, const WorldSample& sample, Detection* detection) {
   std::unique_ptr<Renderer> renderer = CreateRenderer(sensor.render, camera, scene);
-  SceneState state;
-  state.target_present = sample.target_present;
-  state.p_WT_W = sample.p_WT_W;
-  state.target_radius_m = sample.target_radius_m;
-  cv::Mat frame = renderer->Render(state, StrapdownPose(camera, sample.q_WB, sample.p_WB_W));
+  cv::Mat frame = renderer->Render(SceneStateOf(sample), StrapdownPose(camera, sample.q_WB, sample.p_WB_W));
   RedBalloonDetector detector(sensor.detector);
   const Detection d = detector.Detect(frame);
   DrawDetectionOverlay(&frame, d, IntrinsicsOf(camera));

@@ -78,6 +78,9 @@ void CheckScenario(const Scenario& s) {
   render::ValidateSceneConfig(s.scene);
   try {
     render::ValidateDetectorConfig(s.sensor.detector);
+    render::ValidateCameraEffectsConfig(s.sensor.effects, s.camera);
+    if (s.sensor.effects.any() && s.sensor.source != "render")
+      throw FieldError("effects", "camera effects need sensor.source 'render'");
   } catch (const FieldError& e) {
     throw FieldError("sensor." + e.key(), e.reason());
   }

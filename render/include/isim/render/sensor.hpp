@@ -7,7 +7,8 @@
 //     while (sensor.NextCaptureTime() <= t + 1e-9)    // camera ticks
 //       sensor.Capture(world_sample_at(sensor.NextCaptureTime()), &rng);
 //     SensorOutput out = sensor.Latest(t);            // newest frame with available <= t
-// Capture() renders and detects at once (so the world state is the one at capture time);
+// Capture() renders (with sensor.effects, camera_effects.hpp, when any is on: the frame is then
+// exposed around the capture time; source "render" only) and detects at once (so the world state is the one at capture time);
 // the conversion into gimbal coordinates uses the attitude at capture + attitude_time_offset_s,
 // interpolated (slerp) from the attitudes seen so far, and is done when the frame becomes
 // available, so an offset up to the latency sees real later attitudes; a larger offset gets the
@@ -24,11 +25,13 @@
 #include <opencv2/core.hpp>
 
 #include "isim/render/camera.hpp"
+#include "isim/render/camera_effects.hpp"
 #include "isim/render/detector.hpp"
 #include "isim/render/gimbal.hpp"
 #include "isim/render/oracle.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/scene.hpp"
+#include "isim/render/world_sample.hpp"
 #include "isim/base/serialize.hpp"
 
 namespace isim::render {
@@ -43,6 +46,7 @@ struct SensorConfig {
   OracleConfig oracle;
   DetectorConfig detector;
   RenderConfig render;
+  CameraEffectsConfig effects;         // blur, rolling shutter, distortion, noise (all off)
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -53,17 +57,8 @@ struct SensorConfig {
     a->Visit("oracle", &oracle);
     a->Visit("detector", &detector);
     a->Visit("render", &render);
+    a->Visit("effects", &effects);
   }
-};
-
-// World state at one capture time.
-struct WorldSample {
-  double t_s = 0.0;                                  // capture time, s
-  Eigen::Vector3d p_WB_W = Eigen::Vector3d::Zero();  // vehicle position, NED, m
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  // body → NED
-  bool target_present = true;
-  Eigen::Vector3d p_WT_W = Eigen::Vector3d::Zero();  // target centre, NED, m
-  double target_radius_m = 0.15;                     // m
 };
 
 // What reaches the policy.
@@ -124,6 +119,7 @@ class CameraSensor {
   ConversionMode mode_ = ConversionMode::kPaper;
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<RedBalloonDetector> detector_;
+  std::unique_ptr<EffectsCamera> effects_;  // null when every effect is off (the clean path)
   cv::Mat frame_;  // BGRA, as the renderer reads it back
   cv::Mat last_frame_;
   std::deque<std::pair<double, Eigen::Quaterniond>> attitudes_;
