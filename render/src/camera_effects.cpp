@@ -27,12 +27,14 @@ void CheckRange(const std::string& key, double v, double lo, double hi) {
     throw FieldError("effects." + key, "must be in [" + Num(lo) + ", " + Num(hi) + "], got " + Num(v));
 }
 
-// Undistorts pixels (CV_64FC2, one row) to ideal pixels with OpenCV's iteration run to 1e-10 px.
-cv::Mat UndistortPixels(const Intrinsics& K, const DistortionConfig& config, const cv::Mat& px) {
+// Undistorts pixels (CV_64FC2, one row) to ideal pixels with OpenCV's iteration run until the
+// ideal point distorts back to within tolerance_px (at most 100 iterations).
+cv::Mat UndistortPixels(const Intrinsics& K, const DistortionConfig& config, const cv::Mat& px,
+                        double tolerance_px = 1e-10) {
   cv::Mat out;
   cv::undistortPoints(px, out, CameraMatrix(K), DistortionCoefficients(config), cv::noArray(),
                       CameraMatrix(K),
-                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-10));
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, tolerance_px));
   return out;
 }
 
@@ -126,7 +128,8 @@ DistortionMap BuildDistortionMap(const Intrinsics& K, const DistortionConfig& c)
   auto* g = grid.ptr<cv::Point2d>(0);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) g[v * w + u] = cv::Point2d(u, v);
-  const cv::Mat ideal = UndistortPixels(K, c, grid);
+  // The remap tables resolve 1/32 px, so 1e-4 px is exact enough (and keeps this ~10x faster).
+  const cv::Mat ideal = UndistortPixels(K, c, grid, 1e-4);
   cv::Mat map_x(h, w, CV_32FC1), map_y(h, w, CV_32FC1);
   const auto* p = ideal.ptr<cv::Point2d>(0);
   for (int v = 0; v < h; ++v) {

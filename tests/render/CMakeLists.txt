@@ -6,7 +6,8 @@ add_executable(test_render
   image_kinematics_test.cpp
   detector_test.cpp
   oracle_test.cpp
-  sensor_test.cpp)
+  sensor_test.cpp
+  camera_effects_test.cpp)
 target_link_libraries(test_render PRIVATE isim_render GTest::gtest_main)
 gtest_discover_tests(test_render PROPERTIES LABELS unit)
 

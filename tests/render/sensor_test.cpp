@@ -160,3 +160,78 @@ TEST(CameraSensor, NullRendererPathDetectsLikeTheOracle) {
 
 }  // namespace
 }  // namespace isim::render
+
+namespace isim::render {
+namespace {
+
+TEST(CameraSensor, DefaultEffectsKeepTheCleanFrameBitForBit) {
+  CameraConfig cam;
+  SensorConfig cfg;
+  cfg.source = "render";
+  cfg.render.backend = "null";
+  cfg.keep_frames = true;
+  ASSERT_FALSE(cfg.effects.any());
+  CameraSensor sensor(cam, cfg, SceneConfig{});
+  RenderConfig rc;
+  rc.backend = "null";
+  auto reference = CreateRenderer(rc, cam, SceneConfig{});
+  std::mt19937_64 rng(1), untouched(1);
+  for (int k = 0; k < 3; ++k) {
+    WorldSample s = Sample(0.1 * k);
+    s.p_WT_W = s.p_WB_W + Eigen::Vector3d(12.0, 1.0 + 0.3 * k, -2.0);
+    s.v_WB_W = Eigen::Vector3d(5.0, 3.0, 0.0);  // ignored without effects
+    s.w_WB_B = Eigen::Vector3d(0.5, 0.1, 0.2);
+    sensor.Capture(s, &rng);
+    SceneState state;
+    state.p_WT_W = s.p_WT_W;
+    state.target_radius_m = s.target_radius_m;
+    const cv::Mat clean = reference->Render(state, StrapdownPose(cam, s.q_WB, s.p_WB_W));
+    ASSERT_EQ(sensor.last_frame().size(), clean.size());
+    EXPECT_EQ(cv::norm(sensor.last_frame(), clean, cv::NORM_INF), 0.0) << k;
+  }
+  EXPECT_EQ(rng(), untouched());  // the clean path draws nothing
+}
+
+TEST(CameraSensor, EffectsNeedTheRenderSourceAndValidConfigs) {
+  SensorConfig cfg;
+  cfg.effects.noise.enabled = true;
+  try {
+    CameraSensor(CameraConfig{}, cfg, SceneConfig{});
+    FAIL() << "effects accepted on the oracle";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.key(), "sensor.effects");
+  }
+  cfg = SensorConfig{};
+  cfg.source = "render";
+  cfg.render.backend = "null";
+  cfg.effects.rolling_shutter.bands = 1;
+  try {
+    CameraSensor(CameraConfig{}, cfg, SceneConfig{});
+    FAIL() << "bands = 1 accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.key(), "sensor.effects.rolling_shutter.bands");
+  }
+}
+
+TEST(CameraSensor, NoisyCapturesAreReproducibleFromTheRunGenerator) {
+  CameraConfig cam;
+  SensorConfig cfg;
+  cfg.source = "render";
+  cfg.render.backend = "null";
+  cfg.keep_frames = true;
+  cfg.effects.noise.enabled = true;
+  CameraSensor a(cam, cfg, SceneConfig{}), b(cam, cfg, SceneConfig{}), c(cam, cfg, SceneConfig{});
+  std::mt19937_64 ra(9), rb(9), rc(10);
+  WorldSample s = Sample(0.0);
+  s.p_WT_W = s.p_WB_W + Eigen::Vector3d(12.0, 1.0, -2.0);
+  a.Capture(s, &ra);
+  b.Capture(s, &rb);
+  c.Capture(s, &rc);
+  EXPECT_EQ(cv::norm(a.last_frame(), b.last_frame(), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a.last_frame(), c.last_frame(), cv::NORM_INF), 0.0);
+  // The noisy frame still yields the balloon.
+  EXPECT_TRUE(a.Latest(0.0).detected);
+}
+
+}  // namespace
+}  // namespace isim::render
