@@ -74,6 +74,19 @@ TEST(Scenario, BadFilesNameTheProblem) {
   EXPECT_NE(ErrorOf(kData + "/nope.yaml").find("nope.yaml: file not found"), std::string::npos);
 }
 
+TEST(Scenario, BadCameraEffectsNameTheKey) {
+  EXPECT_NE(ErrorOf(kData + "/effects_unknown_key.yaml").find("'sensor.effects.motion_blur.exposre_s': unknown key"),
+            std::string::npos)
+      << ErrorOf(kData + "/effects_unknown_key.yaml");
+  EXPECT_NE(ErrorOf(kData + "/effects_out_of_range.yaml").find("'sensor.effects.rolling_shutter.bands'"),
+            std::string::npos)
+      << ErrorOf(kData + "/effects_out_of_range.yaml");
+  // Longer than the 30 Hz frame period.
+  EXPECT_NE(ErrorOf(kData + "/effects_exposure_too_long.yaml").find("sensor.effects.motion_blur.exposure_s"),
+            std::string::npos)
+      << ErrorOf(kData + "/effects_exposure_too_long.yaml");
+}
+
 }  // namespace
 }  // namespace isim::scenarios
 
