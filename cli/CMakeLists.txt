@@ -4,6 +4,7 @@ add_executable(interceptsim
   main.cpp
   cmd_batch.cpp
   cmd_bench.cpp
+  cmd_dataset.cpp
   cmd_fly.cpp
   cmd_particle.cpp
   cmd_report.cpp

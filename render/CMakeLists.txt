@@ -16,6 +16,7 @@ add_library(isim_render
   src/scene.cpp
   src/renderer.cpp
   src/detector.cpp
+  src/labels.cpp
   src/oracle.cpp
   src/sensor.cpp
   src/camera_effects.cpp

@@ -3,6 +3,7 @@
 # distributions and each run's sampled scenario. The shipped scenario files live beside it.
 add_library(isim_scenarios
   src/campaign_spec.cpp
+  src/dataset_config.cpp
   src/scenario.cpp
   src/scenario_file.cpp)
 target_include_directories(isim_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

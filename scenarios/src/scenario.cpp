@@ -75,6 +75,7 @@ void CheckScenario(const Scenario& s) {
   if (!(hover < 1.0))
     throw FieldError("vehicle", "the rotors cannot lift this vehicle (hover command " + std::to_string(hover) + " >= 1)");
   render::ValidateCameraConfig(s.camera);
+  ValidateDatasetConfig(s.dataset);
   render::ValidateSceneConfig(s.scene);
   try {
     render::ValidateDetectorConfig(s.sensor.detector);

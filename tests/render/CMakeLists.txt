@@ -5,6 +5,7 @@ add_executable(test_render
   gimbal_test.cpp
   image_kinematics_test.cpp
   detector_test.cpp
+  labels_test.cpp
   oracle_test.cpp
   sensor_test.cpp
   camera_effects_test.cpp)

@@ -17,6 +17,7 @@
 #include "isim/render/camera.hpp"
 #include "isim/render/scene.hpp"
 #include "isim/render/sensor.hpp"
+#include "isim/scenarios/dataset_config.hpp"
 #include "isim/scenarios/rl_config.hpp"
 #include "isim/sim/environment.hpp"
 #include "isim/sim/runner.hpp"
@@ -188,6 +189,7 @@ struct Scenario {
   PolicyConfig policy;           // the onboard policy (type none: scripted commands)
   TerminationConfig termination;
   RlConfig rl;                   // what the RL environments observe, do and earn (rl_config.hpp)
+  DatasetConfig dataset;         // how `interceptsim dataset` samples frames (dataset_config.hpp)
 
   // Everything but vehicle/controller, which LoadScenario handles itself.
   template <class Archive>
@@ -210,6 +212,7 @@ struct Scenario {
     a->Visit("policy", &policy);
     a->Visit("termination", &termination);
     a->Visit("rl", &rl);
+    a->Visit("dataset", &dataset);
     a->Ignore("campaign");  // Monte-Carlo settings: read by LoadCampaign
   }
 

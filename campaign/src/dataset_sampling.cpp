@@ -1,0 +1,222 @@
+// The draw of one dataset frame (dataset.hpp): camera placement and attitude, vehicle motion,
+// the randomised scene.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "isim/base/errors.hpp"
+#include "isim/base/random.hpp"
+#include "isim/campaign/dataset.hpp"
+
+namespace isim::campaign {
+
+namespace {
+
+using Rng = std::mt19937_64;
+constexpr double kDeg = M_PI / 180.0;
+
+double U(Rng* rng, const std::vector<double>& range) { return UniformReal(rng, range[0], range[1]); }
+
+Eigen::Vector3d Clamp01(const Eigen::Vector3d& v) { return v.cwiseMax(0.0).cwiseMin(1.0); }
+
+// HSV (hue in degrees, s and v in [0, 1]) to RGB in [0, 1].
+Eigen::Vector3d HsvToRgb(double h_deg, double s, double v) {
+  h_deg = std::fmod(std::fmod(h_deg, 360.0) + 360.0, 360.0);
+  const double c = v * s, hp = h_deg / 60.0, x = c * (1.0 - std::abs(std::fmod(hp, 2.0) - 1.0));
+  Eigen::Vector3d rgb;
+  if (hp < 1) rgb = {c, x, 0};
+  else if (hp < 2) rgb = {x, c, 0};
+  else if (hp < 3) rgb = {0, c, x};
+  else if (hp < 4) rgb = {0, x, c};
+  else if (hp < 5) rgb = {x, 0, c};
+  else rgb = {c, 0, x};
+  return rgb + Eigen::Vector3d::Constant(v - c);
+}
+
+Eigen::Vector3d RgbToHsv(const Eigen::Vector3d& rgb) {
+  const double mx = rgb.maxCoeff(), mn = rgb.minCoeff(), d = mx - mn;
+  double h = 0.0;
+  if (d > 1e-12) {
+    if (mx == rgb.x()) h = 60.0 * std::fmod((rgb.y() - rgb.z()) / d, 6.0);
+    else if (mx == rgb.y()) h = 60.0 * ((rgb.z() - rgb.x()) / d + 2.0);
+    else h = 60.0 * ((rgb.x() - rgb.y()) / d + 4.0);
+  }
+  return {h, mx > 0 ? d / mx : 0.0, mx};
+}
+
+// A unit vector within `cone_rad` of `axis`, uniform over the spherical cap.
+Eigen::Vector3d InCone(const Eigen::Vector3d& axis, double cone_rad, Rng* rng) {
+  const double cos_t = 1.0 - Uniform01(rng) * (1.0 - std::cos(cone_rad));
+  const double sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
+  const double phi = UniformReal(rng, 0.0, 2.0 * M_PI);
+  const Eigen::Vector3d any = std::abs(axis.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d e1 = axis.cross(any).normalized(), e2 = axis.cross(e1);
+  return (cos_t * axis + sin_t * (std::cos(phi) * e1 + std::sin(phi) * e2)).normalized();
+}
+
+// Camera rotation (camera → NED) whose optical axis is `forward`, image x to the right of it and
+// y towards the ground (no roll).
+Eigen::Matrix3d LevelCamera(const Eigen::Vector3d& forward) {
+  const Eigen::Vector3d down(0, 0, 1);
+  Eigen::Vector3d right = down.cross(forward);
+  if (right.norm() < 1e-6) right = Eigen::Vector3d::UnitY();  // looking straight up or down
+  right.normalize();
+  Eigen::Matrix3d R;
+  R.col(0) = right;
+  R.col(1) = forward.cross(right);
+  R.col(2) = forward;
+  return R;
+}
+
+render::DistractorConfig RandomDistractor(Rng* rng, const Eigen::Vector3d& base_W, bool reddish) {
+  render::DistractorConfig d;
+  const double kind = Uniform01(rng);
+  d.kind = kind < 0.5 ? "pole" : kind < 0.8 ? "tree" : "sphere";
+  if (d.kind == "sphere") reddish = false;  // a red ball is a balloon, not a distractor
+  d.base_W_m = base_W;
+  if (d.kind == "pole") {
+    d.height_m = UniformReal(rng, 3.0, 12.0);
+    d.radius_m = UniformReal(rng, 0.08, 0.4);
+  } else if (d.kind == "tree") {
+    d.height_m = UniformReal(rng, 5.0, 14.0);
+    d.radius_m = UniformReal(rng, 0.15, 0.4);
+    d.canopy_radius_m = UniformReal(rng, 1.5, 4.0);
+    d.trunk_rgb = HsvToRgb(UniformReal(rng, 20, 40), UniformReal(rng, 0.3, 0.6), UniformReal(rng, 0.2, 0.4));
+  } else {
+    d.radius_m = UniformReal(rng, 0.3, 1.5);
+    d.height_m = 2.0 * d.radius_m + UniformReal(rng, 0.0, 3.0);
+  }
+  if (reddish) {
+    const double hue = Uniform01(rng) < 0.5 ? UniformReal(rng, 10.0, 30.0) : UniformReal(rng, 330.0, 350.0);
+    d.rgb = HsvToRgb(hue, UniformReal(rng, 0.4, 0.9), UniformReal(rng, 0.3, 0.8));
+  } else if (d.kind == "tree") {
+    d.rgb = HsvToRgb(UniformReal(rng, 80, 150), UniformReal(rng, 0.4, 0.8), UniformReal(rng, 0.2, 0.5));
+  } else {
+    d.rgb = HsvToRgb(UniformReal(rng, 40.0, 320.0), UniformReal(rng, 0.0, 0.8), UniformReal(rng, 0.2, 0.9));
+  }
+  return d;
+}
+
+}  // namespace
+
+DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
+                                    const scenarios::CampaignSpec& campaign, std::uint64_t seed,
+                                    int index, int frames) {
+  if (!base.target.present) throw InputError(base.source_path + ": key 'target.present': a dataset needs a target");
+  const scenarios::DatasetConfig& cfg = base.dataset;
+  scenarios::CampaignSpec c = campaign;
+  c.seed = seed;
+  const scenarios::Scenario s = scenarios::ScenarioForRun(base, c, scenarios::PlanRun(c, index % c.total_runs()));
+  Rng rng(DeriveSeed(seed, 0x6461746173ULL + static_cast<std::uint64_t>(index)));
+
+  DatasetFrameSpec f;
+  f.index = index;
+  const int n_val = static_cast<int>(std::ceil(cfg.val_fraction * frames));
+  f.val = index >= frames - n_val;
+  f.scene = s.scene;
+  f.effects = s.sensor.effects;
+  const double ground = s.scene.ground.ground_down_m;
+
+  // The line of sight: within the cone about the approach, at a log-uniform distance.
+  const Eigen::Vector3d p_T = s.target.position_ned_m;
+  Eigen::Vector3d approach = p_T - s.initial.position_ned_m;
+  approach = approach.norm() > 1e-6 ? approach.normalized() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d los = InCone(approach, cfg.approach_cone_deg * kDeg, &rng);
+  const double distance = std::exp(UniformReal(&rng, std::log(cfg.distance_m[0]), std::log(cfg.distance_m[1])));
+  Eigen::Vector3d p_C = p_T - distance * los;
+  p_C.z() = std::min(p_C.z(), ground - 0.5);
+  const Eigen::Vector3d sight = (p_T - p_C).normalized();
+
+  // The attitude: the balloon's centre on a chosen pixel, the camera rolled.
+  const render::Intrinsics K = render::IntrinsicsOf(s.camera);
+  const double mu = cfg.image_margin * K.width_px, mv = cfg.image_margin * K.height_px;
+  const double u = UniformReal(&rng, -0.5 - mu, K.width_px - 0.5 + mu);
+  const double v = UniformReal(&rng, -0.5 - mv, K.height_px - 0.5 + mv);
+  const Eigen::Vector3d d_C = Eigen::Vector3d((u - K.cx_px) / K.focal_px, (v - K.cy_px) / K.focal_px, 1.0).normalized();
+  const double roll = UniformReal(&rng, -cfg.roll_deg, cfg.roll_deg) * kDeg;
+  Eigen::Matrix3d R_WC = LevelCamera(sight) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                         Eigen::Quaterniond::FromTwoVectors(d_C, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  f.balloon_in_view = Uniform01(&rng) >= cfg.empty_fraction;
+  if (!f.balloon_in_view) {
+    const double yaw = UniformReal(&rng, 70.0, 180.0) * kDeg * (Uniform01(&rng) < 0.5 ? -1.0 : 1.0);
+    R_WC = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WC;
+  }
+
+  // The vehicle: the body pose behind that camera pose, flying towards the balloon.
+  const Eigen::Matrix3d R_WB = R_WC * render::MountRotation_BS(s.camera).transpose();
+  f.world.t_s = 0.0;
+  f.world.q_WB = Eigen::Quaterniond(R_WB).normalized();
+  f.world.p_WB_W = p_C - R_WB * s.camera.mount_offset_B_m;
+  f.world.v_WB_W = U(&rng, cfg.speed_mps) * sight;
+  f.world.w_WB_B = Eigen::Vector3d(Normal(&rng, 0.0, cfg.body_rate_sd_radps), Normal(&rng, 0.0, cfg.body_rate_sd_radps),
+                                   Normal(&rng, 0.0, cfg.body_rate_sd_radps));
+  f.world.target_present = true;
+  f.world.p_WT_W = p_T;
+  f.world.target_radius_m = U(&rng, cfg.radius_m);
+
+  // Light, sky, ground and the balloon's look.
+  render::SkyConfig& sky = f.scene.sky;
+  auto jitter = [&](const Eigen::Vector3d& rgb) {
+    return Clamp01(rgb + Eigen::Vector3d(UniformReal(&rng, -1, 1), UniformReal(&rng, -1, 1), UniformReal(&rng, -1, 1)) *
+                             cfg.sky_jitter);
+  };
+  sky.zenith_rgb = jitter(sky.zenith_rgb);
+  sky.horizon_rgb = jitter(sky.horizon_rgb);
+  sky.sun_elevation_deg = U(&rng, cfg.sun_elevation_deg);
+  sky.sun_azimuth_deg = UniformReal(&rng, 0.0, 360.0);
+  sky.ambient = U(&rng, cfg.ambient);
+  render::GroundConfig& g = f.scene.ground;
+  g.grass_rgb = jitter(g.grass_rgb);
+  g.grass_alt_rgb = jitter(g.grass_alt_rgb);
+  g.pattern = Uniform01(&rng) < 0.7 ? "field" : "plain";
+  const Eigen::Vector3d hsv = RgbToHsv(f.scene.balloon.rgb);
+  f.scene.balloon.rgb = HsvToRgb(hsv.x() + UniformReal(&rng, -cfg.balloon_hue_deg, cfg.balloon_hue_deg), hsv.y(),
+                                 std::clamp(hsv.z() * U(&rng, cfg.balloon_value), 0.0, 1.0));
+  f.scene.balloon.specular = UniformReal(&rng, 0.0, 0.5);
+
+  // Distractors in view: at the ground point seen through a random pixel, 4-150 m away.
+  const int count = static_cast<int>(UniformIndex(&rng, static_cast<std::uint64_t>(cfg.distractors[1] - cfg.distractors[0] + 1))) +
+                    cfg.distractors[0];
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector2d px(UniformReal(&rng, 0.0, K.width_px), UniformReal(&rng, 0.0, K.height_px));
+    const bool reddish = Uniform01(&rng) < cfg.reddish_fraction;
+    const Eigen::Vector3d ray = (R_WC * Eigen::Vector3d((px.x() - K.cx_px) / K.focal_px, (px.y() - K.cy_px) / K.focal_px, 1.0)).normalized();
+    if (!(ray.z() > 1e-3)) continue;  // above the horizon: no ground there
+    const double t = (ground - p_C.z()) / ray.z();
+    if (t < 4.0 || t > 150.0) continue;
+    Eigen::Vector3d foot = p_C + t * ray;
+    foot.z() = ground;
+    f.scene.distractors.push_back(RandomDistractor(&rng, foot, reddish));
+  }
+
+  // A pole across the line of sight, covering part or all of the balloon.
+  if (Uniform01(&rng) < cfg.occluder_probability) {
+    const double frac = UniformReal(&rng, 0.25, 0.85);
+    const Eigen::Vector3d q = p_C + frac * (p_T - p_C);
+    Eigen::Vector3d across(-sight.y(), sight.x(), 0.0);
+    across = across.norm() > 1e-6 ? across.normalized() : Eigen::Vector3d::UnitY();
+    render::DistractorConfig pole = RandomDistractor(&rng, q, Uniform01(&rng) < cfg.reddish_fraction);
+    pole.kind = "pole";
+    pole.radius_m = UniformReal(&rng, 0.1, 0.6);
+    const double reach = pole.radius_m + frac * f.world.target_radius_m;
+    pole.base_W_m = q + UniformReal(&rng, -1.0, 1.0) * reach * across;
+    pole.base_W_m.z() = ground;
+    pole.height_m = (ground - q.z()) + UniformReal(&rng, 1.0, 6.0);
+    f.occluder = static_cast<int>(f.scene.distractors.size());
+    f.scene.distractors.push_back(pole);
+  }
+
+  // Exposure and sensor noise.
+  f.noise_seed = DeriveSeed(seed, 0x6e6f697365ULL + static_cast<std::uint64_t>(index));
+  if (cfg.noise) {
+    f.exposure_gain = U(&rng, cfg.exposure_gain);
+    f.read_noise_e = U(&rng, cfg.read_noise_e);
+    f.effects.noise.enabled = true;
+    f.effects.noise.gain = f.exposure_gain;
+    f.effects.noise.read_noise_e = f.read_noise_e;
+  }
+  return f;
+}
+
+}  // namespace isim::campaign

@@ -1,0 +1,201 @@
+// interceptsim dataset (campaign/dataset.hpp): the labels against the rendered balloon itself
+// (the pixels that change when the balloon is drawn: GL's depth test is the independent judge of
+// occlusion), the folder's files against each other, reproducibility, bad input.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "../support/cli_runner.hpp"
+#include "isim/base/errors.hpp"
+#include "isim/campaign/dataset.hpp"
+#include "isim/render/renderer.hpp"
+#include "isim/scenarios/scenario_file.hpp"
+
+namespace isim::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using isim::testing::FreshPath;
+using isim::testing::RunCommand;
+using isim::testing::Slurp;
+
+const std::string kScenario = std::string(ISIM_SOURCE_DIR) + "/scenarios/detector_dataset.yaml";
+
+// The bounding box (continuous pixel edges) and count of the pixels where a and b differ.
+struct DiffBox {
+  int pixels = 0;
+  Eigen::Vector4d box = Eigen::Vector4d::Zero();
+};
+DiffBox Difference(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d, mask;
+  cv::absdiff(a, b, d);
+  cv::cvtColor(d, mask, cv::COLOR_BGR2GRAY);
+  mask = mask > 0;
+  DiffBox out;
+  out.pixels = cv::countNonZero(mask);
+  if (out.pixels == 0) return out;
+  const cv::Rect r = cv::boundingRect(mask);
+  out.box << r.x - 0.5, r.y - 0.5, r.x + r.width - 0.5, r.y + r.height - 0.5;
+  return out;
+}
+
+TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabelled) {
+  const std::vector<std::string> backends = render::AvailableGlBackends();
+  if (backends.empty()) GTEST_SKIP() << "no GL back-end initialises here";
+  scenarios::ScenarioFile file = scenarios::LoadScenarioFile(kScenario);
+  file.scenario.dataset.occluder_probability = 0.5;  // more occluded balloons to check
+  render::RenderConfig rc;
+  rc.backend = backends.front();
+  const render::Intrinsics K = render::IntrinsicsOf(file.scenario.camera);
+  int compared = 0, sized = 0, hidden = 0, partly = 0;
+  for (int i = 0; i < 120; ++i) {
+    const DatasetFrameSpec f = SampleDatasetFrame(file.scenario, file.campaign, 7, i, 120);
+    const auto renderer = render::CreateRenderer(rc, file.scenario.camera, f.scene);
+    render::SceneState with;
+    with.p_WT_W = f.world.p_WT_W;
+    with.target_radius_m = f.world.target_radius_m;
+    render::SceneState without = with;
+    without.target_present = false;
+    const render::CameraPose pose = render::StrapdownPose(file.scenario.camera, f.world.q_WB, f.world.p_WB_W);
+    const DiffBox drawn = Difference(renderer->Render(with, pose), renderer->Render(without, pose));
+    render::TargetLabelConfig lc;
+    lc.min_visible_fraction = file.scenario.dataset.min_visible_fraction;
+    const render::TargetLabel l = render::LabelTarget(K, pose, with, f.scene, lc);
+    const double ellipse_area = l.in_front ? (l.ellipse_bbox_px(2) - l.ellipse_bbox_px(0)) *
+                                                 (l.ellipse_bbox_px(3) - l.ellipse_bbox_px(1)) * M_PI / 4
+                                           : 0.0;
+    SCOPED_TRACE("frame " + std::to_string(i));
+    if (l.labelled && l.visible_fraction == 1.0 && l.bbox_px(2) - l.bbox_px(0) >= 3.0) {
+      // Wholly visible: the drawn pixels' box has the label's centre within 1 px and, for
+      // balloons 10 px and larger, its size within 10 %.
+      ASSERT_GT(drawn.pixels, 0);
+      const Eigen::Vector2d c = 0.5 * (drawn.box.head<2>() + drawn.box.tail<2>());
+      EXPECT_LT((c - l.centre_px).norm(), 1.0);
+      const double w = l.bbox_px(2) - l.bbox_px(0), h = l.bbox_px(3) - l.bbox_px(1);
+      if (w >= 10.0) {
+        EXPECT_NEAR(drawn.box(2) - drawn.box(0), w, 0.1 * w);
+        EXPECT_NEAR(drawn.box(3) - drawn.box(1), h, 0.1 * h);
+        ++sized;
+      }
+      ++compared;
+    } else if (l.in_front && l.in_image_fraction == 1.0 && l.unoccluded_fraction == 0.0 && ellipse_area > 20.0) {
+      // Hidden behind a distractor: not labelled, and the renderer draws (almost) nothing of it.
+      EXPECT_FALSE(l.labelled);
+      EXPECT_LT(drawn.pixels, 0.05 * ellipse_area + 2);
+      ++hidden;
+    } else if (l.labelled && l.in_image_fraction == 1.0 && l.unoccluded_fraction < 0.9 && ellipse_area > 100.0) {
+      // Partly hidden: the label is the visible part's box (the drawn pixels' box to ~2 px).
+      EXPECT_LT((drawn.box - l.bbox_px).cwiseAbs().maxCoeff(), 2.5);
+      EXPECT_NEAR(drawn.pixels, l.visible_fraction * ellipse_area, 0.15 * ellipse_area + 4);
+      ++partly;
+    }
+  }
+  EXPECT_GE(compared, 20);
+  EXPECT_GE(sized, 8);
+  EXPECT_GE(hidden, 2);
+  EXPECT_GE(partly, 1);
+}
+
+DatasetOptions Small(const std::string& out, std::uint64_t seed) {
+  DatasetOptions o;
+  o.scenario_path = kScenario;
+  o.out_dir = out;
+  o.frames = 30;
+  o.seed = seed;
+  o.jobs = 2;
+  o.backend = "null";
+  o.progress = false;
+  return o;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(Dataset, FolderIsWholeConsistentAndReproducible) {
+  const std::string a = FreshPath("dataset_", "a"), b = FreshPath("dataset_", "b"), c = FreshPath("dataset_", "c");
+  const DatasetSummary sa = WriteDataset(Small(a, 5));
+  WriteDataset(Small(b, 5));
+  WriteDataset(Small(c, 6));
+  EXPECT_EQ(sa.frames, 30);
+  EXPECT_EQ(sa.val, 6);  // ceil(0.2 * 30)
+  EXPECT_EQ(sa.train, 24);
+  // Same seed, same folder (whatever the threads); another seed, other frames.
+  EXPECT_EQ(Slurp(a + "/frames.csv"), Slurp(b + "/frames.csv"));
+  EXPECT_EQ(Slurp(a + "/images/train/000003.png"), Slurp(b + "/images/train/000003.png"));
+  EXPECT_NE(Slurp(a + "/frames.csv"), Slurp(c + "/frames.csv"));
+  for (const char* f : {"dataset.yaml", "contact_sheet.png", "scenario.resolved.yaml", "annotations_val.json"})
+    EXPECT_TRUE(fs::is_regular_file(a + "/" + f)) << f;
+  EXPECT_FALSE(fs::exists(a + ".partial-" + std::to_string(::getpid())));
+
+  // Each frames.csv row agrees with its YOLO label file and its COCO annotation.
+  const std::vector<std::string> rows = Lines(Slurp(a + "/frames.csv"));
+  ASSERT_EQ(rows.size(), 31u);
+  const nlohmann::json coco_train = nlohmann::json::parse(Slurp(a + "/annotations_train.json"));
+  const nlohmann::json coco_val = nlohmann::json::parse(Slurp(a + "/annotations_val.json"));
+  EXPECT_EQ(coco_train["images"].size() + coco_val["images"].size(), 30u);
+  EXPECT_EQ(static_cast<int>(coco_train["annotations"].size() + coco_val["annotations"].size()), sa.labelled);
+  const double W = 640, H = 360;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    std::vector<std::string> c;
+    std::stringstream ss(rows[r]);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    const std::string split = c[1], file = c[2];
+    const std::string stem = fs::path(file).stem().string();
+    const std::string label = Slurp(a + "/labels/" + split + "/" + stem + ".txt");
+    EXPECT_TRUE(fs::is_regular_file(a + "/" + file));
+    if (c[3] == "0") {
+      EXPECT_TRUE(label.empty()) << file;
+      continue;
+    }
+    int cls;
+    double cx, cy, w, h;
+    ASSERT_EQ(std::sscanf(label.c_str(), "%d %lf %lf %lf %lf", &cls, &cx, &cy, &w, &h), 5) << label;
+    const double u0 = std::stod(c[11]), v0 = std::stod(c[12]), u1 = std::stod(c[13]), v1 = std::stod(c[14]);
+    EXPECT_EQ(cls, 0);
+    EXPECT_NEAR(cx * W, 0.5 * (u0 + u1) + 0.5, 1e-3);
+    EXPECT_NEAR(cy * H, 0.5 * (v0 + v1) + 0.5, 1e-3);
+    EXPECT_NEAR(w * W, u1 - u0, 1e-3);
+    EXPECT_NEAR(h * H, v1 - v0, 1e-3);
+  }
+  // An existing folder is refused, not overwritten.
+  EXPECT_THROW(WriteDataset(Small(a, 5)), InputError);
+}
+
+TEST(Dataset, BadInputExitsTwoAndWritesNothing) {
+  const std::string out = FreshPath("dataset_", "bad");
+  const std::string cli = ISIM_CLI;
+  auto r = RunCommand(cli, "dataset /nonexistent.yaml --frames 2 --out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  // A misspelt dataset key is named with its file and line.
+  const std::string bad = FreshPath("dataset_", "bad.yaml");
+  auto with = [&](const std::string& line) {
+    std::string text = Slurp(kScenario);
+    text.replace(text.find("  noise: true\n"), 14, "  noise: true\n" + line + "\n");
+    std::ofstream(bad) << text;
+  };
+  with("  distanse_m: [1, 2]");
+  r = RunCommand(cli, "dataset " + bad + " --frames 2 --out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("dataset.distanse_m"), std::string::npos) << r.output;
+  // A reversed range.
+  with("  ambient: [0.8, 0.2]");
+  r = RunCommand(cli, "dataset " + bad + " --frames 2 --out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("dataset.ambient"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = RunCommand(cli, "dataset " + kScenario + " --frames 0 --out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace isim::campaign

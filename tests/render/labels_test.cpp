@@ -1,0 +1,143 @@
+// Balloon labels (labels.hpp) against closed forms: the on-axis sphere's box, the ray casts
+// against each distractor shape, occlusion by a pole in front of the balloon.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "isim/render/labels.hpp"
+
+namespace isim::render {
+namespace {
+
+Intrinsics K640() {
+  CameraConfig c;
+  c.width_px = 640;
+  c.height_px = 360;
+  c.focal_px = 320.0;
+  return IntrinsicsOf(c);
+}
+
+// A camera at the origin looking north (camera z = north, x = east, y = down).
+CameraPose LookingNorth(double down_m = -10.0) {
+  CameraPose p;
+  p.R_WC << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+  p.p_WC_W = Eigen::Vector3d(0, 0, down_m);
+  return p;
+}
+
+SceneConfig Empty() {
+  SceneConfig s;
+  s.distractors.clear();
+  return s;
+}
+
+SceneState Balloon(const Eigen::Vector3d& p, double r) {
+  SceneState st;
+  st.p_WT_W = p;
+  st.target_radius_m = r;
+  return st;
+}
+
+TEST(Labels, OnAxisBalloonHasTheClosedFormBox) {
+  const Intrinsics K = K640();
+  const double D = 20.0, r = 0.3;
+  const TargetLabel l = LabelTarget(K, LookingNorth(), Balloon({D, 0, -10}, r), Empty());
+  ASSERT_TRUE(l.labelled);
+  // The tangent cone's half-angle is asin(r / D): the box half-width is f tan(asin(r / D)).
+  const double half = K.focal_px * r / std::sqrt(D * D - r * r);
+  EXPECT_NEAR(l.centre_px.x(), K.cx_px, 1e-9);
+  EXPECT_NEAR(l.centre_px.y(), K.cy_px, 1e-9);
+  EXPECT_NEAR(l.bbox_px(2) - l.bbox_px(0), 2 * half, 1e-9);
+  EXPECT_NEAR(l.bbox_px(3) - l.bbox_px(1), 2 * half, 1e-9);
+  EXPECT_DOUBLE_EQ(l.visible_fraction, 1.0);
+  EXPECT_NEAR(l.distance_m, D, 1e-12);
+}
+
+TEST(Labels, BalloonCutByTheBorderIsClippedAndItsFractionIsTheAreaInside) {
+  const Intrinsics K = K640();
+  // Centre straight on the right image edge (u = W - 0.5): about half the disc is inside.
+  const double D = 10.0, r = 0.4;
+  const double east = D * (K.width_px - 0.5 - K.cx_px) / K.focal_px;
+  const TargetLabel l = LabelTarget(K, LookingNorth(), Balloon({D, east, -10}, r), Empty());
+  ASSERT_TRUE(l.labelled);
+  EXPECT_NEAR(l.bbox_px(2), K.width_px - 0.5, 1e-9);
+  EXPECT_NEAR(l.in_image_fraction, 0.5, 0.05);
+  EXPECT_DOUBLE_EQ(l.unoccluded_fraction, 1.0);
+}
+
+TEST(Labels, RayCastsMeetEachShapeWhereTheGeometrySays) {
+  SceneConfig s = Empty();
+  s.ground.ground_down_m = 0.0;
+  DistractorConfig pole;
+  pole.kind = "pole";
+  pole.base_W_m = {10, 0, 0};
+  pole.height_m = 20;
+  pole.radius_m = 0.5;
+  s.distractors = {pole};
+  int which = -3;
+  // Horizontal ray along north at 5 m height: the pole's near face at 9.5 m.
+  EXPECT_NEAR(FirstSceneHit(s, {0, 0, -5}, {1, 0, 0}, &which), 9.5, 1e-12);
+  EXPECT_EQ(which, 0);
+  // Over the pole's top (20 m): nothing; straight down: the ground at 5 m.
+  EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 0, -25}, {1, 0, 0}, &which)));
+  EXPECT_EQ(which, -1);
+  EXPECT_NEAR(FirstSceneHit(s, {0, 0, -5}, {0, 0, 1}, &which), 5.0, 1e-12);
+  EXPECT_EQ(which, -2);
+  // A tree: the cone's surface at height z has radius R (h_top - z) / (0.7 h).
+  DistractorConfig tree;
+  tree.kind = "tree";
+  tree.base_W_m = {10, 0, 0};
+  tree.height_m = 10;
+  tree.radius_m = 0.2;
+  tree.canopy_radius_m = 3.5;
+  s.distractors = {tree};
+  const double z = -6.0;  // 6 m up: the cone's radius there is 3.5 * (10 - 6) / 7 = 2
+  EXPECT_NEAR(FirstSceneHit(s, {0, 0, z}, {1, 0, 0}, &which), 8.0, 1e-9);
+  // A sphere (radius 1 resting 2 m up: centre 3 m up).
+  DistractorConfig ball;
+  ball.kind = "sphere";
+  ball.base_W_m = {10, 0, 0};
+  ball.radius_m = 1.0;
+  ball.height_m = 4.0;
+  s.distractors = {ball};
+  EXPECT_NEAR(FirstSceneHit(s, {0, 0, -3}, {1, 0, 0}, &which), 9.0, 1e-9);
+}
+
+TEST(Labels, APoleInFrontHidesTheBalloonOrHalfOfIt) {
+  const Intrinsics K = K640();
+  SceneConfig s = Empty();
+  s.ground.ground_down_m = 0.0;
+  DistractorConfig pole;
+  pole.kind = "pole";
+  pole.height_m = 15;
+  const SceneState b = Balloon({20, 0, -10}, 0.3);
+  // A pole wider than the balloon's cone where it stands: hidden, not labelled.
+  pole.base_W_m = {10, 0, 0};
+  pole.radius_m = 0.5;
+  s.distractors = {pole};
+  TargetLabel l = LabelTarget(K, LookingNorth(), b, s);
+  EXPECT_FALSE(l.labelled);
+  EXPECT_TRUE(l.in_front);
+  EXPECT_DOUBLE_EQ(l.unoccluded_fraction, 0.0);
+  EXPECT_EQ(l.occluder, 0);
+  // A wide pole, 5 m ahead, whose west edge touches the line of sight: every ray east of the
+  // centre line enters it, so it hides the balloon's east half.
+  pole.base_W_m = {5, 5.0, 0};
+  pole.radius_m = 5.0;
+  s.distractors = {pole};
+  l = LabelTarget(K, LookingNorth(), b, s);
+  ASSERT_TRUE(l.labelled);
+  EXPECT_NEAR(l.unoccluded_fraction, 0.5, 0.08);
+  // The visible box is the west half: it ends at the centre column.
+  EXPECT_NEAR(l.bbox_px(2), K.cx_px, 1.0);
+  EXPECT_LT(l.bbox_px(2) - l.bbox_px(0), 0.6 * (l.ellipse_bbox_px(2) - l.ellipse_bbox_px(0)));
+}
+
+TEST(Labels, BalloonBehindTheCameraHasNoLabel) {
+  const TargetLabel l = LabelTarget(K640(), LookingNorth(), Balloon({-20, 0, -10}, 0.3), Empty());
+  EXPECT_FALSE(l.in_front);
+  EXPECT_FALSE(l.labelled);
+}
+
+}  // namespace
+}  // namespace isim::render
