@@ -48,6 +48,8 @@ isim::cli::Registrar reg{
         const isim::render::WorldSample w = isim::flight::MakeWorldSample(
             s, isim::flight::MakeRunWorld(s, 1), r.t_end_s, r.final_state);
         isim::render::Detection d;
+        // A relative detector model is found beside the scenario, as in fly.
+        s.sensor.base_dir = std::filesystem::path(s.source_path).parent_path().string();
         cv::Mat frame = isim::render::RenderSnapshot(s.camera, s.sensor, s.scene, w, &d);
         if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
         const std::string tmp = o->out + ".tmp.png";

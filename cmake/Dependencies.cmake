@@ -6,7 +6,7 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
 find_package(Bullet MODULE REQUIRED)
 # The double-precision build of Bullet's collision libraries (Debian libbullet-dev ships both).
 pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)

@@ -1,5 +1,5 @@
 # render/: camera model, strapdown->gimbal conversion, image kinematics, off-screen renderers
-# (OSMesa, EGL, null), red-balloon detector, oracle sensor, the camera sensor in the loop and the
+# (OSMesa, EGL, null), the target detectors (HSV colour, ONNX through cv::dnn), oracle sensor, the camera sensor in the loop and the
 # render benchmark, the video HUD and the MP4 writer. OSMesa and EGL are optional at build time:
 # a missing one is left out and asking for it at run time throws a message naming the package to
 # install. Depends on base/ only (no CVODE, no Bullet).
@@ -16,6 +16,8 @@ add_library(isim_render
   src/scene.cpp
   src/renderer.cpp
   src/detector.cpp
+  src/target_detector.cpp
+  src/onnx_detector.cpp
   src/oracle.cpp
   src/sensor.cpp
   src/bench.cpp

@@ -1,6 +1,7 @@
 #include "isim/flight/camera_loop.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "isim/flight/renderer_cache.hpp"
 
@@ -23,11 +24,23 @@ render::WorldSample MakeWorldSample(const Scenario& s, const RunWorld& world, do
   return w;
 }
 
+namespace {
+
+// The scenario's sensor config, a relative detector model resolved beside the scenario file
+// (as scenario validation resolved it).
+render::SensorConfig SensorOf(const Scenario& s) {
+  render::SensorConfig c = s.sensor;
+  c.base_dir = std::filesystem::path(s.source_path).parent_path().string();
+  return c;
+}
+
+}  // namespace
+
 CameraObserver::CameraObserver(const Scenario& s, const RunWorld& world, std::uint64_t seed)
     : s_(s),
       world_(world),
       sensor_(std::make_unique<render::CameraSensor>(
-          s.camera, s.sensor, s.scene,
+          s.camera, SensorOf(s), s.scene,
           s.sensor.source == "render" ? CameraRenderer(s.sensor.render, s.camera, s.scene) : nullptr)),
       rng_(seed),
       rate_hz_(static_cast<int>(std::lround(s.camera.rate_hz))) {}

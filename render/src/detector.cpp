@@ -150,6 +150,14 @@ void ValidateDetectorConfig(const DetectorConfig& c) {
     throw FieldError("detector.hue_max_deg", "must be in [0, 60)");
   if (!(c.hue_min_deg > 300.0 && c.hue_min_deg <= 360.0))
     throw FieldError("detector.hue_min_deg", "must be in (300, 360]");
+  if (c.type != "hsv" && c.type != "onnx")
+    throw FieldError("detector.type", "expected 'hsv' or 'onnx', got '" + c.type + "'");
+  if (c.type != "onnx") return;
+  if (c.model.empty()) throw FieldError("detector.model", "missing: the detector network file (ONNX)");
+  if (c.input_size.size() != 2 || c.input_size[0] < 1 || c.input_size[1] < 1)
+    throw FieldError("detector.input_size", "expected [W, H], two positive whole numbers of pixels");
+  if (c.layout != "yolov5" && c.layout != "yolov8" && c.layout != "boxes")
+    throw FieldError("detector.layout", "expected 'yolov5', 'yolov8' or 'boxes', got '" + c.layout + "'");
 }
 
 cv::Mat RedMask(const cv::Mat& bgr, const DetectorConfig& config) {

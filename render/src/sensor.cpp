@@ -29,7 +29,7 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const SensorConfig& senso
     throw InputError("sensor.oracle: pixel_noise_px must be >= 0 and dropout_probability in [0, 1]");
   if (config_.source == "render") {
     if (!renderer_) throw InvariantError("CameraSensor: source 'render' needs a renderer");
-    detector_ = std::make_unique<RedBalloonDetector>(config_.detector);
+    detector_ = CreateDetector(config_.detector, config_.base_dir);
   }
 }
 
@@ -132,8 +132,7 @@ cv::Mat RenderSnapshot(const CameraConfig& camera, const SensorConfig& sensor,
   state.p_WT_W = sample.p_WT_W;
   state.target_radius_m = sample.target_radius_m;
   cv::Mat frame = renderer->Render(state, StrapdownPose(camera, sample.q_WB, sample.p_WB_W));
-  RedBalloonDetector detector(sensor.detector);
-  const Detection d = detector.Detect(frame);
+  const Detection d = CreateDetector(sensor.detector, sensor.base_dir)->Detect(frame);
   DrawDetectionOverlay(&frame, d, IntrinsicsOf(camera));
   if (detection != nullptr) *detection = d;
   return frame;

@@ -9,6 +9,7 @@
 #include "isim/base/units.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/base/format.hpp"
+#include "isim/render/onnx_detector.hpp"
 
 namespace isim::scenarios {
 
@@ -100,6 +101,18 @@ void CheckScenario(const Scenario& s) {
     if (!fs::is_regular_file(resolved, ec))
       throw FieldError(key, "file not found: '" + given + "'" + (given == resolved ? "" : " (looked for " + resolved + ")"));
   };
+  // The learned detector's network: there, readable by cv::dnn, its output fitting the layout
+  // at the configured input size (checked once per distinct model and size per process).
+  const auto& det = s.sensor.detector;
+  if (det.type == "onnx") {
+    const std::string model = render::DetectorModelPath(det, dir);
+    need_file("sensor.detector.model", det.model, model, "detector network file (ONNX)");
+    try {
+      render::CheckOnnxModel(model, det.input_size[0], det.input_size[1], det.layout);
+    } catch (const InputError& e) {
+      throw FieldError("sensor.detector.model", e.what());
+    }
+  }
   const auto& p = s.policy;
   if (p.type == "paper_nn") {
     need_file("policy.params.policy_file", p.paper_nn.policy_file, policy::PaperNnPolicyPath(p.paper_nn, dir),

@@ -65,6 +65,77 @@ TEST(Cli, HostileScenariosStopEveryCommandNamingFileLineAndKey) {
   }
 }
 
+// An ONNX detector scenario in its own folder: `model` as written, the other keys as given.
+std::string OnnxScenario(const std::string& dir, const std::string& model, const std::string& size,
+                         const std::string& layout, double duration_s = 0.5) {
+  fs::create_directories(dir);
+  const std::string path = dir + "/scenario.yaml";
+  std::ofstream(path) << "name: onnx_detector\n"
+                      << "vehicle: vehicles/paper_quad.yaml\n"
+                      << "duration_s: " << duration_s << "\n"
+                      << "initial: {position_ned_m: [0, 0, -10]}\n"
+                      << "target: {present: true, position_ned_m: [45, 2, -11], radius_m: 0.3}\n"
+                      << "camera: {rate_hz: 10}\n"
+                      << "sensor:\n"
+                      << "  source: render\n"
+                      << "  detector: {type: onnx, model: " << model << ", input_size: " << size
+                      << ", layout: " << layout << "}\n"
+                      << "commands:\n"
+                      << "  - {t_s: 0, velocity_ned_mps: [8, 0, 0]}\n";
+  return path;
+}
+
+// Bad detector models stop fly and batch before the first run: exit 2, the scenario's
+// file:line:col, the key and the model file named, nothing written.
+TEST(Cli, BadOnnxModelsStopFlyAndBatchNamingFileAndKey) {
+  const std::string tiny = std::string(ISIM_SOURCE_DIR) + "/tests/render/data/";
+  const std::string dir = FreshDir("onnx_models");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/garbage.onnx", std::ios::binary) << std::string(2000, '\x7f');
+  std::ofstream(dir + "/truncated.onnx", std::ios::binary)
+      << Slurp(tiny + "tiny_yolov5.onnx").substr(0, 400);
+  struct Case {
+    const char* name;
+    std::string model, size, layout, message;
+  };
+  const Case cases[] = {
+      {"missing", "no_such_model.onnx", "[320, 192]", "yolov5", "file not found: 'no_such_model.onnx'"},
+      {"garbage", "../onnx_models/garbage.onnx", "[320, 192]", "yolov5",
+       "garbage.onnx: cv::dnn cannot read it as an ONNX model"},
+      {"truncated", "../onnx_models/truncated.onnx", "[320, 192]", "yolov5",
+       "truncated.onnx: cv::dnn cannot read it as an ONNX model"},
+      {"bad_size", tiny + "tiny_yolov5.onnx", "[330, 192]", "yolov5",
+       "tiny_yolov5.onnx: the network rejects input size 330x192"},
+      {"layout", tiny + "tiny_yolov8.onnx", "[256, 256]", "yolov5",
+       "tiny_yolov8.onnx: output tensor [1 x 5 x 3] does not fit layout 'yolov5'"},
+  };
+  for (const Case& c : cases) {
+    const std::string scenario = OnnxScenario(FreshDir(std::string("onnx_") + c.name), c.model, c.size, c.layout);
+    for (const char* command : {"fly", "batch"}) {
+      const std::string out = FreshDir(std::string("onnx_out_") + command + c.name);
+      const Outcome r = RunCli(std::string(command) + " " + scenario + " --out " + out);
+      EXPECT_EQ(r.code, 2) << command << " " << c.name << ": " << r.output;
+      EXPECT_NE(r.output.find(scenario + ":9:"), std::string::npos) << command << " " << c.name << ": " << r.output;
+      EXPECT_NE(r.output.find("key 'sensor.detector.model': "), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find(c.message), std::string::npos) << command << " " << c.name << ": " << r.output;
+      EXPECT_FALSE(fs::exists(out)) << command << " " << c.name << ": output written despite bad input";
+    }
+  }
+}
+
+// The learned detector in the loop: a model resolved beside the scenario flies.
+TEST(Cli, OnnxDetectorFliesInTheLoop) {
+  const std::string dir = FreshDir("onnx_fly");
+  fs::create_directories(dir);
+  fs::copy_file(std::string(ISIM_SOURCE_DIR) + "/tests/render/data/tiny_boxes.onnx", dir + "/tiny_boxes.onnx");
+  const std::string scenario = OnnxScenario(dir, "tiny_boxes.onnx", "[320, 192]", "boxes");
+  const std::string out = FreshDir("onnx_fly_out");
+  const Outcome r = RunCli("fly " + scenario + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/trajectory.csv"));
+  EXPECT_NE(Slurp(out + "/scenario.resolved.yaml").find("type: onnx"), std::string::npos);
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(RunCli("fly").code, 2);
   EXPECT_EQ(RunCli("no-such-command").code, 2);

@@ -158,5 +158,28 @@ TEST(CameraSensor, NullRendererPathDetectsLikeTheOracle) {
   }
 }
 
+TEST(CameraSensor, OnnxDetectorFeedsTheSameDetectionOutput) {
+  // tiny_boxes.onnx always answers (10, 20, 50, 60) at 0.7 in input pixels; a 1280 x 720 frame
+  // into 320 x 192 is r = 0.25 with a 6 px top pad: x = x_in / 0.25 - 0.5, y = (y_in - 6) / 0.25 - 0.5.
+  CameraConfig cam;
+  SensorConfig cfg;
+  cfg.source = "render";
+  cfg.render.backend = "null";
+  cfg.detector.type = "onnx";
+  cfg.detector.model = "tiny_boxes.onnx";
+  cfg.detector.input_size = {320, 192};
+  cfg.detector.layout = "boxes";
+  cfg.base_dir = ISIM_RENDER_TEST_DATA;
+  CameraSensor sensor(cam, cfg, SceneConfig{});
+  std::mt19937_64 rng(1);
+  sensor.Capture(Sample(0.0), &rng);
+  const SensorOutput out = sensor.Latest(0.0);
+  ASSERT_TRUE(out.strapdown.detected);
+  EXPECT_NEAR(out.strapdown.centre_px.x(), 119.5, 1e-4);
+  EXPECT_NEAR(out.strapdown.centre_px.y(), 135.5, 1e-4);
+  EXPECT_NEAR(out.strapdown.confidence, 0.7, 1e-6);
+  EXPECT_TRUE(out.p_bar_s.isApprox(PixelToNormalised(sensor.intrinsics(), out.strapdown.centre_px)));
+}
+
 }  // namespace
 }  // namespace isim::render

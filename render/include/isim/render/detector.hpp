@@ -10,6 +10,7 @@
 // processed further, which keeps the detector well under a millisecond at 1280x720.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,7 +32,17 @@ struct Detection {
   double confidence = 0.0;  // 0..1
 };
 
+// Which detector runs and its settings, all in one flat map (sensor.detector). type "hsv" uses
+// the HSV keys below; type "onnx" loads `model` with cv::dnn (see onnx_detector.hpp for the
+// layouts and the letterbox) and ignores them.
 struct DetectorConfig {
+  std::string type = "hsv";     // "hsv" (colour segmentation) or "onnx" (a learned detector)
+  // ONNX file; a relative name is resolved by DetectorModelPath (target_detector.hpp).
+  std::string model;
+  std::vector<int> input_size = {512, 288};  // network input [W, H], pixels
+  double conf = 0.25;           // keep boxes whose score is above this, 0..1
+  double nms_iou = 0.45;        // NMS: drop a box overlapping a better one by more IoU, 0..1
+  std::string layout = "yolov5";  // output tensor layout: "yolov5", "yolov8" or "boxes"
   double hue_max_deg = 10.0;    // accept hue in [0, hue_max_deg] ...
   double hue_min_deg = 345.0;   // ... or in [hue_min_deg, 360), degrees
   double sat_min = 0.45;        // HSV saturation threshold, 0..1
@@ -44,6 +55,12 @@ struct DetectorConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
+    a->VisitChoice("type", &type, {"hsv", "onnx"});
+    a->Visit("model", &model);
+    a->Visit("input_size", &input_size, Bounds::Closed(1, 8192));
+    a->Visit("conf", &conf, Bounds::Closed(0.0, 1.0));
+    a->Visit("nms_iou", &nms_iou, Bounds::Closed(0.0, 1.0));
+    a->VisitChoice("layout", &layout, {"yolov5", "yolov8", "boxes"});
     a->Visit("hue_max_deg", &hue_max_deg, Bounds::Closed(0.0, 60.0));
     a->Visit("hue_min_deg", &hue_min_deg, Bounds::Closed(300.0, 360.0));
     a->Visit("sat_min", &sat_min, Bounds::Closed(0.0, 1.0));
@@ -56,7 +73,8 @@ struct DetectorConfig {
   }
 };
 
-// Throws InputError for even kernel sizes.
+// Throws FieldError ("detector.<key>") for even kernel sizes, hue limits out of range, and for
+// type "onnx" an empty model or an input_size that is not [W, H].
 void ValidateDetectorConfig(const DetectorConfig& config);
 
 // Red mask (255 where red) with the fused HSV test; BGR or BGRA.

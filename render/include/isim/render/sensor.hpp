@@ -25,6 +25,7 @@
 
 #include "isim/render/camera.hpp"
 #include "isim/render/detector.hpp"
+#include "isim/render/target_detector.hpp"
 #include "isim/render/gimbal.hpp"
 #include "isim/render/oracle.hpp"
 #include "isim/render/renderer.hpp"
@@ -43,6 +44,9 @@ struct SensorConfig {
   OracleConfig oracle;
   DetectorConfig detector;
   RenderConfig render;
+  // Not part of the file: the folder a relative detector.model is resolved against (the
+  // scenario's folder; see DetectorModelPath). Empty: the working folder, then DataDir().
+  std::string base_dir;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -88,8 +92,8 @@ struct SensorOutput {
 
 class CameraSensor {
  public:
-  // Throws InputError for bad configs; std::runtime_error if source = "render" and the
-  // renderer cannot be created.
+  // Throws InputError for bad configs (a detector model that cannot be read included);
+  // std::runtime_error if source = "render" and the renderer cannot be created.
   CameraSensor(const CameraConfig& camera, const SensorConfig& sensor, const SceneConfig& scene);
   // Same, with a renderer supplied by the caller (source "render" only; may be null for
   // "oracle").
@@ -123,7 +127,7 @@ class CameraSensor {
   Intrinsics K_;
   ConversionMode mode_ = ConversionMode::kPaper;
   std::unique_ptr<Renderer> renderer_;
-  std::unique_ptr<RedBalloonDetector> detector_;
+  std::unique_ptr<TargetDetector> detector_;
   cv::Mat frame_;  // BGRA, as the renderer reads it back
   cv::Mat last_frame_;
   std::deque<std::pair<double, Eigen::Quaterniond>> attitudes_;
@@ -135,7 +139,8 @@ class CameraSensor {
 };
 
 // Renders one frame of `sample`, detects, and draws the overlay: for `interceptsim snapshot`.
-// Uses a "render" pipeline whatever sensor.source says. Returns the annotated BGR image and
+// Uses a "render" pipeline whatever sensor.source says, with sensor.detector (its model resolved
+// against sensor.base_dir). Returns the annotated BGR image and
 // writes the detection to *detection if not null.
 cv::Mat RenderSnapshot(const CameraConfig& camera, const SensorConfig& sensor,
                        const SceneConfig& scene, const WorldSample& sample,

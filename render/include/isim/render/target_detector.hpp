@@ -1,0 +1,35 @@
+// The detector the camera sensor runs on each rendered frame, behind one small interface: the
+// HSV colour detector (detector.hpp) or a learned detector loaded from an ONNX file
+// (onnx_detector.hpp), chosen by DetectorConfig::type.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "isim/render/detector.hpp"
+
+namespace isim::render {
+
+// One detector per thread (each holds scratch buffers, the ONNX one its own cv::dnn::Net).
+class TargetDetector {
+ public:
+  virtual ~TargetDetector() = default;
+  // bgr_or_bgra: CV_8UC3 (BGR) or CV_8UC4 (BGRA, alpha ignored), InvariantError otherwise.
+  // Returns the best target in STRAPDOWN pixels (camera.hpp's convention), detected = false if
+  // none.
+  virtual Detection Detect(const cv::Mat& bgr_or_bgra) = 0;
+};
+
+// The ONNX file of a type "onnx" config: `model` as given if it exists (absolute, or relative to
+// the working folder), else beside the scenario (scenario_dir / model) if it exists there, else
+// in isim::DataDir() / model (reported as missing by the caller when absent). Never throws.
+std::string DetectorModelPath(const DetectorConfig& config, const std::string& scenario_dir);
+
+// The detector of config.type. Throws FieldError for a bad config (ValidateDetectorConfig) and
+// InputError "<model file>: <reason>" when the ONNX model cannot be read.
+std::unique_ptr<TargetDetector> CreateDetector(const DetectorConfig& config,
+                                               const std::string& scenario_dir);
+
+}  // namespace isim::render

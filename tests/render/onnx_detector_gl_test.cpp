@@ -1,0 +1,72 @@
+// A shipped ONNX balloon detector on rendered frames (OSMesa): the detected centre against the
+// exact ellipse centre of the balloon's image. Instantiated for each model file that exists:
+// render/models/balloon_detector.onnx (yolov5 layout, one class, input 512 x 288) once it is
+// trained and committed; add a row to kModels for another one.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "isim/base/errors.hpp"
+#include "isim/render/renderer.hpp"
+#include "isim/render/sensor.hpp"
+#include "isim/render/target_detector.hpp"
+
+namespace isim::render {
+namespace {
+
+struct ShippedModel {
+  std::string path;    // the ONNX file
+  int input_w_px, input_h_px;
+  std::string layout;
+};
+
+std::vector<ShippedModel> ExistingModels() {
+  const ShippedModel kModels[] = {
+      {std::string(ISIM_SOURCE_DIR) + "/render/models/balloon_detector.onnx", 512, 288, "yolov5"},
+  };
+  std::vector<ShippedModel> found;
+  for (const ShippedModel& m : kModels)
+    if (std::filesystem::exists(m.path)) found.push_back(m);
+  return found;
+}
+
+class ShippedOnnxDetector : public ::testing::TestWithParam<ShippedModel> {};
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ShippedOnnxDetector);
+
+TEST_P(ShippedOnnxDetector, FindsTheRenderedBalloonNearTheEllipseCentre) {
+  const CameraConfig cam;
+  std::unique_ptr<Renderer> renderer;
+  try {
+    renderer = CreateRenderer(RenderConfig{"osmesa"}, cam, SceneConfig{});
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "osmesa: " << e.what();
+  }
+  DetectorConfig c;
+  c.type = "onnx";
+  c.model = GetParam().path;
+  c.input_size = {GetParam().input_w_px, GetParam().input_h_px};
+  c.layout = GetParam().layout;
+  const std::unique_ptr<TargetDetector> detector = CreateDetector(c, "");
+  // Balloons from near to far, left to right of the optical axis.
+  const Eigen::Vector3d p_WB_W(0, 0, -10);
+  int found = 0;
+  for (const Eigen::Vector3d& p_WT_W : {Eigen::Vector3d(12, -2, -10.5), Eigen::Vector3d(20, 1, -11),
+                                        Eigen::Vector3d(30, 3, -11.5)}) {
+    SceneState state;
+    state.p_WT_W = p_WT_W;
+    state.target_radius_m = 0.3;
+    const CameraPose pose = StrapdownPose(cam, Eigen::Quaterniond::Identity(), p_WB_W);
+    const Detection d = detector->Detect(renderer->Render(state, pose));
+    const SphereImage truth = ProjectSphere(IntrinsicsOf(cam), pose, p_WT_W, state.target_radius_m);
+    ASSERT_TRUE(truth.in_image);
+    if (!d.detected) continue;
+    ++found;
+    EXPECT_LT((d.centre_px - truth.centre_px).norm(), 3.0) << "balloon at " << p_WT_W.transpose();
+  }
+  EXPECT_EQ(found, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ShippedOnnxDetector, ::testing::ValuesIn(ExistingModels()));
+
+}  // namespace
+}  // namespace isim::render
