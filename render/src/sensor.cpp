@@ -29,7 +29,7 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const SensorConfig& senso
     throw InputError("sensor.oracle: pixel_noise_px must be >= 0 and dropout_probability in [0, 1]");
   if (config_.source == "render") {
     if (!renderer_) throw InvariantError("CameraSensor: source 'render' needs a renderer");
-    detector_ = std::make_unique<RedBalloonDetector>(config_.detector);
+    detector_ = CreateDetector(config_.detector, config_.base_dir);
   }
   // Camera effects act on rendered images; the clean path stays as it is when all are off.
   try {
@@ -144,8 +144,7 @@ cv::Mat RenderSnapshot(const CameraConfig& camera, const SensorConfig& sensor,
                        const SceneConfig& scene, const WorldSample& sample, Detection* detection) {
   std::unique_ptr<Renderer> renderer = CreateRenderer(sensor.render, camera, scene);
   cv::Mat frame = renderer->Render(SceneStateOf(sample), StrapdownPose(camera, sample.q_WB, sample.p_WB_W));
-  RedBalloonDetector detector(sensor.detector);
-  const Detection d = detector.Detect(frame);
+  const Detection d = CreateDetector(sensor.detector, sensor.base_dir)->Detect(frame);
   DrawDetectionOverlay(&frame, d, IntrinsicsOf(camera));
   if (detection != nullptr) *detection = d;
   return frame;
