@@ -10,6 +10,7 @@ add_library(isim_campaign
   src/crash_journal.cpp
   src/dataset.cpp
   src/dataset_sampling.cpp
+  src/detection_eval.cpp
   src/directory_lock.cpp
   src/progress_line.cpp
   src/run_one.cpp

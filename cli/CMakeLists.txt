@@ -5,6 +5,7 @@ add_executable(interceptsim
   cmd_batch.cpp
   cmd_bench.cpp
   cmd_dataset.cpp
+  cmd_detection.cpp
   cmd_fly.cpp
   cmd_particle.cpp
   cmd_report.cpp

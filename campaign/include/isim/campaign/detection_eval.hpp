@@ -1,0 +1,55 @@
+// Detection quality of a scenario's detector (sensor.detector: hsv or onnx) on a dataset written
+// by `interceptsim dataset` (dataset.hpp): `interceptsim detection DATASET SCENARIO.yaml`.
+//
+// Each frame gives the detector's best detection (what the loop's policy would see). It is a true
+// positive when its box overlaps the labelled box with IoU >= 0.5; any other detection is a
+// false positive (on a frame with a labelled balloon it is also a miss). A frame belongs to the
+// distance band of its balloon (camera to balloon centre, frames.csv's distance_m); frames with
+// no labelled balloon are counted apart (false positives on them). Per band:
+//   precision = TP / detections, recall = TP / labelled balloons,
+//   centre error = mean |detection centre - label centre| over the TPs, pixels,
+//   AP@0.5 = the area under the precision-recall curve of the band's detections ranked by
+//            confidence (all-point interpolation, as PASCAL VOC 2010+ and COCO),
+//   and the detector's cost per frame (ms, the mean wall time of Detect on one thread).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace isim::campaign {
+
+struct DetectionEvalOptions {
+  std::string dataset_dir;
+  std::string scenario_path;                 // its sensor.detector is evaluated
+  std::string split = "val";                 // val | train | all
+  std::vector<double> bands_m = {2, 10, 30, 60};  // band edges, m, increasing
+};
+
+struct BandQuality {
+  double lo_m = 0.0, hi_m = 0.0;
+  int frames = 0, labelled = 0, detections = 0, true_positives = 0;
+  double precision = 0.0, recall = 0.0, ap50 = 0.0;
+  double centre_error_px = 0.0;              // mean over the TPs (NaN when none)
+};
+
+struct DetectionQuality {
+  std::string detector;                      // "hsv" or "onnx:<model>"
+  int frames = 0;
+  std::vector<BandQuality> bands;            // the bands, then one over all labelled frames
+  int empty_frames = 0, empty_false_positives = 0;   // frames without a labelled balloon
+  double ms_per_frame = 0.0;
+};
+
+// Throws InputError for a missing or malformed dataset (naming the file) or scenario, bands not
+// increasing, an unknown split.
+DetectionQuality EvaluateDetector(const DetectionEvalOptions& options);
+
+nlohmann::json ToJson(const DetectionQuality& q);
+
+// Area under the precision-recall curve of detections (confidence, is_true_positive) against
+// `positives` labelled objects, all-point interpolation; 0 when positives == 0.
+double AveragePrecision(std::vector<std::pair<double, bool>> detections, int positives);
+
+}  // namespace isim::campaign

@@ -1,0 +1,54 @@
+// interceptsim detection DATASET SCENARIO.yaml [--split val] [--bands 2,10,30,60] [--out FILE.json]
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "command_registry.hpp"
+#include "isim/base/atomic_file.hpp"
+#include "isim/campaign/detection_eval.hpp"
+
+namespace {
+
+struct DetectionOptions {
+  isim::campaign::DetectionEvalOptions eval;
+  std::string out;
+};
+
+isim::cli::Registrar reg{
+    "detection",
+    "Detection quality of a scenario's sensor.detector (hsv or onnx) on a dataset folder: precision, recall, "
+    "AP@0.5 and centre error by distance band, cost per frame",
+    [](CLI::App* app) {
+      auto o = std::make_shared<DetectionOptions>();
+      app->add_option("dataset", o->eval.dataset_dir, "Folder written by `interceptsim dataset`")->required();
+      app->add_option("scenario", o->eval.scenario_path, "Scenario YAML whose sensor.detector is evaluated")->required();
+      app->add_option("--split", o->eval.split, "Frames to evaluate")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"val", "train", "all"}));
+      app->add_option("--bands", o->eval.bands_m, "Distance band edges, m, increasing")->delimiter(',')->capture_default_str();
+      app->add_option("--out", o->out, "Also write the figures to this JSON file");
+      return [o]() -> int {
+        const isim::campaign::DetectionQuality q = isim::campaign::EvaluateDetector(o->eval);
+        std::printf("%s on %d frames of %s (%s), %.2f ms per frame\n", q.detector.c_str(), q.frames,
+                    o->eval.dataset_dir.c_str(), o->eval.split.c_str(), q.ms_per_frame);
+        std::printf("%-12s %8s %8s %9s %7s %7s %10s\n", "band (m)", "balloons", "detects", "precision", "recall",
+                    "AP@0.5", "centre px");
+        for (const auto& b : q.bands) {
+          char band[32];
+          if (std::isfinite(b.hi_m)) std::snprintf(band, sizeof band, "%g-%g", b.lo_m, b.hi_m);
+          else std::snprintf(band, sizeof band, "all");
+          std::printf("%-12s %8d %8d %9.3f %7.3f %7.3f %10.2f\n", band, b.labelled, b.detections, b.precision,
+                      b.recall, b.ap50, b.centre_error_px);
+        }
+        std::printf("frames without a labelled balloon: %d, false detections on them: %d\n", q.empty_frames,
+                    q.empty_false_positives);
+        if (!o->out.empty()) isim::WriteFileAtomic(o->out, isim::campaign::ToJson(q).dump(2) + "\n");
+        return 0;
+      };
+    }};
+
+}  // namespace
