@@ -100,9 +100,9 @@ TEST(Cli, BadOnnxModelsStopFlyAndBatchNamingFileAndKey) {
   };
   const Case cases[] = {
       {"missing", "no_such_model.onnx", "[320, 192]", "yolov5", "file not found: 'no_such_model.onnx'"},
-      {"garbage", "../onnx_models/garbage.onnx", "[320, 192]", "yolov5",
+      {"garbage", "../isim_cli_onnx_models/garbage.onnx", "[320, 192]", "yolov5",
        "garbage.onnx: cv::dnn cannot read it as an ONNX model"},
-      {"truncated", "../onnx_models/truncated.onnx", "[320, 192]", "yolov5",
+      {"truncated", "../isim_cli_onnx_models/truncated.onnx", "[320, 192]", "yolov5",
        "truncated.onnx: cv::dnn cannot read it as an ONNX model"},
       {"bad_size", tiny + "tiny_yolov5.onnx", "[330, 192]", "yolov5",
        "tiny_yolov5.onnx: the network rejects input size 330x192"},
