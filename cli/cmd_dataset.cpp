@@ -26,6 +26,8 @@ isim::cli::Registrar reg{
       app->add_option("--jobs", o->jobs, "Rendering threads")->capture_default_str()->check(CLI::Range(1, 256));
       app->add_option("--backend", o->backend, "Override sensor.render.backend")
           ->check(CLI::IsMember({"auto", "osmesa", "egl", "null"}));
+      app->add_flag("--clean", o->clean,
+                    "Clean frames: no sensor.effects and no dataset noise (the same poses and scenes otherwise)");
       app->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress on stderr");
       return [o]() -> int {
         const isim::campaign::DatasetSummary s = isim::campaign::WriteDataset(*o);

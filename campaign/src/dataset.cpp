@@ -165,7 +165,11 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.frames < 1) throw InputError("--frames must be at least 1");
   if (o.jobs < 1) throw InputError("--jobs must be at least 1");
-  const scenarios::ScenarioFile file = scenarios::LoadScenarioFile(o.scenario_path);
+  scenarios::ScenarioFile file = scenarios::LoadScenarioFile(o.scenario_path);
+  if (o.clean) {
+    file.scenario.sensor.effects = render::CameraEffectsConfig();
+    file.scenario.dataset.noise = false;
+  }
   const scenarios::Scenario& s = file.scenario;
   if (!s.target.present)
     throw InputError(o.scenario_path + ": key 'target.present': a dataset needs a target (present: true)");

@@ -72,6 +72,7 @@ struct DatasetOptions {
   int jobs = 1;             // rendering threads (each its own renderer)
   std::string backend;      // overrides sensor.render.backend when set
   bool progress = true;     // progress on stderr
+  bool clean = false;       // no camera effects and no dataset noise (the same frames otherwise)
 };
 
 struct DatasetSummary {
