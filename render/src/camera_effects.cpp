@@ -128,7 +128,7 @@ DistortionMap BuildDistortionMap(const Intrinsics& K, const DistortionConfig& c)
   auto* g = grid.ptr<cv::Point2d>(0);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) g[v * w + u] = cv::Point2d(u, v);
-  // The remap tables resolve 1/32 px, so 1e-4 px is exact enough (and keeps this ~10x faster).
+  // The remap tables resolve 1/32 px, so 1e-4 px is exact enough (and about halves the time).
   const cv::Mat ideal = UndistortPixels(K, c, grid, 1e-4);
   cv::Mat map_x(h, w, CV_32FC1), map_y(h, w, CV_32FC1);
   const auto* p = ideal.ptr<cv::Point2d>(0);
