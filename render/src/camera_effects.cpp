@@ -188,22 +188,55 @@ void AddSensorNoise(cv::Mat* image, const NoiseConfig& c, std::mt19937_64* rng) 
   ISIM_CHECK(image->depth() == CV_8U && (channels == 1 || channels == 3 || channels == 4),
              "AddSensorNoise: expected CV_8UC1, CV_8UC3 or CV_8UC4");
   ISIM_CHECK(rng != nullptr, "AddSensorNoise: needs a generator");
-  // Mean and standard deviation of the noisy value per clean DN, in DN.
-  std::array<double, 256> mean_dn{}, sd_dn{};
+  // The output DN of a clean DN takes the value k with the probability that the normal noisy
+  // value rounds to k (clamped to 0..255): its cumulative distribution, as 32-bit thresholds.
+  // One 32-bit uniform per value then draws DN' exactly from that distribution, by a search in
+  // its row started from a guide table (a normal deviate per value, log and sqrt, costs far more).
+  std::vector<std::uint32_t> cdf(256 * 256);
   const double dn_per_e = 255.0 / c.full_well_e;
   for (int dn = 0; dn < 256; ++dn) {
     const double e = c.gain * dn / 255.0 * c.full_well_e;
-    mean_dn[dn] = c.gain * dn;
-    sd_dn[dn] = dn_per_e * std::sqrt(e + c.read_noise_e * c.read_noise_e);
+    const double mean = c.gain * dn, sd = dn_per_e * std::sqrt(e + c.read_noise_e * c.read_noise_e);
+    std::uint32_t* row = &cdf[256 * dn];
+    for (int k = 0; k < 255; ++k) {
+      // P(DN' <= k) = P(noisy < k + 0.5).
+      const double edge = k + 0.5;
+      const double p = sd > 0.0 ? 0.5 * std::erfc(-(edge - mean) / (sd * std::sqrt(2.0))) : (mean < edge ? 1.0 : 0.0);
+      row[k] = static_cast<std::uint32_t>(std::min(4294967295.0, std::floor(p * 4294967296.0)));
+    }
+    row[255] = 0xffffffffu;
+  }
+  // guide[256 dn + b]: the first k whose threshold exceeds b * 2^24, where the search for a
+  // uniform in [b * 2^24, (b + 1) * 2^24) starts (about one step on from there).
+  std::vector<std::uint8_t> guide(256 * 256);
+  for (int dn = 0; dn < 256; ++dn) {
+    const std::uint32_t* row = &cdf[256 * dn];
+    int k = 0;
+    for (int b = 0; b < 256; ++b) {
+      while (k < 255 && row[k] <= (static_cast<std::uint32_t>(b) << 24)) ++k;
+      guide[256 * dn + b] = static_cast<std::uint8_t>(k);
+    }
   }
   const int noisy = std::min(channels, 3);
+  std::uint64_t bits = 0;
+  bool have_half = false;
   for (int v = 0; v < image->rows; ++v) {
-    uchar* row = image->ptr<uchar>(v);
-    for (int u = 0; u < image->cols; ++u) {
-      uchar* px = row + u * channels;
+    uchar* px = image->ptr<uchar>(v);
+    for (int u = 0; u < image->cols; ++u, px += channels) {
       for (int k = 0; k < noisy; ++k) {
-        const double value = mean_dn[px[k]] + sd_dn[px[k]] * Normal01(rng);
-        px[k] = static_cast<uchar>(std::clamp(std::round(value), 0.0, 255.0));
+        // Two 32-bit uniforms per 64-bit draw: the high half first.
+        std::uint32_t r;
+        if (have_half) {
+          r = static_cast<std::uint32_t>(bits);
+        } else {
+          bits = (*rng)();
+          r = static_cast<std::uint32_t>(bits >> 32);
+        }
+        have_half = !have_half;
+        const std::uint32_t* row = &cdf[256 * px[k]];
+        int out = guide[256 * px[k] + (r >> 24)];
+        while (out < 255 && row[out] <= r) ++out;
+        px[k] = static_cast<uchar>(out);
       }
     }
   }

@@ -26,8 +26,10 @@
 //   electrons e = gain * DN / 255 * full_well_e; e' = e + sqrt(e) N1 + read_noise_e N2 (shot
 //   noise as the Gaussian approximation of Poisson, plus read noise); drawn as one normal deviate
 //   e' = e + sqrt(e + read_noise_e^2) N (the same distribution); DN' = clamp(round(e' /
-//   full_well_e * 255), 0, 255). Draws come from the caller's generator through base/random.hpp
-//   (Normal01), in row-major order, channel B, G, R: the same seed gives the same image.
+//   full_well_e * 255), 0, 255). DN' is drawn exactly from that distribution by inverting its
+//   cumulative distribution (erfc, to 2^-32) with one 32-bit uniform per value, two per draw of
+//   the caller's generator, in row-major order, channel B, G, R: the same seed gives the same
+//   image.
 #pragma once
 
 #include <random>
