@@ -44,8 +44,8 @@ isim::cli::Registrar reg{
           std::printf("%-12s %8d %8d %9.3f %7.3f %7.3f %10.2f\n", band, b.labelled, b.detections, b.precision,
                       b.recall, b.ap50, b.centre_error_px);
         }
-        std::printf("frames without a labelled balloon: %d, false detections on them: %d\n", q.empty_frames,
-                    q.empty_false_positives);
+        std::printf("frames with no balloon in view: %d, false detections on them: %d; left out (balloon below "
+                    "the label threshold): %d\n", q.empty_frames, q.empty_false_positives, q.ignored_frames);
         if (!o->out.empty()) isim::WriteFileAtomic(o->out, isim::campaign::ToJson(q).dump(2) + "\n");
         return 0;
       };

@@ -74,7 +74,10 @@ FrameResult MakeFrame(const scenarios::ScenarioFile& file, const render::RenderC
   const render::CameraPose pose = render::StrapdownPose(s.camera, f.world.q_WB, f.world.p_WB_W);
   render::TargetLabelConfig lc;
   lc.min_visible_fraction = s.dataset.min_visible_fraction;
-  r.label = render::LabelTarget(render::IntrinsicsOf(s.camera), pose, state, f.scene, lc, MappingOf(s.camera, f.effects));
+  // The null back-end draws no distractors: nothing of them may hide the balloon.
+  render::SceneConfig drawn = f.scene;
+  if (renderer->backend() == "null") drawn.distractors.clear();
+  r.label = render::LabelTarget(render::IntrinsicsOf(s.camera), pose, state, drawn, lc, MappingOf(s.camera, f.effects));
   r.file = std::string("images/") + (f.val ? "val/" : "train/") + FrameName(index) + ".png";
   if (!cv::imwrite((tmp / r.file).string(), image))
     throw std::runtime_error((tmp / r.file).string() + ": cannot write PNG");

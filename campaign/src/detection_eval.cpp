@@ -25,6 +25,7 @@ namespace {
 struct LabelledFrame {
   std::string split, file;
   bool labelled = false;
+  double visible_fraction = 0.0;
   double distance_m = 0.0;
   Eigen::Vector4d box = Eigen::Vector4d::Zero();
 };
@@ -44,7 +45,7 @@ std::vector<LabelledFrame> ReadFramesCsv(const std::string& path) {
   const std::vector<std::string> header = SplitCsv(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* need : {"split", "file", "labelled", "distance_m", "u_min_px", "v_min_px", "u_max_px", "v_max_px"})
+  for (const char* need : {"split", "file", "labelled", "visible_fraction", "distance_m", "u_min_px", "v_min_px", "u_max_px", "v_max_px"})
     if (!col.count(need)) throw InputError(path + ": no column '" + need + "'");
   std::vector<LabelledFrame> frames;
   for (int row = 2; std::getline(in, line); ++row) {
@@ -57,6 +58,7 @@ std::vector<LabelledFrame> ReadFramesCsv(const std::string& path) {
       f.split = c[col["split"]];
       f.file = c[col["file"]];
       f.labelled = std::stoi(c[col["labelled"]]) != 0;
+      f.visible_fraction = std::stod(c[col["visible_fraction"]]);
       f.distance_m = std::stod(c[col["distance_m"]]);
       f.box << std::stod(c[col["u_min_px"]]), std::stod(c[col["v_min_px"]]), std::stod(c[col["u_max_px"]]),
           std::stod(c[col["v_max_px"]]);
@@ -159,14 +161,18 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
       sc.tp = Iou(d.bbox_px, f.box) >= 0.5;
       sc.centre_error_px = (d.centre_px - 0.5 * (f.box.head<2>() + f.box.tail<2>())).norm();
     }
+    if (!f.labelled && f.visible_fraction > 0.0) {
+      ++q.ignored_frames;  // a sliver of balloon: neither a miss nor a false detection
+      continue;
+    }
     if (!f.labelled) {
       ++q.empty_frames;
       q.empty_false_positives += d.detected;
     }
     scored.push_back(sc);
   }
+  q.frames = static_cast<int>(scored.size()) + q.ignored_frames;
   if (scored.empty()) throw InputError(o.dataset_dir + ": no frames in split '" + o.split + "'");
-  q.frames = static_cast<int>(scored.size());
   q.ms_per_frame = 1e3 * seconds / q.frames;
   for (std::size_t i = 1; i < o.bands_m.size(); ++i) q.bands.push_back(Summarise(scored, o.bands_m[i - 1], o.bands_m[i]));
   q.bands.push_back(Summarise(scored, 0.0, std::numeric_limits<double>::infinity()));
@@ -189,7 +195,8 @@ nlohmann::json ToJson(const DetectionQuality& q) {
   }
   return {{"detector", q.detector},     {"frames", q.frames},
           {"bands", bands},             {"empty_frames", q.empty_frames},
-          {"empty_false_positives", q.empty_false_positives}, {"ms_per_frame", q.ms_per_frame}};
+          {"empty_false_positives", q.empty_false_positives}, {"ignored_frames", q.ignored_frames},
+          {"ms_per_frame", q.ms_per_frame}};
 }
 
 }  // namespace isim::campaign

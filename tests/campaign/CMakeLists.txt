@@ -60,8 +60,9 @@ target_compile_definitions(test_campaign_faults PRIVATE ISIM_CLI="$<TARGET_FILE:
 add_dependencies(test_campaign_faults interceptsim isim_test_fault_plugin)
 gtest_discover_tests(test_campaign_faults PROPERTIES LABELS integration)
 
-# interceptsim dataset: labels against the rendered balloon, the folder, bad input.
-add_executable(test_dataset dataset_test.cpp)
+# interceptsim dataset and detection: labels against the rendered balloon, the folder, bad
+# input; the detection figures.
+add_executable(test_dataset dataset_test.cpp detection_eval_test.cpp)
 target_link_libraries(test_dataset PRIVATE isim_campaign GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_dataset PRIVATE ISIM_CLI="$<TARGET_FILE:interceptsim>")
 add_dependencies(test_dataset interceptsim)

@@ -5,7 +5,9 @@
 // positive when its box overlaps the labelled box with IoU >= 0.5; any other detection is a
 // false positive (on a frame with a labelled balloon it is also a miss). A frame belongs to the
 // distance band of its balloon (camera to balloon centre, frames.csv's distance_m); frames with
-// no labelled balloon are counted apart (false positives on them). Per band:
+// no balloon in view are counted apart (false positives on them), and frames whose balloon shows
+// too little to be labelled (frames.csv visible_fraction > 0, labelled 0) are left out: a
+// detection there is neither right nor wrong. Per band:
 //   precision = TP / detections, recall = TP / labelled balloons,
 //   centre error = mean |detection centre - label centre| over the TPs, pixels,
 //   AP@0.5 = the area under the precision-recall curve of the band's detections ranked by
@@ -38,7 +40,8 @@ struct DetectionQuality {
   std::string detector;                      // "hsv" or "onnx:<model>"
   int frames = 0;
   std::vector<BandQuality> bands;            // the bands, then one over all labelled frames
-  int empty_frames = 0, empty_false_positives = 0;   // frames without a labelled balloon
+  int empty_frames = 0, empty_false_positives = 0;   // frames with no balloon in view
+  int ignored_frames = 0;                    // a sliver of balloon, below the label threshold
   double ms_per_frame = 0.0;
 };
 
