@@ -76,5 +76,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${ISIM_INSTALL_DA
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/policy/networks ${PROJECT_SOURCE_DIR}/policy/configs
                   ${PROJECT_SOURCE_DIR}/policy/examples
   DESTINATION ${ISIM_INSTALL_DATADIR}/policy)
+# The shipped balloon detector (render/models: the ONNX file and its training record).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/render/models DESTINATION ${ISIM_INSTALL_DATADIR}/render)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/reports/isim_reports DESTINATION ${ISIM_INSTALL_DATADIR}/reports
   PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)

@@ -33,9 +33,10 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
   std::vector<double> radial;
   const std::size_t c_term = t.Column("termination"), c_hit = t.Column("hit"), c_miss = t.Column("miss_distance_m"),
                     c_ttc = t.Column("time_to_closest_s"), c_spd = t.Column("speed_at_closest_mps"),
-                    c_run = t.Column("run"), c_msg = t.Column("message");
+                    c_run = t.Column("run"), c_msg = t.Column("message"),
+                    c_drop = t.Column("detection_dropouts");
   CampaignSummary sum;
-  std::vector<double> miss, ttc, spd;
+  std::vector<double> miss, ttc, spd, dropouts;
   std::map<std::string, int> reasons;
   std::map<int, std::array<int, 3>> cell_hits;  // cell -> (runs, valid runs, hits)
   nlohmann::json error_list = nlohmann::json::array();
@@ -62,6 +63,7 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
     if (!f[c_ih].empty() && !f[c_iv].empty()) radial.push_back(std::hypot(std::stod(f[c_ih]), std::stod(f[c_iv])));
     if (!f[c_ttc].empty()) ttc.push_back(std::stod(f[c_ttc]));
     if (!f[c_spd].empty()) spd.push_back(std::stod(f[c_spd]));
+    if (!f[c_drop].empty()) dropouts.push_back(std::stod(f[c_drop]));
   }
   sum.success_rate = sum.valid_runs ? static_cast<double>(sum.hits) / sum.valid_runs : 0.0;
   WilsonInterval(sum.hits, sum.valid_runs, &sum.ci95_lo, &sum.ci95_hi);
@@ -94,6 +96,7 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
   j["hit_radius_m"] = radii;
   j["time_to_closest_s"] = stats(ttc);
   j["speed_at_closest_mps"] = stats(spd);
+  j["detection_dropouts"] = stats(dropouts);  // frames without a detection, per valid run
   j["terminations"] = reasons;
   if (c.cells() > 1) {
     nlohmann::json cells = nlohmann::json::array();

@@ -37,6 +37,7 @@ def _outcomes(rows):
             "impact_points": len(radial),
             "time_to_closest_s": campaign_stats.describe([r["time_to_closest_s"] for r in rows]),
             "speed_at_closest_mps": campaign_stats.describe([r["speed_at_closest_mps"] for r in rows]),
+            "detection_dropouts": campaign_stats.describe([r["detection_dropouts"] for r in rows]),
             "cell_hits": cell_hits}
 
 
@@ -107,7 +108,7 @@ def cross_check(mine, summary):
         cmp("success_rate_ci95[1]", my_ci[1] if my_ci else None, ci[1])
     elif "success_rate_ci95" in summary and ci is None and my_ci is not None:
         out.append("success_rate_ci95: runs.csv gives %s, summary.json says null" % my_ci)
-    for group in ("miss_distance_m", "time_to_closest_s", "speed_at_closest_mps"):
+    for group in ("miss_distance_m", "time_to_closest_s", "speed_at_closest_mps", "detection_dropouts"):
         if isinstance(summary.get(group), dict):
             for stat in ("mean", "median", "p95", "max"):
                 if stat in summary[group]:
@@ -179,7 +180,8 @@ def summary_rows(mine, summary):
             ("hit_radius_m", "hit radius (target + vehicle)", fmt(summary["hit_radius_m"], "m"))]
     for group, name, unit in (("miss_distance_m", "miss distance", "m"),
                               ("time_to_closest_s", "time to closest approach", "s"),
-                              ("speed_at_closest_mps", "speed at closest approach", "m/s")):
+                              ("speed_at_closest_mps", "speed at closest approach", "m/s"),
+                              ("detection_dropouts", "detection dropouts (frames)", "")):
         g = s[group]
         for stat in ("mean", "median", "p95", "max"):
             rows.append(("%s.%s" % (group, stat), "%s %s (%d runs)" % (name, stat, g["count"]), fmt(g[stat], unit)))
