@@ -11,7 +11,7 @@ camera: {rate_hz: 10, latency_s: 0.0}
 sensor:
   source: render
   conversion: exact
-  detector: {type: onnx, model: render/models/balloon_detector.onnx, layout: yolov5, input_size: [512, 288]}
+  detector: {type: onnx, model: render/models/balloon_detector.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
 policy:
   type: paper_nn
   start_s: 1.0

@@ -11,7 +11,7 @@ camera: {rate_hz: 10, latency_s: 0.0}
 sensor:
   source: render
   conversion: exact
-  detector: {type: onnx, model: render/models/balloon_detector.onnx, layout: yolov5, input_size: [512, 288]}
+  detector: {type: onnx, model: render/models/balloon_detector.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
   effects:
     motion_blur: {exposure_s: 0.004, subframes: 4}
     distortion: {k1: -0.05, k2: 0.01}
