@@ -1,9 +1,9 @@
 # Tests mirror the source folders, plus install/ (cmake --install and outside projects on it).
 # Labels: unit, integration, smoke, regression, reports; fuzz (the fuzz targets' corpus replayed,
 # tests/fuzz/); python (the interceptsim package and policy/rl's isim_rl, pytest: tests/python,
-# tests/rl).
+# tests/rl); detect (render/detector_training's isim_detect, pytest: tests/detect).
 include(GoogleTest)
 foreach(dir base sim control render policy policy_builtin policy_plugins scenarios flight campaign cli
-            regression reports fuzz python rl install)
+            regression reports fuzz python rl detect install)
   add_subdirectory(${dir})
 endforeach()
