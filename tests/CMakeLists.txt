@@ -3,6 +3,7 @@
 # tests/fuzz/); python (the interceptsim package and policy/rl's isim_rl, pytest: tests/python,
 # tests/rl); detect (render/detector_training's isim_detect, pytest: tests/detect).
 include(GoogleTest)
+include(${PROJECT_SOURCE_DIR}/cmake/Pytest.cmake)
 foreach(dir base sim control render policy policy_builtin policy_plugins scenarios flight campaign cli
             regression reports fuzz python rl detect install)
   add_subdirectory(${dir})

@@ -4,10 +4,6 @@
 if(NOT ISIM_PYTHON)
   return()
 endif()
-foreach(name api_contract env_equals_fly vector_env bad_input runs_and_campaigns)
-  add_test(NAME python.${name}
-           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
-  set_tests_properties(python.${name} PROPERTIES
-    LABELS "python;integration"
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISIM_CLI=$<TARGET_FILE:interceptsim>;ISIM_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/work_${name}")
-endforeach()
+isim_add_pytests(python NAMES api_contract env_equals_fly vector_env bad_input runs_and_campaigns
+                 LABELS "python;integration"
+                 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISIM_CLI=$<TARGET_FILE:interceptsim>;ISIM_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/work_@NAME@")

@@ -7,16 +7,7 @@ option(ISIM_RL_TESTS "Test policy/rl (needs python3-torch, python3-scipy, python
 if(NOT ISIM_PYTHON OR NOT ISIM_RL_TESTS)
   return()
 endif()
-execute_process(COMMAND /usr/bin/python3 -c "import torch, scipy, yaml, pytest"
-                RESULT_VARIABLE isim_rl_deps OUTPUT_QUIET ERROR_VARIABLE isim_rl_err)
-if(NOT isim_rl_deps EQUAL 0)
-  message(FATAL_ERROR "tests/rl: /usr/bin/python3 cannot import torch, scipy, yaml and pytest (${isim_rl_err}); "
-                      "apt-get install python3-torch python3-scipy python3-yaml python3-pytest, or configure with -DISIM_RL_TESTS=OFF")
-endif()
-foreach(name actor export ppo evaluate cli experiment)
-  add_test(NAME rl.${name}
-           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
-  set_tests_properties(rl.${name} PROPERTIES
-    LABELS "python;integration"
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/policy/rl;ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISIM_CLI=$<TARGET_FILE:interceptsim>;OMP_NUM_THREADS=1")
-endforeach()
+isim_require_python_modules(tests/rl "torch;scipy;yaml;pytest"
+                            "python3-torch;python3-scipy;python3-yaml;python3-pytest" ISIM_RL_TESTS)
+isim_add_pytests(rl NAMES actor export ppo evaluate cli experiment LABELS "python;integration"
+                 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/policy/rl;ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISIM_CLI=$<TARGET_FILE:interceptsim>;OMP_NUM_THREADS=1")
