@@ -88,3 +88,6 @@ def test_cli_rejects_bad_input_with_status_2(easy_data, tmp_path):
     assert no_data.returncode == 2 and "no .png frames" in no_data.stderr
     no_pt = _cli("eval", "--data", str(easy_data), "--model", str(tmp_path / "none.onnx"))
     assert no_pt.returncode == 2 and "checkpoint" in no_pt.stderr
+    (tmp_path / "junk.pt").write_bytes(b"not a checkpoint")
+    junk = _cli("eval", "--data", str(easy_data), "--model", str(tmp_path / "junk.onnx"))
+    assert junk.returncode == 2 and "cannot load the checkpoint" in junk.stderr

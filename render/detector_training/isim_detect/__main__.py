@@ -96,7 +96,10 @@ def cmd_eval(args):
         raise UsageError(f"{pt}: checkpoint beside {args.model} not found")
     if not (0 <= args.conf <= 1 and 0 < args.iou <= 1):
         raise UsageError("--conf must be in [0, 1] and --iou in (0, 1]")
-    model, (w, h) = load_checkpoint(pt)
+    try:
+        model, (w, h) = load_checkpoint(pt)
+    except Exception as err:  # torch.load of a foreign file raises pickle's, zipfile's, ... errors
+        raise UsageError(f"{pt}: cannot load the checkpoint: {err}")
     va = load_split(args.data, "val", w, h)
     print(json.dumps(evaluate(model, va, args.conf, args.iou)))
     return 0

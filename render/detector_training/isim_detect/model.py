@@ -9,8 +9,9 @@ B x 5 x H/8 x W/8: per cell tx, ty, tw, th, objectness logit. A cell (i, j) deco
 so a centre lies within 1.5 cells of its cell and a size within 8 e^{+-4} = 0.15 .. 437 px,
 bounded without a Clip op. DecodedDetector wraps a Detector for one fixed input size and does
 this decode in the graph: 1 x 3 x H x W -> 1 x N x 6 (N = H W / 64, cells in row-major order),
-using only Conv, Relu, Resize (nearest), Concat, Reshape (constant shape), Transpose, Slice,
-Sigmoid, Exp, Mul and Add, which OpenCV 4.6's ONNX importer reads."""
+using only Conv (BatchNorm folded in), Relu, Resize (nearest), Concat, Reshape (constant
+shape), Transpose, Slice, Sigmoid, Exp, Mul, Add and Constant, which OpenCV 4.6's ONNX importer
+reads (checked: cv::dnn::readNetFromONNX of the export agrees with PyTorch to ~1e-5 relative)."""
 import dataclasses
 
 import torch
