@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from isim_detect.letterbox import PAD_VALUE, Letterbox, letterbox
+from isim_detect.letterbox import PAD_VALUE, Letterbox, letterbox, resize_bilinear
 
 
 def stripes(w, h):
@@ -55,3 +55,27 @@ def test_same_size_frame_is_unchanged():
 def test_bad_image_is_rejected():
     with pytest.raises(ValueError, match="uint8"):
         letterbox(np.zeros((10, 10, 3), dtype=np.float32), 64, 64)
+
+
+def _taps(n_src, n_dst):
+    """OpenCV INTER_LINEAR taps along one axis: i0, i1 and the weight of i1, edges clamped."""
+    f = (np.arange(n_dst) + 0.5) * (n_src / n_dst) - 0.5
+    i0 = np.floor(f).astype(int)
+    a = np.where(i0 < 0, 0.0, f - i0)
+    i0 = np.clip(i0, 0, n_src - 1)
+    a = np.where(i0 >= n_src - 1, 0.0, a)
+    return i0, np.minimum(i0 + 1, n_src - 1), a
+
+
+@pytest.mark.parametrize("src_wh,dst_wh", [((300, 400), (216, 288)), ((640, 360), (512, 288)), ((50, 30), (128, 77))])
+def test_resize_equals_two_tap_formula(src_wh, dst_wh):
+    rng = np.random.default_rng(7)
+    img = rng.integers(0, 256, (src_wh[1], src_wh[0], 3)).astype(np.uint8)
+    x0, x1, ax = _taps(src_wh[0], dst_wh[0])
+    y0, y1, ay = _taps(src_wh[1], dst_wh[1])
+    f = img.astype(np.float64)
+    rows = f[y0] * (1 - ay)[:, None, None] + f[y1] * ay[:, None, None]
+    ref = rows[:, x0] * (1 - ax)[None, :, None] + rows[:, x1] * ax[None, :, None]
+    got = resize_bilinear(img, *dst_wh).astype(np.float64)
+    # float32 weights against float64: at most one grey level, next to .5 ties (well under 1 %)
+    assert np.max(np.abs(got - np.floor(ref + 0.5))) <= 1 and np.mean(got != np.floor(ref + 0.5)) < 0.01

@@ -5,6 +5,8 @@ floor((H - nh) / 2). Images are H x W x 3 uint8 arrays; boxes are (cx, cy, w, h)
 import dataclasses
 
 import numpy as np
+import torch
+import torch.nn.functional as F
 
 PAD_VALUE = 114  # uint8 pad value; the network sees 114 / 255
 
@@ -44,33 +46,18 @@ class Letterbox:
         return b / self.scale
 
 
-def _axis_taps(n_src, n_dst):
-    """OpenCV INTER_LINEAR taps along one axis: source index i0, i1 and weight of i1 for each
-    destination index; edges clamp to the border pixel."""
-    f = (np.arange(n_dst) + 0.5) * (n_src / n_dst) - 0.5
-    i0 = np.floor(f).astype(np.int64)
-    a = f - i0
-    a[i0 < 0] = 0.0
-    i0 = np.clip(i0, 0, n_src - 1)
-    edge = i0 >= n_src - 1
-    a[edge] = 0.0
-    i1 = np.minimum(i0 + 1, n_src - 1)
-    return i0, i1, a
-
-
 def resize_bilinear(img, new_w, new_h):
-    """H x W x C uint8 -> new_h x new_w x C uint8 sampled as cv::resize INTER_LINEAR does
-    (OpenCV's fixed-point weights may differ from this by one grey level)."""
+    """H x W x C uint8 -> new_h x new_w x C uint8 sampled as cv::resize INTER_LINEAR does:
+    source coordinate (x' + 0.5) w / new_w - 0.5, clamped to the border, two-tap linear weights,
+    no antialiasing (PyTorch's bilinear interpolation without align_corners is this sampling;
+    OpenCV's fixed-point weights may differ from it by one grey level)."""
     img = np.asarray(img)
-    h, w = img.shape[:2]
-    if (w, h) == (new_w, new_h):
+    if (img.shape[1], img.shape[0]) == (new_w, new_h):
         return img.copy()
-    x0, x1, ax = _axis_taps(w, new_w)
-    y0, y1, ay = _axis_taps(h, new_h)
-    src = img.astype(np.float32)
-    rows = src[y0] * (1 - ay)[:, None, None] + src[y1] * ay[:, None, None]
-    out = rows[:, x0] * (1 - ax)[None, :, None] + rows[:, x1] * ax[None, :, None]
-    return np.clip(np.floor(out + 0.5), 0, 255).astype(np.uint8)
+    x = torch.from_numpy(np.require(img, requirements=["C", "W"])).permute(2, 0, 1).unsqueeze(0).float()
+    out = F.interpolate(x, size=(new_h, new_w), mode="bilinear", align_corners=False, antialias=False)
+    out = out[0].permute(1, 2, 0).add_(0.5).floor_().clamp_(0, 255)
+    return out.to(torch.uint8).numpy()
 
 
 def letterbox(img, w_in, h_in):
