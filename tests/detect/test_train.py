@@ -40,6 +40,9 @@ def test_perfect_detections_score_one_and_misses_count():
                            (np.array([[5.0, 5.0, 4.0, 4.0]]), np.array([0.95]), np.zeros((0, 4)))])
     assert (m["true_positives"], m["false_positives"], m["ground_truth"]) == (1, 2, 2)
     assert m["precision"] == pytest.approx(1 / 3) and m["recall"] == 0.5
+    # Both ground truths (10 and 8 px) fall in the 4-16 px bin, the 8 px one found
+    assert [b["ground_truth"] for b in m["recall_by_size"]] == [0, 2, 0, 0]
+    assert m["recall_by_size"][1]["recall"] == 0.5 and m["recall_by_size"][0]["recall"] is None
 
 
 def test_average_precision_is_area_under_the_precision_envelope():

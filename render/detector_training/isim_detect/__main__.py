@@ -70,6 +70,8 @@ def cmd_train(args):
     tr = load_split(args.data, "train", w, h, args.limit)
     va = load_split(args.data, "val", w, h, args.limit)
     t_load = time.time() - t0
+    if not args.quiet:
+        print(f"loaded {len(tr)} train and {len(va)} val frames in {t_load:.0f} s", file=sys.stderr, flush=True)
     model, history = train(tr, cfg, progress=not args.quiet)
     t_train = time.time() - t0 - t_load
     out = pathlib.Path(args.out)

@@ -33,18 +33,19 @@ def nms(boxes, scores, iou_threshold=0.45, max_keep=100):
 
 def match(dets, scores, gts, iou_threshold=0.5):
     """Greedy matching in descending score: a detection is a true positive when its best
-    still-unmatched ground truth has IoU >= threshold. Returns a bool array over dets."""
+    still-unmatched ground truth has IoU >= threshold. Returns (bool array over dets: true
+    positive, bool array over gts: found)."""
     tp = np.zeros(len(dets), dtype=bool)
-    if len(dets) == 0 or len(gts) == 0:
-        return tp
-    iou = iou_matrix(dets, gts)
     taken = np.zeros(len(gts), dtype=bool)
+    if len(dets) == 0 or len(gts) == 0:
+        return tp, taken
+    iou = iou_matrix(dets, gts)
     for k in np.argsort(-np.asarray(scores), kind="stable"):
         cand = np.where(taken, -1.0, iou[k])
         g = int(np.argmax(cand))
         if cand[g] >= iou_threshold:
             tp[k], taken[g] = True, True
-    return tp
+    return tp, taken
 
 
 def average_precision(scores, tp, n_gt):
@@ -61,25 +62,40 @@ def average_precision(scores, tp, n_gt):
     return float(np.sum((recall[1:] - recall[:-1]) * precision[1:]))
 
 
+SIZE_BINS_PX = (0.0, 4.0, 16.0, 64.0, float("inf"))  # ground-truth size sqrt(w h) bins for recall
+
+
 def detection_metrics(per_image, conf_threshold=0.25, iou_threshold=0.5):
     """per_image: list of (dets (K, 4), scores (K,), gts (M, 4)) after NMS, all in one pixel
     frame. Returns precision and recall at conf_threshold, AP@iou_threshold over all kept
-    detections, and the counts behind them (precision is 1 when nothing passes the threshold)."""
+    detections, the counts behind them (precision is 1 when nothing passes the threshold) and
+    recall at conf_threshold per ground-truth size bin (SIZE_BINS_PX, sqrt(w h) px)."""
     all_scores, all_tp, n_gt, tp_c, fp_c = [], [], 0, 0, 0
+    sizes, found = [], []
     for dets, scores, gts in per_image:
-        tp = match(dets, scores, gts, iou_threshold)
+        tp, _ = match(dets, scores, gts, iou_threshold)
         all_scores.append(np.asarray(scores, dtype=np.float64))
         all_tp.append(tp)
         n_gt += len(gts)
         # Matching among the confident detections alone, as a deployed threshold would see them
         sel = np.asarray(scores) >= conf_threshold
-        tp_sel = match(np.asarray(dets)[sel], np.asarray(scores)[sel], gts, iou_threshold)
+        tp_sel, gt_found = match(np.asarray(dets)[sel], np.asarray(scores)[sel], gts, iou_threshold)
         tp_c += int(tp_sel.sum())
         fp_c += int((~tp_sel).sum())
+        g = np.asarray(gts, dtype=np.float64).reshape(-1, 4)
+        sizes.append(np.sqrt(g[:, 2] * g[:, 3]))
+        found.append(gt_found)
     scores = np.concatenate(all_scores) if all_scores else np.zeros(0)
     tps = np.concatenate(all_tp) if all_tp else np.zeros(0, dtype=bool)
+    sizes = np.concatenate(sizes) if sizes else np.zeros(0)
+    found = np.concatenate(found) if found else np.zeros(0, dtype=bool)
+    by_size = []
+    for lo, hi in zip(SIZE_BINS_PX[:-1], SIZE_BINS_PX[1:]):
+        inside = (sizes >= lo) & (sizes < hi)
+        by_size.append({"size_px": [lo, hi if np.isfinite(hi) else None], "ground_truth": int(inside.sum()),
+                        "recall": float(found[inside].mean()) if inside.any() else None})
     return {"precision": tp_c / (tp_c + fp_c) if tp_c + fp_c else 1.0,
             "recall": tp_c / n_gt if n_gt else float("nan"),
             "ap50": average_precision(scores, tps, n_gt),
             "true_positives": tp_c, "false_positives": fp_c, "ground_truth": n_gt,
-            "conf_threshold": conf_threshold, "iou_threshold": iou_threshold}
+            "conf_threshold": conf_threshold, "iou_threshold": iou_threshold, "recall_by_size": by_size}
