@@ -11,4 +11,4 @@ endif()
 isim_require_python_modules(tests/detect "torch;numpy;PIL;yaml;pytest"
                             "python3-torch;python3-numpy;python3-pil;python3-yaml;python3-pytest" ISIM_DETECT_TESTS)
 isim_add_pytests(detect NAMES letterbox targets data train export LABELS detect
-                 ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/render/detector_training;OMP_NUM_THREADS=1")
+                 ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/render/detector_training" "OMP_NUM_THREADS=1")

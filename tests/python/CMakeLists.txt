@@ -6,4 +6,4 @@ if(NOT ISIM_PYTHON)
 endif()
 isim_add_pytests(python NAMES api_contract env_equals_fly vector_env bad_input runs_and_campaigns
                  LABELS "python;integration"
-                 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISIM_CLI=$<TARGET_FILE:interceptsim>;ISIM_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/work_@NAME@")
+                 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "ISIM_CLI=$<TARGET_FILE:interceptsim>" "ISIM_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/work_@NAME@")

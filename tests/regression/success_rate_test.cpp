@@ -117,5 +117,24 @@ TEST(SuccessRate, RenderedSensorPaperNn) {
   EXPECT_GE(f.slowest_hit_mps, 14.5);
 }
 
+// Learned detection in the loop: the shipped ONNX detector (render/models/balloon_detector.onnx)
+// on the rendered view, then with motion blur, lens distortion and sensor noise on. Measured
+// (100 runs each, README "Learned detection"): 100/100 hits, median miss 0.090 m clean and
+// 0.088 m with the effects (the 10 runs here: 10/10, 0.108 and 0.105 m); the floors are the
+// rendered camera's.
+TEST(SuccessRate, LearnedDetectorPaperNn) {
+  const Figures f = Campaign("paper_balloon_15ms_learned.yaml", 10, [](Scenario*) {});
+  EXPECT_GE(f.rate(), kRenderedMinSuccess);
+  EXPECT_LE(f.median_miss_m, kRenderedMaxMedianMiss);
+  EXPECT_GE(f.slowest_hit_mps, 14.5);
+}
+
+TEST(SuccessRate, LearnedDetectorWithCameraEffectsPaperNn) {
+  const Figures f = Campaign("paper_balloon_15ms_learned_effects.yaml", 10, [](Scenario*) {});
+  EXPECT_GE(f.rate(), kRenderedMinSuccess);
+  EXPECT_LE(f.median_miss_m, kRenderedMaxMedianMiss);
+  EXPECT_GE(f.slowest_hit_mps, 14.5);
+}
+
 }  // namespace
 }  // namespace isim::campaign

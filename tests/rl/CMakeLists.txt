@@ -10,4 +10,4 @@ endif()
 isim_require_python_modules(tests/rl "torch;scipy;yaml;pytest"
                             "python3-torch;python3-scipy;python3-yaml;python3-pytest" ISIM_RL_TESTS)
 isim_add_pytests(rl NAMES actor export ppo evaluate cli experiment LABELS "python;integration"
-                 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/policy/rl;ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISIM_CLI=$<TARGET_FILE:interceptsim>;OMP_NUM_THREADS=1")
+                 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/policy/rl" "ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "ISIM_CLI=$<TARGET_FILE:interceptsim>" "OMP_NUM_THREADS=1")
