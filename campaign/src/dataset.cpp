@@ -68,9 +68,7 @@ FrameResult MakeFrame(const scenarios::ScenarioFile& file, const render::RenderC
   const DatasetFrameSpec& f = r.spec;
   std::unique_ptr<render::Renderer> renderer = render::CreateRenderer(render_config, s.camera, f.scene);
   const cv::Mat image = RenderFrame(renderer.get(), s.camera, f);
-  render::SceneState state;
-  state.p_WT_W = f.world.p_WT_W;
-  state.target_radius_m = f.world.target_radius_m;
+  const render::SceneState state = render::SceneStateOf(f.world);
   const render::CameraPose pose = render::StrapdownPose(s.camera, f.world.q_WB, f.world.p_WB_W);
   render::TargetLabelConfig lc;
   lc.min_visible_fraction = s.dataset.min_visible_fraction;

@@ -56,9 +56,7 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
   for (int i = 0; i < 120; ++i) {
     const DatasetFrameSpec f = SampleDatasetFrame(file.scenario, file.campaign, 7, i, 120);
     const auto renderer = render::CreateRenderer(rc, file.scenario.camera, f.scene);
-    render::SceneState with;
-    with.p_WT_W = f.world.p_WT_W;
-    with.target_radius_m = f.world.target_radius_m;
+    const render::SceneState with = render::SceneStateOf(f.world);
     render::SceneState without = with;
     without.target_present = false;
     const render::CameraPose pose = render::StrapdownPose(file.scenario.camera, f.world.q_WB, f.world.p_WB_W);
