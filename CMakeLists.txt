@@ -67,6 +67,7 @@ add_subdirectory(policy)     # Policy interface, built-ins, plug-ins, the paper'
 add_subdirectory(scenarios)  # what a scenario file is: schema, loading, campaign distributions
 add_subdirectory(flight)     # the closed loop of one run: sim + sensor + policy + observers
 add_subdirectory(campaign)   # Monte-Carlo campaigns: threads, MPI, runs.csv, summary, videos
+add_subdirectory(perception) # labelled image datasets, detector evaluation by distance band
 add_subdirectory(cli)        # the interceptsim command (thin)
 add_subdirectory(reports)    # Python: figures and the HTML report from result files
 if(ISIM_PYTHON)
@@ -81,7 +82,7 @@ endif()
 include(cmake/LinkClosure.cmake)
 isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
   isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
-  isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign)
+  isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign isim_perception)
 # cmake --install: the CLI, the libraries, their headers, the shipped data, the CMake package.
 include(cmake/Install.cmake)
 if(ISIM_SANITIZE)  # link tests/support/keep_libraries_loaded.c into every executable

@@ -6,6 +6,7 @@ add_library(isim_base
   src/data_dir.cpp
   src/fault_point.cpp
   src/format.cpp
+  src/progress_line.cpp
   src/random.cpp
   src/serialize.cpp
   src/yaml_archive.cpp)

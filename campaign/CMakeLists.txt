@@ -1,18 +1,13 @@
 # campaign/: Monte-Carlo campaigns: the runs on J threads and MPI ranks, the ordered writer of
 # runs.csv and the traces, --resume and the crash journal it reads, the output-directory lock,
-# the summary statistics, the videos of the best/median/worst runs; the labelled synthetic
-# datasets of onboard frames (dataset.hpp) and the detector evaluation on them.
+# the summary statistics, the videos of the best/median/worst runs.
 add_library(isim_campaign
   src/batch.cpp
   src/batch_files.cpp
   src/campaign_summary.cpp
   src/campaign_videos.cpp
   src/crash_journal.cpp
-  src/dataset.cpp
-  src/dataset_sampling.cpp
-  src/detection_eval.cpp
   src/directory_lock.cpp
-  src/progress_line.cpp
   src/run_one.cpp
   src/run_pool.cpp
   src/runs_csv.cpp

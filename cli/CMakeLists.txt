@@ -14,5 +14,5 @@ add_executable(interceptsim
   cmd_verify.cpp
   method_command.cpp
   reports_plot.cpp)
-target_link_libraries(interceptsim PRIVATE isim_campaign isim_flight isim_scenarios isim_render
+target_link_libraries(interceptsim PRIVATE isim_campaign isim_perception isim_flight isim_scenarios isim_render
   isim_policy isim_method isim_nn CLI11::CLI11)

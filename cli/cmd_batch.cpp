@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.hpp"
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/batch.hpp"
 #include "isim/campaign/campaign_videos.hpp"
 #include "isim/base/errors.hpp"
 

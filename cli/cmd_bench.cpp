@@ -19,9 +19,11 @@
 #include "isim/base/data_dir.hpp"
 #include "isim/base/stopwatch.hpp"
 #include "isim/base/yaml_archive.hpp"
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/batch.hpp"
 #include "isim/flight/fly.hpp"
-#include "isim/flight/intercept.hpp"
+#include "isim/flight/intercept_observer.hpp"
+#include "isim/flight/make_policy.hpp"
+#include "isim/flight/policy_command_source.hpp"
 #include "isim/scenarios/campaign_spec.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.hpp"
-#include "isim/campaign/dataset.hpp"
+#include "isim/perception/dataset.hpp"
 
 namespace {
 
@@ -14,7 +14,7 @@ isim::cli::Registrar reg{
     "Render a labelled synthetic dataset of onboard frames (YOLO labels, COCO JSON, train/val split, "
     "contact sheet) around the scenario's approach, with its dataset: section's domain randomisation",
     [](CLI::App* app) {
-      auto o = std::make_shared<isim::campaign::DatasetOptions>();
+      auto o = std::make_shared<isim::perception::DatasetOptions>();
       app->add_option("scenario", o->scenario_path, "Scenario YAML file (its dataset:, camera, scene and campaign sections)")
           ->required();
       app->add_option("--frames", o->frames, "Number of frames (the last val_fraction of them form the val split)")
@@ -30,7 +30,7 @@ isim::cli::Registrar reg{
                     "Clean frames: no sensor.effects and no dataset noise (the same poses and scenes otherwise)");
       app->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress on stderr");
       return [o]() -> int {
-        const isim::campaign::DatasetSummary s = isim::campaign::WriteDataset(*o);
+        const isim::perception::DatasetSummary s = isim::perception::WriteDataset(*o);
         std::cout << o->out_dir << ": " << s.frames << " frames (" << s.train << " train, " << s.val << " val), "
                   << s.labelled << " with a labelled balloon, " << s.occluded << " hidden or too little visible, in "
                   << s.seconds << " s\n";

@@ -9,12 +9,12 @@
 
 #include "command_registry.hpp"
 #include "isim/base/atomic_file.hpp"
-#include "isim/campaign/detection_eval.hpp"
+#include "isim/perception/detection_eval.hpp"
 
 namespace {
 
 struct DetectionOptions {
-  isim::campaign::DetectionEvalOptions eval;
+  isim::perception::DetectionEvalOptions eval;
   std::string out;
 };
 
@@ -32,7 +32,7 @@ isim::cli::Registrar reg{
       app->add_option("--bands", o->eval.bands_m, "Distance band edges, m, increasing")->delimiter(',')->capture_default_str();
       app->add_option("--out", o->out, "Also write the figures to this JSON file");
       return [o]() -> int {
-        const isim::campaign::DetectionQuality q = isim::campaign::EvaluateDetector(o->eval);
+        const isim::perception::DetectionQuality q = isim::perception::EvaluateDetector(o->eval);
         std::printf("%s on %d frames of %s (%s), %.2f ms per frame\n", q.detector.c_str(), q.frames,
                     o->eval.dataset_dir.c_str(), o->eval.split.c_str(), q.ms_per_frame);
         std::printf("%-12s %8s %8s %9s %7s %7s %10s\n", "band (m)", "balloons", "detects", "precision", "recall",
@@ -46,7 +46,7 @@ isim::cli::Registrar reg{
         }
         std::printf("frames with no balloon in view: %d, false detections on them: %d; left out (balloon below "
                     "the label threshold): %d\n", q.empty_frames, q.empty_false_positives, q.ignored_frames);
-        if (!o->out.empty()) isim::WriteFileAtomic(o->out, isim::campaign::ToJson(q).dump(2) + "\n");
+        if (!o->out.empty()) isim::WriteFileAtomic(o->out, isim::perception::ToJson(q).dump(2) + "\n");
         return 0;
       };
     }};

@@ -22,7 +22,7 @@ include(CMakePackageConfigHelpers)
 set(ISIM_EXPORTED_LIBRARIES
   isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
   isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight
-  isim_campaign)
+  isim_campaign isim_perception)
 set(ISIM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/InterceptSim)
 
 # The names an outside project sees, also inside this build (add_subdirectory users, and the
@@ -45,7 +45,7 @@ install(TARGETS ${ISIM_EXPORTED_LIBRARIES} EXPORT InterceptSimTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS isim_plugin_abi EXPORT InterceptSimPluginAbiTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(dir base sim/control sim render policy scenarios flight campaign)
+foreach(dir base sim/control sim render policy scenarios flight campaign perception)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 

@@ -6,7 +6,10 @@ add_library(isim_flight
   src/fly.cpp
   src/policy_run.cpp
   src/agent_run.cpp
-  src/intercept.cpp
+  src/intercept_observer.cpp
+  src/make_policy.cpp
+  src/policy_command_source.cpp
+  src/run_world.cpp
   src/policy_trace.cpp
   src/renderer_cache.cpp
   src/run_metrics.cpp

@@ -6,52 +6,57 @@
 
 # The image kinematics (projection, L_s, L_s', the case study's D) alone: Eigen only, so the
 # paper's method and the policies use it without linking OpenCV or GL.
-add_library(isim_image_kinematics src/image_kinematics.cpp)
+add_library(isim_image_kinematics src/camera/image_kinematics.cpp)
 target_include_directories(isim_image_kinematics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_image_kinematics PUBLIC Eigen3::Eigen)
 
+# src/ by role: camera/ (pinhole model, strapdown -> gimbal), scene/ (what is drawn, world
+# samples, labels), sensor/ (the camera sensor in the loop, the oracle), gl/ (the OpenGL
+# renderer and its back-ends), detect/ (detections, HSV and ONNX detectors), effects/ (camera
+# effects), video/ (HUD, MP4 writer); bench.cpp is the render benchmark.
 add_library(isim_render
-  src/camera.cpp
-  src/gimbal.cpp
-  src/scene.cpp
-  src/renderer.cpp
-  src/detector.cpp
-  src/labels.cpp
-  src/target_detector.cpp
-  src/onnx_detector.cpp
-  src/oracle.cpp
-  src/sensor.cpp
-  src/camera_effects.cpp
-  src/world_sample.cpp
+  src/camera/camera.cpp
+  src/camera/gimbal.cpp
+  src/scene/scene.cpp
+  src/scene/labels.cpp
+  src/scene/world_sample.cpp
+  src/gl/renderer.cpp
+  src/detect/detection.cpp
+  src/detect/hsv_detector.cpp
+  src/detect/target_detector.cpp
+  src/detect/onnx_detector.cpp
+  src/sensor/oracle.cpp
+  src/sensor/sensor.cpp
+  src/effects/camera_effects.cpp
   src/bench.cpp
-  src/hud.cpp
-  src/video_writer.cpp)
+  src/video/hud.cpp
+  src/video/video_writer.cpp)
 target_include_directories(isim_render
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/gl)
 target_link_libraries(isim_render PUBLIC isim_base isim_image_kinematics Eigen3::Eigen ${OpenCV_LIBS})
 
 # The GL drawing code loads its entry points through the back-end, so nothing links libGL.
 set(ISIM_RENDER_BACKENDS "null")
 if(TARGET PkgConfig::OSMESA)
-  target_sources(isim_render PRIVATE src/backend_osmesa.cpp)
+  target_sources(isim_render PRIVATE src/gl/backend_osmesa.cpp)
   target_link_libraries(isim_render PRIVATE PkgConfig::OSMESA)
   target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_OSMESA=1)
   list(APPEND ISIM_RENDER_BACKENDS "osmesa")
 endif()
 if(TARGET PkgConfig::EGL)
-  target_sources(isim_render PRIVATE src/backend_egl.cpp)
+  target_sources(isim_render PRIVATE src/gl/backend_egl.cpp)
   target_link_libraries(isim_render PRIVATE PkgConfig::EGL)
   target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_EGL=1)
   list(APPEND ISIM_RENDER_BACKENDS "egl")
 endif()
 if(TARGET PkgConfig::OSMESA OR TARGET PkgConfig::EGL)
   target_sources(isim_render PRIVATE
-    src/gl_api.cpp
-    src/gl_meshes.cpp
-    src/gl_projection.cpp
-    src/gl_renderer.cpp
-    src/gl_scene.cpp
-    src/gl_shaders.cpp)
+    src/gl/gl_api.cpp
+    src/gl/gl_meshes.cpp
+    src/gl/gl_projection.cpp
+    src/gl/gl_renderer.cpp
+    src/gl/gl_scene.cpp
+    src/gl/gl_shaders.cpp)
 endif()
 message(STATUS "isim_render back-ends: ${ISIM_RENDER_BACKENDS}")

@@ -4,6 +4,7 @@ add_subdirectory(control)
 add_library(isim_sim
   src/collision_world.cpp
   src/environment.cpp
+  src/integrator.cpp
   src/integrator_cvode.cpp
   src/integrator_rk4.cpp
   src/plant.cpp

@@ -4,7 +4,7 @@
 # tests/rl); detect (render/detector_training's isim_detect, pytest: tests/detect).
 include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/cmake/Pytest.cmake)
-foreach(dir base sim control render policy policy_builtin policy_plugins scenarios flight campaign cli
+foreach(dir base sim control render policy policy_builtin policy_plugins scenarios flight campaign perception cli
             regression reports fuzz python rl detect install)
   add_subdirectory(${dir})
 endforeach()

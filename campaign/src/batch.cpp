@@ -19,8 +19,8 @@
 #include "directory_lock.hpp"
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/errors.hpp"
-#include "isim/campaign/campaign.hpp"
-#include "progress_line.hpp"
+#include "isim/campaign/batch.hpp"
+#include "isim/base/progress_line.hpp"
 #include "run_pool.hpp"
 #include "runs_csv.hpp"
 

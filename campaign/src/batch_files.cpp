@@ -9,7 +9,7 @@
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/base/yaml_archive.hpp"
-#include "isim/flight/intercept.hpp"
+#include "isim/flight/make_policy.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 #include "runs_csv.hpp"
 

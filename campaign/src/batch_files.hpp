@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "isim/base/atomic_file.hpp"
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/batch.hpp"
 
 namespace isim::campaign {
 

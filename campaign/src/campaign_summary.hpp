@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/batch.hpp"
 
 namespace isim::campaign {
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/run_one.hpp"
 #include "isim/flight/fly.hpp"
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/yaml_archive.hpp"

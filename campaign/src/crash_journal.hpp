@@ -14,7 +14,7 @@
 #include <map>
 #include <string>
 
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/run_one.hpp"
 
 namespace isim::campaign {
 

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/batch.hpp"
 #include "isim/flight/fly.hpp"
 
 namespace isim::campaign {

@@ -15,7 +15,7 @@
 #include "batch_files.hpp"
 #include "crash_journal.hpp"
 #include "isim/base/fault_point.hpp"
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/run_one.hpp"
 #include "isim/flight/renderer_cache.hpp"
 
 namespace isim::campaign {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "isim/base/format.hpp"
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/run_one.hpp"
 
 namespace isim::campaign {
 

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "isim/flight/intercept.hpp"
+#include "isim/flight/intercept_observer.hpp"
 #include "isim/flight/policy_run.hpp"
 #include "isim/base/atomic_file.hpp"
 #include "isim/sim/scripted_commands.hpp"

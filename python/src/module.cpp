@@ -13,7 +13,7 @@
 #include "env_core.hpp"
 #include "isim/base/data_dir.hpp"
 #include "isim/base/errors.hpp"
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/batch.hpp"
 #include "isim/flight/fly.hpp"
 #include "isim/policy/method/policy_file.hpp"
 #include "isim/scenarios/campaign_spec.hpp"

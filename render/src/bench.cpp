@@ -6,7 +6,7 @@
 #include <ctime>
 
 #include "isim/render/camera.hpp"
-#include "isim/render/detector.hpp"
+#include "isim/render/hsv_detector.hpp"
 #include "isim/render/renderer.hpp"
 
 namespace isim::render {

@@ -59,11 +59,3 @@ target_compile_definitions(test_campaign_faults PRIVATE ISIM_CLI="$<TARGET_FILE:
   ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISIM_FAULT_PLUGIN="$<TARGET_FILE:isim_test_fault_plugin>")
 add_dependencies(test_campaign_faults interceptsim isim_test_fault_plugin)
 gtest_discover_tests(test_campaign_faults PROPERTIES LABELS integration)
-
-# interceptsim dataset and detection: labels against the rendered balloon, the folder, bad
-# input; the detection figures.
-add_executable(test_dataset dataset_test.cpp detection_eval_test.cpp)
-target_link_libraries(test_dataset PRIVATE isim_campaign GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(test_dataset PRIVATE ISIM_CLI="$<TARGET_FILE:interceptsim>")
-add_dependencies(test_dataset interceptsim)
-gtest_discover_tests(test_dataset PROPERTIES LABELS integration)

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/cli_runner.hpp"
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/run_one.hpp"
 #include "isim/campaign/statistics.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/base/errors.hpp"

@@ -1,14 +1,14 @@
-# Tests of render/detector_training (the isim_detect package: letterbox, target assignment and
+# Tests of learning/detect (the isim_detect package: letterbox, target assignment and
 # decode, the dataset reader, training on a synthetic set, ONNX export), pytest run by Debian's
 # /usr/bin/python3; label detect. One ctest per file. Needs Debian's python3-torch,
 # python3-numpy, python3-pil, python3-yaml and python3-pytest (.ci/install-deps installs them);
 # without them the configuration stops and says so, unless -DISIM_DETECT_TESTS=OFF leaves these
 # tests out.
-option(ISIM_DETECT_TESTS "Test render/detector_training (needs python3-torch, python3-pil)" ON)
+option(ISIM_DETECT_TESTS "Test learning/detect (needs python3-torch, python3-pil)" ON)
 if(NOT ISIM_DETECT_TESTS)
   return()
 endif()
 isim_require_python_modules(tests/detect "torch;numpy;PIL;yaml;pytest"
                             "python3-torch;python3-numpy;python3-pil;python3-yaml;python3-pytest" ISIM_DETECT_TESTS)
 isim_add_pytests(detect NAMES letterbox targets data train export LABELS detect
-                 ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/render/detector_training" "OMP_NUM_THREADS=1")
+                 ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/learning/detect" "OMP_NUM_THREADS=1")

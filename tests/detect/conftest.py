@@ -1,4 +1,4 @@
-"""Shared set-up of the isim_detect tests (render/detector_training): the package on sys.path,
+"""Shared set-up of the isim_detect tests (learning/detect): the package on sys.path,
 one torch thread (the machine is shared), small synthetic datasets written once per session."""
 import pathlib
 import sys
@@ -7,7 +7,7 @@ import pytest
 import torch
 
 HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "render" / "detector_training"))
+sys.path.insert(0, str(HERE.parents[1] / "learning" / "detect"))
 sys.path.insert(0, str(HERE))
 torch.set_num_threads(1)
 

@@ -19,7 +19,7 @@ from isim_detect.train import TrainConfig, export_onnx, train
 SHORT = TrainConfig(input_size=SMALL, crop_size=(96, 64), batch=4, warmup_steps=5, threads=1)
 CV_DNN_OPS = {"Constant", "Conv", "Relu", "LeakyRelu", "Sigmoid", "Mul", "Add", "Sub", "Div", "MaxPool", "Resize",
               "Upsample", "Concat", "Reshape", "Transpose", "Exp", "Slice", "BatchNormalization"}
-PACKAGE = pathlib.Path(__file__).resolve().parents[2] / "render" / "detector_training"
+PACKAGE = pathlib.Path(__file__).resolve().parents[2] / "learning" / "detect"
 
 
 @pytest.fixture(scope="module")

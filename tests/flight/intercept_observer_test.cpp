@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "isim/flight/fly.hpp"
-#include "isim/flight/intercept.hpp"
+#include "isim/flight/intercept_observer.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 
 namespace isim::flight {

@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "isim/campaign/campaign.hpp"
+#include "isim/campaign/run_one.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 

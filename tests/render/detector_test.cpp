@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "isim/render/detector.hpp"
+#include "isim/render/hsv_detector.hpp"
 #include "isim/base/errors.hpp"
 
 namespace isim::render {

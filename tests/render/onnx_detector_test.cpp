@@ -11,6 +11,7 @@
 
 #include "isim/base/data_dir.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/render/hsv_detector.hpp"
 #include "isim/render/onnx_detector.hpp"
 #include "isim/render/target_detector.hpp"
 

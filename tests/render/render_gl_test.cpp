@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "isim/render/detector.hpp"
+#include "isim/render/hsv_detector.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/sensor.hpp"
 #include "isim/base/errors.hpp"

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "isim/flight/run_world.hpp"
 #include "isim/render/sensor.hpp"
 #include "isim/scenarios/scenario.hpp"
 #include "isim/sim/environment.hpp"
@@ -15,13 +16,6 @@
 namespace isim::flight {
 
 using scenarios::Scenario;
-
-// The per-run moving world: target motion and wind, seeded from the run's seed.
-struct RunWorld {
-  sim::TargetMotion target;
-  sim::WindModel wind;
-};
-RunWorld MakeRunWorld(const Scenario& s, std::uint64_t seed);
 
 class CameraObserver final : public sim::RunObserver {
  public:

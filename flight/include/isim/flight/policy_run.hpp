@@ -11,7 +11,9 @@
 
 #include "isim/flight/camera_loop.hpp"
 #include "isim/flight/fly.hpp"
-#include "isim/flight/intercept.hpp"
+#include "isim/flight/intercept_observer.hpp"
+#include "isim/flight/make_policy.hpp"
+#include "isim/flight/policy_command_source.hpp"
 
 namespace isim::flight {
 

@@ -38,7 +38,7 @@
 #include <opencv2/core.hpp>
 
 #include "isim/render/camera.hpp"
-#include "isim/render/detector.hpp"
+#include "isim/render/detection.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/world_sample.hpp"
 #include "isim/base/serialize.hpp"

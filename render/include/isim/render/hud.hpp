@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "isim/render/camera.hpp"
-#include "isim/render/detector.hpp"
+#include "isim/render/detection.hpp"
 
 namespace isim::render {
 

@@ -46,7 +46,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn/dnn.hpp>
 
-#include "isim/render/detector.hpp"
+#include "isim/render/detection.hpp"
 #include "isim/render/target_detector.hpp"
 
 namespace isim::render {

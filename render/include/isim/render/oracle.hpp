@@ -6,7 +6,7 @@
 #include <random>
 
 #include "isim/render/camera.hpp"
-#include "isim/render/detector.hpp"
+#include "isim/render/detection.hpp"
 #include "isim/render/scene.hpp"
 #include "isim/base/serialize.hpp"
 

@@ -26,7 +26,7 @@
 
 #include "isim/render/camera.hpp"
 #include "isim/render/camera_effects.hpp"
-#include "isim/render/detector.hpp"
+#include "isim/render/detection.hpp"
 #include "isim/render/target_detector.hpp"
 #include "isim/render/gimbal.hpp"
 #include "isim/render/oracle.hpp"

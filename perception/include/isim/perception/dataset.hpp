@@ -42,7 +42,7 @@
 #include "isim/scenarios/campaign_spec.hpp"
 #include "isim/scenarios/scenario.hpp"
 
-namespace isim::campaign {
+namespace isim::perception {
 
 // Everything one frame is drawn from.
 struct DatasetFrameSpec {
@@ -87,4 +87,4 @@ struct DatasetSummary {
 // rendering or write failure (the partial folder is removed).
 DatasetSummary WriteDataset(const DatasetOptions& options);
 
-}  // namespace isim::campaign
+}  // namespace isim::perception

@@ -7,9 +7,9 @@
 
 #include "isim/base/errors.hpp"
 #include "isim/base/random.hpp"
-#include "isim/campaign/dataset.hpp"
+#include "isim/perception/dataset.hpp"
 
-namespace isim::campaign {
+namespace isim::perception {
 
 namespace {
 
@@ -219,4 +219,4 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
   return f;
 }
 
-}  // namespace isim::campaign
+}  // namespace isim::perception

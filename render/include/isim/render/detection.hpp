@@ -1,13 +1,7 @@
-// Red-balloon detector on BGR 8-bit frames, and the Detection type the oracle also produces.
-//
-// Pipeline: HSV segmentation of red (hue near both ends of the circle, enough saturation and
-// value) → morphological closing (fills the highlight and edge gaps) → external contours → each
-// blob filled (holes closed) and measured by its pixel moments → the best blob by
-// area x roundness → bounding box, sub-pixel centre, area, confidence.
-// The HSV test is fused into one pass over the BGR image (same maths as cv::cvtColor to HSV
-// followed by cv::inRange, without materialising the HSV image; ReferenceRedMask() is that
-// OpenCV path, kept for the cross-check test), and only regions holding red pixels are
-// processed further, which keeps the detector well under a millisecond at 1280x720.
+// What a detector reports (Detection, which the oracle also produces), which detector runs and
+// its settings (DetectorConfig, the sensor.detector section), and the overlay that draws a
+// detection onto a frame. The detectors: hsv_detector.hpp (colour), onnx_detector.hpp (learned),
+// behind target_detector.hpp.
 #pragma once
 
 #include <string>
@@ -76,26 +70,6 @@ struct DetectorConfig {
 // Throws FieldError ("detector.<key>") for even kernel sizes, hue limits out of range, and for
 // type "onnx" an empty model or an input_size that is not [W, H].
 void ValidateDetectorConfig(const DetectorConfig& config);
-
-// Red mask (255 where red) with the fused HSV test; BGR or BGRA.
-cv::Mat RedMask(const cv::Mat& bgr, const DetectorConfig& config);
-// The same with cv::cvtColor(COLOR_BGR2HSV) on float pixels + cv::inRange (reference for tests).
-cv::Mat ReferenceRedMask(const cv::Mat& bgr, const DetectorConfig& config);
-
-// Holds scratch buffers between frames; one instance per thread.
-class RedBalloonDetector {
- public:
-  explicit RedBalloonDetector(DetectorConfig config = {});
-  // bgr: CV_8UC3 (BGR) or CV_8UC4 (BGRA, alpha ignored); InvariantError otherwise. Returns
-  // detected = false when no blob passes the tests.
-  Detection Detect(const cv::Mat& bgr);
-  const DetectorConfig& config() const { return config_; }
-
- private:
-  DetectorConfig config_;
-  cv::Mat mask_;
-  std::vector<unsigned char> tiles_;
-};
 
 // Draws the detection (box, centre) and a crosshair at the principal point onto *bgr.
 void DrawDetectionOverlay(cv::Mat* bgr, const Detection& detection, const Intrinsics& K);

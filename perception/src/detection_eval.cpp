@@ -1,4 +1,4 @@
-#include "isim/campaign/detection_eval.hpp"
+#include "isim/perception/detection_eval.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -16,7 +16,7 @@
 #include "isim/render/target_detector.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 
-namespace isim::campaign {
+namespace isim::perception {
 
 namespace fs = std::filesystem;
 
@@ -199,4 +199,4 @@ nlohmann::json ToJson(const DetectionQuality& q) {
           {"ms_per_frame", q.ms_per_frame}};
 }
 
-}  // namespace isim::campaign
+}  // namespace isim::perception

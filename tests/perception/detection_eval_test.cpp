@@ -1,4 +1,4 @@
-// interceptsim detection (campaign/detection_eval.hpp): AP against a hand-worked ranking, the
+// interceptsim detection (perception/detection_eval.hpp): AP against a hand-worked ranking, the
 // HSV detector on frames whose balloon is its exact ellipse (the null back-end), bad input.
 #include <cmath>
 #include <filesystem>
@@ -9,10 +9,10 @@
 
 #include "../support/cli_runner.hpp"
 #include "isim/base/errors.hpp"
-#include "isim/campaign/dataset.hpp"
-#include "isim/campaign/detection_eval.hpp"
+#include "isim/perception/dataset.hpp"
+#include "isim/perception/detection_eval.hpp"
 
-namespace isim::campaign {
+namespace isim::perception {
 namespace {
 
 using isim::testing::FreshPath;
@@ -76,4 +76,4 @@ TEST(DetectionEval, HsvFindsTheExactEllipsesOfTheNullBackEnd) {
 }
 
 }  // namespace
-}  // namespace isim::campaign
+}  // namespace isim::perception

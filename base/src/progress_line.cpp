@@ -1,4 +1,4 @@
-#include "progress_line.hpp"
+#include "isim/base/progress_line.hpp"
 
 #include "isim/base/stopwatch.hpp"
 
@@ -9,7 +9,7 @@
 #include <iostream>
 #include <string>
 
-namespace isim::campaign {
+namespace isim {
 
 ProgressLine::ProgressLine(bool on, int total, std::size_t todo)
     : on_(on), total_(total), todo_(todo), tty_(isatty(STDERR_FILENO)) {}
@@ -32,4 +32,4 @@ void ProgressLine::Done(std::size_t k) {
   std::cerr << "\r" << bar << line << "\x1b[K" << (k + 1 < todo_ ? "" : "\n") << std::flush;
 }
 
-}  // namespace isim::campaign
+}  // namespace isim

@@ -20,7 +20,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-namespace isim::campaign {
+namespace isim::perception {
 
 struct DetectionEvalOptions {
   std::string dataset_dir;
@@ -55,4 +55,4 @@ nlohmann::json ToJson(const DetectionQuality& q);
 // `positives` labelled objects, all-point interpolation; 0 when positives == 0.
 double AveragePrecision(std::vector<std::pair<double, bool>> detections, int positives);
 
-}  // namespace isim::campaign
+}  // namespace isim::perception

@@ -1,4 +1,4 @@
-// interceptsim dataset (campaign/dataset.hpp): the labels against the rendered balloon itself
+// interceptsim dataset (perception/dataset.hpp): the labels against the rendered balloon itself
 // (the pixels that change when the balloon is drawn: GL's depth test is the independent judge of
 // occlusion), the folder's files against each other, reproducibility, bad input.
 #include <cmath>
@@ -12,11 +12,11 @@
 
 #include "../support/cli_runner.hpp"
 #include "isim/base/errors.hpp"
-#include "isim/campaign/dataset.hpp"
+#include "isim/perception/dataset.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 
-namespace isim::campaign {
+namespace isim::perception {
 namespace {
 
 namespace fs = std::filesystem;
@@ -196,4 +196,4 @@ TEST(Dataset, BadInputExitsTwoAndWritesNothing) {
 }
 
 }  // namespace
-}  // namespace isim::campaign
+}  // namespace isim::perception

@@ -1,6 +1,6 @@
 // interceptsim dataset: render the frames of dataset.hpp on J threads, label them, write the
 // folder whole (DIR.partial-PID renamed to DIR).
-#include "isim/campaign/dataset.hpp"
+#include "isim/perception/dataset.hpp"
 
 #include <unistd.h>
 
@@ -19,9 +19,9 @@
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/scenarios/scenario_file.hpp"
-#include "progress_line.hpp"
+#include "isim/base/progress_line.hpp"
 
-namespace isim::campaign {
+namespace isim::perception {
 
 namespace fs = std::filesystem;
 
@@ -244,4 +244,4 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   return summary;
 }
 
-}  // namespace isim::campaign
+}  // namespace isim::perception

@@ -1,10 +1,10 @@
-// Progress of a batch on stderr (private to campaign/).
+// Progress of a long command (a batch, a dataset) on stderr.
 #pragma once
 
 #include <chrono>
 #include <cstddef>
 
-namespace isim::campaign {
+namespace isim {
 
 // A bar with the rate and ETA rewritten in place on a terminal, about ten plain lines otherwise
 // (logs, CI).
@@ -21,4 +21,4 @@ class ProgressLine {
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace isim::campaign
+}  // namespace isim

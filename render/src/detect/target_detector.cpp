@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "isim/base/data_dir.hpp"
+#include "isim/render/hsv_detector.hpp"
 #include "isim/render/onnx_detector.hpp"
 
 namespace isim::render {

@@ -4,34 +4,12 @@
 // DIR/traces/run_NNNNN.csv (each run's policy trace, written before its row).
 #pragma once
 
-#include <cstdint>
 #include <memory>
 #include <string>
-#include <vector>
 
-#include "isim/flight/fly.hpp"
-#include "isim/scenarios/campaign_spec.hpp"
-#include "isim/scenarios/scenario.hpp"
+#include "isim/campaign/run_one.hpp"
 
 namespace isim::campaign {
-
-using scenarios::CampaignSpec;
-using scenarios::RunSpec;
-using scenarios::Scenario;
-
-// What one run produced (one row of runs.csv).
-struct RunRecord {
-  RunSpec spec;
-  std::string termination;
-  std::string message;
-  flight::InterceptSummary intercept;
-  double t_end_s = 0.0;
-  double max_tilt_deg = 0.0;
-  std::string trace_csv;        // the policy trace (PolicyTraceCsv), when asked for
-};
-
-// Flies one run of the campaign; `with_trace` also records its policy trace.
-RunRecord FlyRun(const Scenario& base, const CampaignSpec& c, const RunSpec& r, bool with_trace = false);
 
 struct BatchOptions {
   std::string scenario_path;
@@ -42,13 +20,6 @@ struct BatchOptions {
   bool progress = true;         // progress on stderr
   bool traces = true;           // write DIR/traces/run_NNNNN.csv (policy ticks) per run
 };
-
-// Terminations that say the run could not be evaluated (the harness failed, not the policy):
-// run_error (the run's sampled scenario is invalid, its set-up or a sensor threw, or the process
-// died during it), integrator_failure and non_finite_state. They are not misses: the success
-// rate is over the other runs (policy_error, a policy that threw or returned NaN, is the
-// policy's own failure and counts as a miss).
-bool IsRunError(const std::string& termination);
 
 struct CampaignSummary {
   int runs = 0;        // rows of runs.csv
