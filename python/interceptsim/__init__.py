@@ -15,10 +15,14 @@ import tempfile
 
 from . import _core
 from ._core import InputError, PolicyFile
+
+# The folder of the shipped scenarios, vehicles and networks (the source tree, or the installed
+# share/interceptsim): isim::DataDir() of the C++ side.
+DATA_DIR = _core.data_dir
 from .env import InterceptEnv, VectorInterceptEnv
 from .spaces import Box, HAVE_GYMNASIUM
 
-__all__ = ["InputError", "PolicyFile", "InterceptEnv", "VectorInterceptEnv", "Box", "load_scenario",
+__all__ = ["DATA_DIR", "InputError", "PolicyFile", "InterceptEnv", "VectorInterceptEnv", "Box", "load_scenario",
            "validate_scenario", "resolve", "fly", "batch", "HAVE_GYMNASIUM"]
 
 

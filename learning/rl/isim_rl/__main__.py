@@ -21,7 +21,9 @@ import os
 import pathlib
 import sys
 
-DEFAULT_POLICY = pathlib.Path(__file__).resolve().parents[2] / "networks" / "paper_ibvs.json"
+import interceptsim
+
+DEFAULT_POLICY = pathlib.Path(interceptsim.DATA_DIR) / "policy" / "networks" / "paper_ibvs.json"
 
 CURVE_COLUMNS = ["env_steps", "update", "wall_s", "episodes", "train_return_mean", "train_success_rate",
                  "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "std_mean",

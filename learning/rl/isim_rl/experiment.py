@@ -23,8 +23,9 @@ import sys
 
 from .evaluate import wilson_interval
 
-HERE = pathlib.Path(__file__).resolve()
-SOURCE = HERE.parents[3]
+import interceptsim
+
+SOURCE = pathlib.Path(interceptsim.DATA_DIR)
 PAPER_POLICY = SOURCE / "policy" / "networks" / "paper_ibvs.json"
 INITS = ("lyapunov", "random")
 PENALISED = "lyapunov_penalised"  # the Lyapunov start, trained with the Lyapunov reward term
