@@ -58,6 +58,15 @@ include(cmake/Dependencies.cmake)
 include(GNUInstallDirs)
 set(ISIM_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/interceptsim)
 set(ISIM_INSTALL_FULL_DATADIR ${CMAKE_INSTALL_FULL_DATADIR}/interceptsim)
+# The run-time modules (isim/base/module_loader.hpp: LibTorch, MPI, OpenCV DNN), loaded only by
+# the commands that need them: <build>/lib in the build tree, lib/interceptsim when installed.
+set(ISIM_INSTALL_MODULEDIR ${CMAKE_INSTALL_LIBDIR}/interceptsim)
+set(ISIM_INSTALL_FULL_MODULEDIR ${CMAKE_INSTALL_FULL_LIBDIR}/interceptsim)
+# The Python packages (interceptsim, isim_rl, isim_detect, isim_reports), relative to the prefix:
+# <prefix>/lib/python3.X/dist-packages, on Debian's python3 search path for the prefixes
+# /usr/local and /usr; elsewhere add that folder to PYTHONPATH.
+set(ISIM_INSTALL_PYTHONDIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where cmake --install puts the Python packages (relative to the prefix)")
 
 # The floors, bottom up (arrows point down only; README "Architecture"):
 add_subdirectory(base)       # errors, archives, seeds and random numbers, atomic files, units
@@ -73,6 +82,13 @@ add_subdirectory(reports)    # Python: figures and the HTML report from result f
 if(ISIM_PYTHON)
   add_subdirectory(python)   # the interceptsim Python package (pybind11): runs, campaigns, RL envs
 endif()
+# The run-time modules (isim_torch, isim_onnx, isim_mpi): built with everything that may load them.
+get_property(ISIM_MODULES GLOBAL PROPERTY ISIM_MODULES)
+add_custom_target(isim_modules DEPENDS ${ISIM_MODULES})
+add_dependencies(interceptsim isim_modules)
+if(TARGET isim_python_core)
+  add_dependencies(isim_python_core isim_modules)
+endif()
 if(ISIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -82,7 +98,8 @@ endif()
 include(cmake/LinkClosure.cmake)
 isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
   isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
-  isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign isim_perception)
+  isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign
+  isim_perception ${ISIM_MODULES})
 # cmake --install: the CLI, the libraries, their headers, the shipped data, the CMake package.
 include(cmake/Install.cmake)
 if(ISIM_SANITIZE)  # link tests/support/keep_libraries_loaded.c into every executable

@@ -14,9 +14,18 @@ add_library(isim_campaign
   src/statistics.cpp)
 target_include_directories(isim_campaign PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isim_campaign PUBLIC isim_flight isim_scenarios PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
-# The batch runner's MPI transport (src/batch_mpi.cpp); only this library sees mpi.h.
+# The batch runner's MPI transport (src/batch_mpi.cpp): the isim_mpi module (libisim_mpi.so in
+# ${CMAKE_BINARY_DIR}/lib, installed in lib/interceptsim), loaded only under an MPI launcher;
+# only it sees mpi.h and links Open MPI.
 if(ISIM_MPI)
-  target_sources(isim_campaign PRIVATE src/batch_mpi.cpp)
-  target_link_libraries(isim_campaign PRIVATE MPI::MPI_C)
-  target_compile_definitions(isim_campaign PRIVATE ISIM_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_compile_definitions(isim_campaign PRIVATE ISIM_WITH_MPI)
+  add_library(isim_mpi MODULE src/batch_mpi.cpp)
+  target_include_directories(isim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(isim_mpi PRIVATE isim_base MPI::MPI_C)
+  target_compile_definitions(isim_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_link_options(isim_mpi PRIVATE -Wl,--exclude-libs,ALL)
+  set_target_properties(isim_mpi PROPERTIES
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+  set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_mpi)
 endif()

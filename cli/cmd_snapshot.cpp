@@ -4,7 +4,7 @@
 #include <memory>
 
 #include <CLI/CLI.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "isim/render/image_files.hpp"
 
 #include "command_registry.hpp"
 #include "isim/render/sensor.hpp"
@@ -53,7 +53,7 @@ isim::cli::Registrar reg{
         cv::Mat frame = isim::render::RenderSnapshot(s.camera, s.sensor, s.scene, w, &d);
         if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
         const std::string tmp = o->out + ".tmp.png";
-        if (!cv::imwrite(tmp, frame)) throw std::runtime_error(o->out + ": cannot write PNG");
+        if (!isim::render::WriteImageFile(tmp, frame)) throw std::runtime_error(o->out + ": cannot write PNG");
         std::filesystem::rename(tmp, o->out);
         std::cout << s.name << " at t=" << r.t_end_s << " s: "
                   << (d.detected ? "balloon detected at (" + std::to_string(d.centre_px.x()) + ", " +

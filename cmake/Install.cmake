@@ -3,6 +3,7 @@
 # Included at the end of the top-level CMakeLists.txt, when every target exists.
 #
 #   bin/interceptsim
+#   lib/interceptsim/libisim_*.so             the run-time modules (torch, onnx, gl, media, mpi)
 #   lib/libisim_*.a                          the libraries (static, as built)
 #   include/isim/...                         every library's include/ tree, plugin_abi.h included
 #   lib/cmake/InterceptSim/                  InterceptSimConfig.cmake, ...ConfigVersion.cmake and
@@ -38,6 +39,9 @@ if(ISIM_SANITIZE)
 endif()
 
 install(TARGETS interceptsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The run-time modules (isim/base/module_loader.hpp), where the installed executables, the
+# installed Python package and outside programs on the installed libraries look for them.
+install(TARGETS ${ISIM_MODULES} LIBRARY DESTINATION ${ISIM_INSTALL_MODULEDIR})
 install(TARGETS ${ISIM_EXPORTED_LIBRARIES} EXPORT InterceptSimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -51,16 +55,6 @@ endforeach()
 
 install(EXPORT InterceptSimTargets NAMESPACE InterceptSim:: DESTINATION ${ISIM_INSTALL_CMAKEDIR})
 install(EXPORT InterceptSimPluginAbiTargets NAMESPACE InterceptSim:: DESTINATION ${ISIM_INSTALL_CMAKEDIR})
-# What InterceptSimConfig.cmake finds again for the libraries' link interface: the optional
-# parts this build has (GL back-ends, MPI), and what the exported targets name.
-set(ISIM_CONFIG_WITH_OSMESA OFF)
-set(ISIM_CONFIG_WITH_EGL OFF)
-if(TARGET PkgConfig::OSMESA)
-  set(ISIM_CONFIG_WITH_OSMESA ON)
-endif()
-if(TARGET PkgConfig::EGL)
-  set(ISIM_CONFIG_WITH_EGL ON)
-endif()
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/InterceptSimConfig.cmake.in
   ${CMAKE_BINARY_DIR}/InterceptSimConfig.cmake
   INSTALL_DESTINATION ${ISIM_INSTALL_CMAKEDIR}

@@ -2,13 +2,13 @@
 # base/ (and render/'s image kinematics), never on sim/.
 #
 # The paper's method (src/method/, include/isim/policy/method/):
-#   isim_nn           - Eigen MLP evaluator + JSON policy-file loader. No LibTorch: the
-#                       simulator's hot path links this one.
+#   isim_nn           - Eigen MLP evaluator + JSON policy-file loader. The simulator's hot path
+#                       links this one.
 #   isim_method_core  - problem, dataset search, verification, particle simulation, the case
-#                       study (everything that does not need LibTorch). Code that only verifies
-#                       or simulates may link it and skip loading LibTorch (~0.5 s per process:
-#                       libtorch's CMake config forces it in with --no-as-needed).
-#   isim_method       - isim_method_core + LibTorch training.
+#                       study (everything but training).
+#   isim_method       - isim_method_core + network training. Training is LibTorch code in the
+#                       isim_torch module (below), loaded when a network is first trained: no
+#                       library links LibTorch.
 add_library(isim_nn
   src/method/nn_mlp.cpp
   src/method/nn_policy_file.cpp)
@@ -28,12 +28,7 @@ target_link_libraries(isim_method_core PUBLIC isim_nn isim_image_kinematics PRIV
 add_library(isim_method
   src/method/paper_ibvs_train.cpp
   src/method/training.cpp)
-target_link_libraries(isim_method PUBLIC isim_method_core PRIVATE torch Threads::Threads)
-# LibTorch's headers are not -Wextra clean; keep our warnings, silence theirs.
-get_target_property(_torch_inc torch INTERFACE_INCLUDE_DIRECTORIES)
-if(_torch_inc)
-  target_include_directories(isim_method SYSTEM PRIVATE ${_torch_inc})
-endif()
+target_link_libraries(isim_method PUBLIC isim_method_core PRIVATE isim_policy_torch Threads::Threads)
 
 # isim_policy: the Policy interface and the built-in policies (paper_nn, ibvs, pn, pursuit).
 # No LibTorch here; TorchScript and shared-library plug-ins are below.
@@ -47,19 +42,38 @@ target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics
 
 # Policy plug-ins:
 #   isim_policy_plugin   - loads shared-library policies (C ABI of plugin_abi.h) with dlopen.
-#                          No LibTorch.
-#   isim_policy_torch    - TorchScript policies. Links torch (loading LibTorch costs ~0.5 s per
-#                          process), so only link it where TorchScript policies are wanted.
+#   isim_policy_torch    - TorchScript policies: the observation vector, the module path, and
+#                          Torch() (torch_module.hpp), which loads the isim_torch module.
+#   isim_torch           - the module (libisim_torch.so in ${CMAKE_BINARY_DIR}/lib, installed in
+#                          lib/interceptsim): the LibTorch code of TorchScript policies and of
+#                          training. The only target that links LibTorch. Its own copies of our
+#                          static libraries are kept local (--exclude-libs), its one export is
+#                          the entry point isim_module_isim_torch.
 #   isim_example_plugin  - the example plug-in (policy/examples/example_plugin.c), a MODULE in
 #                          ${CMAKE_BINARY_DIR}/lib; tests load it.
 add_library(isim_policy_plugin src/plugins/plugin_policy.cpp)
 target_link_libraries(isim_policy_plugin PUBLIC isim_policy PRIVATE ${CMAKE_DL_LIBS})
 
-add_library(isim_policy_torch src/plugins/torchscript_policy.cpp)
-target_link_libraries(isim_policy_torch PUBLIC isim_policy PRIVATE torch)
+add_library(isim_policy_torch
+  src/plugins/torchscript_policy.cpp
+  src/plugins/torch_loader.cpp)
+target_link_libraries(isim_policy_torch PUBLIC isim_policy)
+
+add_library(isim_torch MODULE
+  src/torch/torch_module.cpp
+  src/torch/torchscript_libtorch.cpp
+  src/torch/training_libtorch.cpp)
+target_link_libraries(isim_torch PRIVATE isim_policy_torch isim_nn torch Threads::Threads)
+target_link_options(isim_torch PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(isim_torch PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+# LibTorch's headers are not -Wextra clean; keep our warnings, silence theirs.
+get_target_property(_torch_inc torch INTERFACE_INCLUDE_DIRECTORIES)
 if(_torch_inc)
-  target_include_directories(isim_policy_torch SYSTEM PRIVATE ${_torch_inc})
+  target_include_directories(isim_torch SYSTEM PRIVATE ${_torch_inc})
 endif()
+set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_torch)
 
 # isim_plugin_abi: the plug-in C ABI alone (include/isim/policy/plugin_abi.h), header only, no
 # dependencies; exported as InterceptSim::plugin_abi for plug-ins built outside (cmake/Install.cmake).

@@ -30,10 +30,7 @@ foreach(f ${ISIM_PYTHON_SOURCES})
 endforeach()
 add_custom_target(isim_python ALL DEPENDS ${ISIM_PYTHON_COPIES} isim_python_core)
 
-# Installed as <prefix>/lib/python3.X/dist-packages/interceptsim (on Debian's python3 search path
-# for the prefixes /usr/local and /usr; elsewhere add that folder to PYTHONPATH).
-set(ISIM_INSTALL_PYTHONDIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
-    CACHE STRING "Where cmake --install puts the interceptsim Python package (relative to the prefix)")
+# Installed as <prefix>/${ISIM_INSTALL_PYTHONDIR}/interceptsim (top-level CMakeLists.txt).
 install(TARGETS isim_python_core LIBRARY DESTINATION ${ISIM_INSTALL_PYTHONDIR}/interceptsim)
 list(TRANSFORM ISIM_PYTHON_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/interceptsim/ OUTPUT_VARIABLE _py)
 install(FILES ${_py} DESTINATION ${ISIM_INSTALL_PYTHONDIR}/interceptsim)

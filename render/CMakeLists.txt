@@ -20,43 +20,85 @@ add_library(isim_render
   src/scene/scene.cpp
   src/scene/labels.cpp
   src/scene/world_sample.cpp
-  src/gl/renderer.cpp
+  src/renderer.cpp
   src/detect/detection.cpp
   src/detect/hsv_detector.cpp
   src/detect/target_detector.cpp
-  src/detect/onnx_detector.cpp
   src/sensor/oracle.cpp
   src/sensor/sensor.cpp
   src/effects/camera_effects.cpp
   src/bench.cpp
   src/video/hud.cpp
-  src/video/video_writer.cpp)
+  src/video/video_writer.cpp
+  src/media/image_files.cpp)
 target_include_directories(isim_render
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/gl)
-target_link_libraries(isim_render PUBLIC isim_base isim_image_kinematics Eigen3::Eigen ${OpenCV_LIBS})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# OpenCV's light modules only: its DNN module is the learned detector's (isim_onnx below), its
+# image and video file modules (imgcodecs, videoio: GDAL, FFmpeg, GStreamer behind them) are in
+# the isim_media module (image_files.hpp).
+target_link_libraries(isim_render PUBLIC isim_base isim_image_kinematics Eigen3::Eigen
+  opencv_core opencv_imgproc opencv_calib3d)
 
-# The GL drawing code loads its entry points through the back-end, so nothing links libGL.
+add_library(isim_media MODULE src/media/media_module.cpp)
+target_include_directories(isim_media PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(isim_media PRIVATE isim_base opencv_core opencv_imgcodecs opencv_videoio)
+target_link_options(isim_media PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(isim_media PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_media)
+
+# The learned detector (onnx_detector.hpp): letterbox, decoders, NMS and cv::dnn inference, as a
+# static library (the tests link it) and as the isim_onnx module (libisim_onnx.so in
+# ${CMAKE_BINARY_DIR}/lib, installed in lib/interceptsim) that isim_render loads on first use
+# (src/detect/onnx_module.hpp): only what uses it loads OpenCV's DNN module.
+add_library(isim_render_onnx src/detect/onnx_detector.cpp)
+target_link_libraries(isim_render_onnx PUBLIC isim_render opencv_dnn)
+add_library(isim_onnx MODULE src/detect/onnx_module.cpp)
+target_link_libraries(isim_onnx PRIVATE isim_render_onnx)
+target_link_options(isim_onnx PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(isim_onnx PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_onnx)
+
+# The OpenGL renderers: the isim_gl module (libisim_gl.so in ${CMAKE_BINARY_DIR}/lib, installed
+# in lib/interceptsim, src/gl/backends.hpp), the only target that links OSMesa or EGL (Mesa and
+# LLVM behind llvmpipe), loaded the first time a GL back-end is asked for. The GL drawing code
+# loads its entry points through the back-end, so nothing links libGL.
 set(ISIM_RENDER_BACKENDS "null")
-if(TARGET PkgConfig::OSMESA)
-  target_sources(isim_render PRIVATE src/gl/backend_osmesa.cpp)
-  target_link_libraries(isim_render PRIVATE PkgConfig::OSMESA)
-  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_OSMESA=1)
-  list(APPEND ISIM_RENDER_BACKENDS "osmesa")
-endif()
-if(TARGET PkgConfig::EGL)
-  target_sources(isim_render PRIVATE src/gl/backend_egl.cpp)
-  target_link_libraries(isim_render PRIVATE PkgConfig::EGL)
-  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_EGL=1)
-  list(APPEND ISIM_RENDER_BACKENDS "egl")
-endif()
 if(TARGET PkgConfig::OSMESA OR TARGET PkgConfig::EGL)
-  target_sources(isim_render PRIVATE
+  add_library(isim_gl MODULE
+    src/gl/gl_module.cpp
     src/gl/gl_api.cpp
     src/gl/gl_meshes.cpp
     src/gl/gl_projection.cpp
     src/gl/gl_renderer.cpp
     src/gl/gl_scene.cpp
     src/gl/gl_shaders.cpp)
+  target_include_directories(isim_gl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/gl)
+  target_link_libraries(isim_gl PRIVATE isim_render)
+  target_link_options(isim_gl PRIVATE -Wl,--exclude-libs,ALL)
+  set_target_properties(isim_gl PROPERTIES
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+  set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_gl)
+endif()
+# Which back-ends this build has: compiled into the module, and known to isim_render
+# (BackendCompiledIn, renderer.hpp).
+if(TARGET PkgConfig::OSMESA)
+  target_sources(isim_gl PRIVATE src/gl/backend_osmesa.cpp)
+  target_link_libraries(isim_gl PRIVATE PkgConfig::OSMESA)
+  target_compile_definitions(isim_gl PRIVATE ISIM_RENDER_HAVE_OSMESA=1)
+  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_OSMESA=1)
+  list(APPEND ISIM_RENDER_BACKENDS "osmesa")
+endif()
+if(TARGET PkgConfig::EGL)
+  target_sources(isim_gl PRIVATE src/gl/backend_egl.cpp)
+  target_link_libraries(isim_gl PRIVATE PkgConfig::EGL)
+  target_compile_definitions(isim_gl PRIVATE ISIM_RENDER_HAVE_EGL=1)
+  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_EGL=1)
+  list(APPEND ISIM_RENDER_BACKENDS "egl")
 endif()
 message(STATUS "isim_render back-ends: ${ISIM_RENDER_BACKENDS}")

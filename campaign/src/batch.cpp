@@ -20,6 +20,7 @@
 #include "isim/base/atomic_file.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/campaign/batch.hpp"
+#include "isim/base/module_loader.hpp"
 #include "isim/base/progress_line.hpp"
 #include "run_pool.hpp"
 #include "runs_csv.hpp"
@@ -226,7 +227,8 @@ int LauncherRanks() {
 BatchProcesses::BatchProcesses() {
   // Without a launcher no MPI at all: a singleton MPI_Init costs ~0.6 s (Open MPI starts a daemon).
 #ifdef ISIM_WITH_MPI
-  if (LauncherRanks() > 0) comm_ = MakeMpiComm();
+  if (LauncherRanks() > 0)
+    comm_ = static_cast<const MpiModule*>(LoadModule("isim_mpi", "campaigns on MPI ranks (Open MPI)"))->MakeComm();
 #else
   if (const int n = LauncherRanks(); n > 1)
     throw InputError("started as one of " + std::to_string(n) +

@@ -42,10 +42,17 @@ class BatchComm {
   [[noreturn]] virtual void Abort(int code) { std::_Exit(code); }
 };
 
-#ifdef ISIM_WITH_MPI
-// MPI_COMM_WORLD: initialises MPI (MPI_THREAD_FUNNELED) unless it already is, and finalises it
-// on destruction when it did. Throws std::runtime_error without FUNNELED support.
-std::unique_ptr<BatchComm> MakeMpiComm();
-#endif
+// The MPI transport (batch_mpi.cpp) is the isim_mpi module (libisim_mpi.so,
+// isim/base/module_loader.hpp), loaded only when an MPI launcher started the process: only then
+// does a process load Open MPI. MakeComm() is MPI_COMM_WORLD: it initialises MPI
+// (MPI_THREAD_FUNNELED) unless it already is, and the communicator finalises it on destruction
+// when it did. Throws std::runtime_error without FUNNELED support.
+class MpiModule {
+ public:
+  virtual std::unique_ptr<BatchComm> MakeComm() const = 0;
+
+ protected:
+  ~MpiModule() = default;
+};
 
 }  // namespace isim::campaign

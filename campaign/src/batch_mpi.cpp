@@ -1,15 +1,18 @@
-// The MPI transport of the batch runner (compiled only with ISIM_WITH_MPI). Waiting is done by
+// The MPI transport of the batch runner: the isim_mpi module (batch_comm.hpp; built only with
+// ISIM_WITH_MPI), which alone links Open MPI. Waiting is done by
 // polling with short sleeps, never in a blocking MPI call: Open MPI's blocking calls spin at
 // 100 % CPU, which would take a core from the worker threads of the same rank.
 #include <mpi.h>
 
 #include <chrono>
 #include <climits>
+#include <cstring>
 #include <list>
 #include <stdexcept>
 #include <thread>
 
 #include "batch_comm.hpp"
+#include "isim/base/module_loader.hpp"
 
 namespace isim::campaign {
 
@@ -126,8 +129,15 @@ class MpiComm final : public BatchComm {
   std::list<Outgoing> out_;
 };
 
+class OpenMpiModule final : public MpiModule {
+ public:
+  std::unique_ptr<BatchComm> MakeComm() const override { return std::make_unique<MpiComm>(); }
+};
+
 }  // namespace
-
-std::unique_ptr<BatchComm> MakeMpiComm() { return std::make_unique<MpiComm>(); }
-
 }  // namespace isim::campaign
+
+extern "C" __attribute__((visibility("default"))) const void* isim_module_isim_mpi(const char* abi) {
+  static const isim::campaign::OpenMpiModule module;
+  return std::strcmp(abi, isim::kModuleAbi) == 0 ? &module : nullptr;
+}

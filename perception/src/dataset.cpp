@@ -13,7 +13,7 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "isim/render/image_files.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "isim/base/atomic_file.hpp"
@@ -77,7 +77,7 @@ FrameResult MakeFrame(const scenarios::ScenarioFile& file, const render::RenderC
   if (renderer->backend() == "null") drawn.distractors.clear();
   r.label = render::LabelTarget(render::IntrinsicsOf(s.camera), pose, state, drawn, lc, MappingOf(s.camera, f.effects));
   r.file = std::string("images/") + (f.val ? "val/" : "train/") + FrameName(index) + ".png";
-  if (!cv::imwrite((tmp / r.file).string(), image))
+  if (!isim::render::WriteImageFile((tmp / r.file).string(), image))
     throw std::runtime_error((tmp / r.file).string() + ": cannot write PNG");
   if (index < thumbs) {
     // Thumbnail with the label's box (green) or, for a balloon hidden or cut below the
@@ -232,7 +232,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
                         ")\npath: .\ntrain: images/train\nval: images/val\nnc: 1\nnames: [balloon]\n");
     WriteFileAtomic((tmp / "scenario.resolved.yaml").string(), scenarios::ResolvedScenarioYaml(s));
     const cv::Mat sheet = ContactSheet(results, s.dataset.contact_sheet_frames);
-    if (!sheet.empty() && !cv::imwrite((tmp / "contact_sheet.png").string(), sheet))
+    if (!sheet.empty() && !isim::render::WriteImageFile((tmp / "contact_sheet.png").string(), sheet))
       throw std::runtime_error((tmp / "contact_sheet.png").string() + ": cannot write PNG");
     fs::rename(tmp, out);
   } catch (...) {

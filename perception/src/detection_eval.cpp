@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "isim/render/image_files.hpp"
 
 #include "isim/base/errors.hpp"
 #include "isim/render/target_detector.hpp"
@@ -151,7 +151,7 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
   for (const LabelledFrame& f : frames) {
     if (o.split != "all" && f.split != o.split) continue;
     const std::string path = (fs::path(o.dataset_dir) / f.file).string();
-    const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+    const cv::Mat image = isim::render::ReadColourImageFile(path);
     if (image.empty()) throw InputError(path + ": cannot read the image");
     const auto t0 = std::chrono::steady_clock::now();
     const render::Detection d = detector->Detect(image);

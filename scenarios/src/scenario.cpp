@@ -9,7 +9,7 @@
 #include "isim/base/units.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/base/format.hpp"
-#include "isim/render/onnx_detector.hpp"
+#include "isim/render/target_detector.hpp"
 
 namespace isim::scenarios {
 
@@ -112,7 +112,7 @@ void CheckScenario(const Scenario& s) {
     const std::string model = render::DetectorModelPath(det, dir);
     need_file("sensor.detector.model", det.model, model, "detector network file (ONNX)");
     try {
-      render::CheckOnnxModel(model, det.input_size[0], det.input_size[1], det.layout);
+      render::CheckDetectorModel(model, det);
     } catch (const InputError& e) {
       throw FieldError("sensor.detector.model", e.what());
     }

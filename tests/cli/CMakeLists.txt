@@ -29,3 +29,13 @@ add_test(NAME video.RejectsNonMp4Name
           --out ${CMAKE_CURRENT_BINARY_DIR}/video_bad --video ${CMAKE_CURRENT_BINARY_DIR}/video_bad/run.avi)
 set_tests_properties(video.RejectsNonMp4Name PROPERTIES LABELS integration)
 
+
+# Start-up (issue 21): which heavy libraries each command links and loads.
+set(_core "")
+if(TARGET isim_python_core)
+  set(_core $<TARGET_FILE:isim_python_core>)
+endif()
+add_test(NAME startup.CommandsLoadOnlyWhatTheyUse
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:interceptsim> -DCORE=${_core} -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/startup -P ${CMAKE_CURRENT_SOURCE_DIR}/startup_libraries_test.cmake)
+set_tests_properties(startup.CommandsLoadOnlyWhatTheyUse PROPERTIES LABELS integration TIMEOUT 300)

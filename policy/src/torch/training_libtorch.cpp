@@ -1,6 +1,6 @@
-// LibTorch training of the policy networks. The only translation unit of the method library
-// that includes LibTorch.
-#include "isim/policy/method/training.hpp"
+// LibTorch training of the policy networks (part of the isim_torch module; the method library
+// reaches it through isim/policy/torch_module.hpp).
+#include "libtorch_parts.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -115,9 +115,9 @@ void Shuffle(std::vector<std::int64_t>* v, std::mt19937_64* rng) {
 
 }  // namespace
 
-TrainResult TrainNetwork(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                         const Eigen::VectorXd& in_lo, const Eigen::VectorXd& in_hi,
-                         const TrainingConfig& cfg, std::uint64_t seed, const EpochFn& progress) {
+TrainResult LibTorchTrainNetwork(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                                 const Eigen::VectorXd& in_lo, const Eigen::VectorXd& in_hi,
+                                 const TrainingConfig& cfg, std::uint64_t seed, const EpochFn& progress) {
   SingleThreaded();
   const Eigen::Index k = inputs.rows(), m = targets.rows(), N = inputs.cols();
   if (N < 2) throw InputError("training: need at least 2 data points, got " + std::to_string(N));
@@ -226,7 +226,7 @@ TrainResult TrainNetwork(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& t
   return res;
 }
 
-Eigen::MatrixXd TorchForward(const MlpSpec& spec, const Eigen::MatrixXd& inputs) {
+Eigen::MatrixXd LibTorchForward(const MlpSpec& spec, const Eigen::MatrixXd& inputs) {
   SingleThreaded();
   ValidateMlpSpec(spec, "TorchForward");
   auto net = NetFromSpec(spec);

@@ -3,8 +3,9 @@
 #include <filesystem>
 
 #include "isim/base/data_dir.hpp"
+#include "isim/base/module_loader.hpp"
 #include "isim/render/hsv_detector.hpp"
-#include "isim/render/onnx_detector.hpp"
+#include "onnx_module.hpp"
 
 namespace isim::render {
 
@@ -22,6 +23,16 @@ class HsvDetector : public TargetDetector {
 
 }  // namespace
 
+const OnnxModule& Onnx() {
+  static const OnnxModule* module = static_cast<const OnnxModule*>(
+      LoadModule("isim_onnx", "the learned target detector (OpenCV DNN)"));
+  return *module;
+}
+
+void CheckDetectorModel(const std::string& model_path, const DetectorConfig& config) {
+  Onnx().CheckModel(model_path, config.input_size.at(0), config.input_size.at(1), config.layout);
+}
+
 std::string DetectorModelPath(const DetectorConfig& config, const std::string& scenario_dir) {
   namespace fs = std::filesystem;
   const fs::path given(config.model);
@@ -35,7 +46,7 @@ std::unique_ptr<TargetDetector> CreateDetector(const DetectorConfig& config,
                                                const std::string& scenario_dir) {
   ValidateDetectorConfig(config);
   if (config.type == "onnx")
-    return std::make_unique<OnnxDetector>(DetectorModelPath(config, scenario_dir), config);
+    return Onnx().MakeDetector(DetectorModelPath(config, scenario_dir), config);
   return std::make_unique<HsvDetector>(config);
 }
 

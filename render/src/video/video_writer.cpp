@@ -15,14 +15,14 @@ Mp4Writer::Mp4Writer(const std::string& path, double fps, const cv::Size& size) 
   if (p.has_parent_path()) fs::create_directories(p.parent_path());
   // The container follows the extension, so the temporary name keeps .mp4.
   tmp_ = (p.parent_path() / ("." + p.stem().string() + ".partial.mp4")).string();
-  writer_.open(tmp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size_, true);
-  if (!writer_.isOpened())
+  writer_ = OpenH264Stream(tmp_, fps, size_);
+  if (!writer_)
     throw std::runtime_error(path + ": cannot open an H.264 encoder (OpenCV's FFmpeg back-end with libx264)");
 }
 
 Mp4Writer::~Mp4Writer() {
   if (!closed_) {
-    writer_.release();
+    if (writer_) writer_->Release();
     std::error_code ec;
     fs::remove(tmp_, ec);
   }
@@ -31,13 +31,13 @@ Mp4Writer::~Mp4Writer() {
 void Mp4Writer::Write(const cv::Mat& bgr) {
   if (bgr.size() != size_ || bgr.type() != CV_8UC3)
     throw std::runtime_error(path_ + ": frame size differs from the video's");
-  writer_.write(bgr);
+  writer_->Write(bgr);
   ++frames_;
 }
 
 void Mp4Writer::Close() {
   if (closed_) return;
-  writer_.release();
+  writer_->Release();
   if (frames_ == 0) throw std::runtime_error(path_ + ": no frames to write");
   fs::rename(tmp_, path_);
   closed_ = true;

@@ -1,6 +1,8 @@
 // The detector the camera sensor runs on each rendered frame, behind one small interface: the
-// HSV colour detector (detector.hpp) or a learned detector loaded from an ONNX file
-// (onnx_detector.hpp), chosen by DetectorConfig::type.
+// HSV colour detector (hsv_detector.hpp) or a learned detector loaded from an ONNX file
+// (onnx_detector.hpp), chosen by DetectorConfig::type. The learned one runs in the isim_onnx
+// module (isim/base/module_loader.hpp), loaded the first time it is needed, so only the
+// processes that use it load OpenCV's DNN module.
 #pragma once
 
 #include <memory>
@@ -26,6 +28,10 @@ class TargetDetector {
 // the working folder), else beside the scenario (scenario_dir / model) if it exists there, else
 // in isim::DataDir() / model (reported as missing by the caller when absent). Never throws.
 std::string DetectorModelPath(const DetectorConfig& config, const std::string& scenario_dir);
+
+// CheckOnnxModel (onnx_detector.hpp) of a type "onnx" config's model file at its input size and
+// layout, through the isim_onnx module: InputError "<model_path>: <reason>" as that documents.
+void CheckDetectorModel(const std::string& model_path, const DetectorConfig& config);
 
 // The detector of config.type. Throws FieldError for a bad config (ValidateDetectorConfig) and
 // InputError "<model file>: <reason>" when the ONNX model cannot be read.

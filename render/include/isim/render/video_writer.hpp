@@ -3,10 +3,12 @@
 // half-written video under the final name.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
+
+#include "isim/render/image_files.hpp"
 
 namespace isim::render {
 
@@ -27,7 +29,7 @@ class Mp4Writer {
  private:
   std::string path_, tmp_;
   cv::Size size_;
-  cv::VideoWriter writer_;
+  std::unique_ptr<VideoStream> writer_;  // image_files.hpp: OpenCV videoio, loaded on demand
   int frames_ = 0;
   bool closed_ = false;
 };

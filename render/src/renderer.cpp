@@ -7,30 +7,29 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "backends.hpp"
+#include "gl/backends.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/base/module_loader.hpp"
 
 namespace isim::render {
 
-const void*& CurrentGlOwner() {
-  thread_local const void* owner = nullptr;
-  return owner;
+namespace {
+
+// The GL back-ends, in the isim_gl module (gl/backends.hpp), loaded when first asked for.
+const GlModule& Gl(const std::string& backend) {
+  if (!BackendCompiledIn(backend))
+    throw std::runtime_error(
+        backend == "osmesa"
+            ? "render backend 'osmesa' is not compiled in (OSMesa was not found at build time; "
+              "install libosmesa6-dev and rebuild, or use backend 'egl')"
+            : "render backend 'egl' is not compiled in (EGL was not found at build time; install "
+              "libegl-dev and libegl1-mesa-dev and rebuild, or use backend 'osmesa')");
+  static const GlModule* module =
+      static_cast<const GlModule*>(LoadModule("isim_gl", "the OpenGL renderers (OSMesa, EGL)"));
+  return *module;
 }
 
-#ifndef ISIM_RENDER_HAVE_OSMESA
-std::unique_ptr<Renderer> CreateOsmesaRenderer(const CameraConfig&, const SceneConfig&) {
-  throw std::runtime_error(
-      "render backend 'osmesa' is not compiled in (OSMesa was not found at build time; "
-      "install libosmesa6-dev and rebuild, or use backend 'egl')");
-}
-#endif
-#ifndef ISIM_RENDER_HAVE_EGL
-std::unique_ptr<Renderer> CreateEglRenderer(const CameraConfig&, const SceneConfig&) {
-  throw std::runtime_error(
-      "render backend 'egl' is not compiled in (EGL was not found at build time; install "
-      "libegl-dev and libegl1-mesa-dev and rebuild, or use backend 'osmesa')");
-}
-#endif
+}  // namespace
 
 void Renderer::RenderBgra(const SceneState& state, const CameraPose& pose, cv::Mat* bgra) {
   cv::Mat bgr;
@@ -114,17 +113,13 @@ class NullRenderer final : public Renderer {
 
 std::unique_ptr<Renderer> CreateByName(const std::string& name, const CameraConfig& camera,
                                        const SceneConfig& scene) {
-  if (name == "osmesa") return CreateOsmesaRenderer(camera, scene);
-  if (name == "egl") return CreateEglRenderer(camera, scene);
-  if (name == "null") return CreateNullRenderer(camera, scene);
+  if (name == "osmesa") return Gl(name).CreateOsmesa(camera, scene);
+  if (name == "egl") return Gl(name).CreateEgl(camera, scene);
+  if (name == "null") return std::make_unique<NullRenderer>(camera, scene);
   throw InputError("render backend: expected auto, osmesa, egl or null, got '" + name + "'");
 }
 
 }  // namespace
-
-std::unique_ptr<Renderer> CreateNullRenderer(const CameraConfig& camera, const SceneConfig& scene) {
-  return std::make_unique<NullRenderer>(camera, scene);
-}
 
 bool BackendCompiledIn(const std::string& backend) {
 #ifdef ISIM_RENDER_HAVE_OSMESA
