@@ -98,7 +98,7 @@ endif()
 include(cmake/LinkClosure.cmake)
 isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
   isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
-  isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight isim_campaign
+  isim_method isim_policy isim_scenarios isim_flight isim_campaign
   isim_perception ${ISIM_MODULES})
 # cmake --install: the CLI, the libraries, their headers, the shipped data, the CMake package.
 include(cmake/Install.cmake)

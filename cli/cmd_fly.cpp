@@ -44,7 +44,7 @@ isim::cli::Registrar reg{
         if (!o->video.empty()) {
           if (std::filesystem::path(o->video).extension() != ".mp4")
             throw isim::InputError("--video " + o->video + ": must name a .mp4 file");
-          if (s.policy.type == "none")
+          if (!s.policy.present())
             throw isim::InputError(o->scenario + ": --video needs a scenario with a policy (the camera runs only then)");
           if (s.sensor.render.backend == "null")
             throw isim::InputError(o->scenario + ": key 'sensor.render.backend': --video needs a GL back-end");
@@ -60,7 +60,7 @@ isim::cli::Registrar reg{
         record.camera_track = &track;
         const isim::sim::RunResult r = isim::flight::FlyScenario(s, o->seed, record);
         isim::flight::WriteFlyOutputs(o->out, s, r, rec.samples, icpt,
-                                         s.policy.type == "none" ? nullptr : &trace);
+                                         !s.policy.present() ? nullptr : &trace);
         if (!o->video.empty()) {
           isim::flight::VideoOptions vo;
           vo.playback_fps = o->video_fps;
@@ -73,7 +73,7 @@ isim::cli::Registrar reg{
           std::cout << s.name << ": miss distance " << icpt.miss_distance_m << " m at t="
                     << icpt.time_to_closest_s << " s, " << icpt.speed_at_closest_mps << " m/s"
                     << (icpt.hit ? " (hit)" : " (miss)") << "\n";
-        std::cout << s.name << ": " << r.termination << (r.message.empty() ? "" : " (" + r.message + ")")
+        std::cout << s.name << ": " << isim::sim::TerminationName(r.termination) << (r.message.empty() ? "" : " (" + r.message + ")")
                   << " at t=" << r.t_end_s << " s; " << rec.samples.size() << " samples -> "
                   << o->out << "/trajectory.csv\n";
         return 0;

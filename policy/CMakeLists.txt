@@ -28,22 +28,25 @@ target_link_libraries(isim_method_core PUBLIC isim_nn isim_image_kinematics PRIV
 add_library(isim_method
   src/method/paper_ibvs_train.cpp
   src/method/training.cpp)
-target_link_libraries(isim_method PUBLIC isim_method_core PRIVATE isim_policy_torch Threads::Threads)
+target_link_libraries(isim_method PUBLIC isim_method_core PRIVATE isim_policy Threads::Threads)
 
-# isim_policy: the Policy interface and the built-in policies (paper_nn, ibvs, pn, pursuit).
-# No LibTorch here; TorchScript and shared-library plug-ins are below.
-add_library(isim_policy
-  src/builtin/builtin_policies.cpp
-  src/builtin/frames.cpp)
-target_include_directories(isim_policy PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics Eigen3::Eigen)
+# isim_policy: the Policy interface, the policy kinds' registry (registry.hpp), the built-in
+# policies (paper_nn, ibvs, pn, pursuit) and the plug-in loaders: shared-library policies (C ABI
+# of plugin_abi.h, dlopen) and TorchScript policies (the observation vector, the module path,
+# and Torch(), torch_module.hpp, which loads the isim_torch module). No LibTorch here.
 # Relative policy files (e.g. policy/networks/paper_ibvs.json) not found as given or beside the
 # scenario resolve against isim::DataDir() (the source tree, or the installed data folder).
+add_library(isim_policy
+  src/registry.cpp
+  src/builtin/builtin_policies.cpp
+  src/builtin/frames.cpp
+  src/plugins/plugin_policy.cpp
+  src/plugins/torchscript_policy.cpp
+  src/plugins/torch_loader.cpp)
+target_include_directories(isim_policy PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS})
 
-# Policy plug-ins:
-#   isim_policy_plugin   - loads shared-library policies (C ABI of plugin_abi.h) with dlopen.
-#   isim_policy_torch    - TorchScript policies: the observation vector, the module path, and
-#                          Torch() (torch_module.hpp), which loads the isim_torch module.
+# Run-time modules and plug-ins:
 #   isim_torch           - the module (libisim_torch.so in ${CMAKE_BINARY_DIR}/lib, installed in
 #                          lib/interceptsim): the LibTorch code of TorchScript policies and of
 #                          training. The only target that links LibTorch. Its own copies of our
@@ -51,19 +54,11 @@ target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics
 #                          the entry point isim_module_isim_torch.
 #   isim_example_plugin  - the example plug-in (policy/examples/example_plugin.c), a MODULE in
 #                          ${CMAKE_BINARY_DIR}/lib; tests load it.
-add_library(isim_policy_plugin src/plugins/plugin_policy.cpp)
-target_link_libraries(isim_policy_plugin PUBLIC isim_policy PRIVATE ${CMAKE_DL_LIBS})
-
-add_library(isim_policy_torch
-  src/plugins/torchscript_policy.cpp
-  src/plugins/torch_loader.cpp)
-target_link_libraries(isim_policy_torch PUBLIC isim_policy)
-
 add_library(isim_torch MODULE
   src/torch/torch_module.cpp
   src/torch/torchscript_libtorch.cpp
   src/torch/training_libtorch.cpp)
-target_link_libraries(isim_torch PRIVATE isim_policy_torch isim_nn torch Threads::Threads)
+target_link_libraries(isim_torch PRIVATE isim_policy isim_nn torch Threads::Threads)
 target_link_options(isim_torch PRIVATE -Wl,--exclude-libs,ALL)
 set_target_properties(isim_torch PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

@@ -8,7 +8,7 @@ add_library(isim_scenarios
   src/scenario_file.cpp)
 target_include_directories(isim_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_scenarios PUBLIC isim_base isim_sim isim_control isim_render isim_policy
-  isim_policy_plugin isim_policy_torch yaml-cpp)
+  yaml-cpp)
 # The tests find the source tree's files through ISIM_SOURCE_DIR (build tree only: the installed
 # libraries find the shipped data through isim::DataDir()).
 target_compile_definitions(isim_scenarios PUBLIC $<BUILD_INTERFACE:ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}">)

@@ -9,7 +9,8 @@ add_library(isim_sim
   src/integrator_rk4.cpp
   src/plant.cpp
   src/runner.cpp
-  src/scripted_commands.cpp)
+  src/scripted_commands.cpp
+  src/termination.cpp)
 target_include_directories(isim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isim_sim
   PUBLIC isim_base isim_control Eigen3::Eigen

@@ -62,7 +62,7 @@ BatchInputs LoadInputs(const BatchOptions& o) {
   if (o.runs_override > 0) in.c.runs = o.runs_override;
   {
     const Scenario first = scenarios::ScenarioForRun(in.base, in.c, scenarios::PlanRun(in.c, 0));
-    if (first.policy.type != "none") (void)flight::MakePolicy(first);  // bad policy files fail here
+    if (first.policy.present()) (void)flight::MakePolicy(first);  // bad policy files fail here
   }
   in.header = CsvHeader(in.c);
   in.radii = in.base.target.radius_m + in.base.vehicle.params.collision_radius_m;

@@ -22,10 +22,6 @@ namespace {
 constexpr std::size_t kListedRunErrors = 100;  // run errors listed one by one in summary.json
 }  // namespace
 
-bool IsRunError(const std::string& termination) {
-  return termination == "run_error" || termination == "integrator_failure" || termination == "non_finite_state";
-}
-
 CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario& base, const CampaignSpec& c,
                                      double radii) {
   const RunsTable t = ReadRunsCsv((fs::path(out_dir) / "runs.csv").string());
@@ -48,7 +44,9 @@ CampaignSummary WriteCampaignSummary(const std::string& out_dir, const Scenario&
     // the grids with it (a cell past the last read beyond the grid's values).
     auto& ch = cell_hits[std::stoi(f[c_run]) / c.runs];
     ++ch[0];
-    if (IsRunError(f[c_term])) {
+    // A name runs.csv holds that is no reason is not a run error (runs.csv is checked on resume).
+    const auto reason = sim::ParseTerminationReason(f[c_term]);
+    if (reason && sim::IsRunError(*reason)) {
       if (++sum.run_errors == 1) sum.first_run_error = "run " + f[c_run] + ": " + f[c_term] + ": " + f[c_msg];
       if (error_list.size() < kListedRunErrors)
         error_list.push_back({{"run", std::stoi(f[c_run])}, {"termination", f[c_term]}, {"message", f[c_msg]}});

@@ -44,7 +44,7 @@ std::vector<Measured> ReadMisses(const std::string& csv_path) {
 void CheckCampaignVideos(const CampaignVideoOptions& o) {
   if (o.count < 1 || o.count > 3) throw InputError("--videos: expected 1, 2 or 3, got " + std::to_string(o.count));
   const Scenario s = scenarios::LoadScenario(o.scenario_path);
-  if (s.policy.type == "none") throw InputError(o.scenario_path + ": --videos needs a scenario with a policy");
+  if (!s.policy.present()) throw InputError(o.scenario_path + ": --videos needs a scenario with a policy");
   const std::string backend = o.video.backend.empty() ? s.sensor.render.backend : o.video.backend;
   if (backend == "null")
     throw InputError(o.scenario_path + ": key 'sensor.render.backend': --videos needs a GL back-end, not null");

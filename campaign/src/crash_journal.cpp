@@ -160,7 +160,7 @@ std::map<int, int> ReadCrashJournal(const std::string& path, int total) {
 RunRecord CrashedRunRecord(const RunSpec& spec, int signal) {
   RunRecord r;
   r.spec = spec;
-  r.termination = "run_error";
+  r.termination = sim::TerminationReason::kRunError;
   const char* name = SignalName(signal);
   r.message = "the process died of signal " + std::to_string(signal) + (name ? std::string(" (") + name + ")" : "") +
               " during this run (a crashing plug-in?); --resume recorded it from " + kCrashJournalName +

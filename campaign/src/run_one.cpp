@@ -18,7 +18,7 @@ RunRecord FlyRun(const Scenario& base, const CampaignSpec& c, const RunSpec& spe
     flight::PolicyTrace trace;
     flight::FlyRecord record;
     record.intercept = &rec.intercept;
-    if (with_trace && s.policy.type != "none") record.policy_trace = &trace;
+    if (with_trace && s.policy.present()) record.policy_trace = &trace;
     const sim::RunResult r = flight::FlyScenario(s, spec.seed, record);
     if (record.policy_trace) rec.trace_csv = flight::PolicyTraceCsv(trace);
     rec.termination = r.termination;
@@ -27,10 +27,10 @@ RunRecord FlyRun(const Scenario& base, const CampaignSpec& c, const RunSpec& spe
     rec.max_tilt_deg = r.max_tilt_rad * 180.0 / M_PI;
   } catch (const std::exception& e) {
     // One run's failure is recorded; the campaign goes on.
-    rec.termination = "run_error";
+    rec.termination = sim::TerminationReason::kRunError;
     rec.message = e.what();
   } catch (...) {
-    rec.termination = "run_error";
+    rec.termination = sim::TerminationReason::kRunError;
     rec.message = "unknown exception";
   }
   return rec;

@@ -82,7 +82,7 @@ std::string CsvHeader(const CampaignSpec& c) {
 std::string CsvRow(const RunRecord& r) {
   const auto Num = ExactNumber;
   std::string row = std::to_string(r.spec.index) + "," + std::to_string(r.spec.cell) + "," +
-                    std::to_string(r.spec.seed) + "," + r.termination + "," +
+                    std::to_string(r.spec.seed) + "," + sim::TerminationName(r.termination) + "," +
                     (r.intercept.hit ? "1" : "0") + ",";
   const bool m = r.intercept.measured;
   row += (m ? Num(r.intercept.miss_distance_m) : "") + ",";

@@ -16,7 +16,7 @@ class AgentRun::Agent final : public policy::Policy {
 namespace {
 
 Scenario ForAgent(Scenario s) {
-  if (s.policy.type == "none")
+  if (!s.policy.present())
     throw InputError(s.source_path + ": key 'policy.type': an agent flies a policy scenario (not 'none'); "
                      "its policy section sets the start, the forward speed and the distance estimate");
   if (!s.target.present)

@@ -29,7 +29,7 @@ sim::RunResult FlyScenario(const Scenario& s, TrajectoryRecorder* trajectory,
 }
 
 sim::RunResult FlyScenario(const Scenario& s, std::uint64_t seed, const FlyRecord& rec) {
-  if (s.policy.type != "none") {
+  if (s.policy.present()) {
     PolicyRun run(s, seed, nullptr, rec.trajectory);
     while (run.loop().Resume()) {
     }
@@ -105,7 +105,7 @@ std::string TrajectoryCsv(const std::vector<sim::TrajectorySample>& samples) {
 nlohmann::json FlyResultJson(const Scenario& s, const sim::RunResult& r, const InterceptSummary& intercept) {
   nlohmann::json j;
   j["scenario"] = s.name;
-  j["termination"] = r.termination;
+  j["termination"] = sim::TerminationName(r.termination);
   j["message"] = r.message;
   j["t_end_s"] = r.t_end_s;
   j["max_tilt_deg"] = r.max_tilt_rad * 180.0 / M_PI;

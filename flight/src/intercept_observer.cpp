@@ -52,10 +52,10 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
   if (first_interval_) {
     first_interval_ = false;
     if (auto c = collision_.OverlapObstacles(x0.p_W_m))
-      return sim::Termination{"collision", "starts inside " + c->object};
+      return sim::Termination{sim::TerminationReason::kCollision, "starts inside " + c->object};
   }
   if (auto c = collision_.SweepObstacles(x0.p_W_m, x1.p_W_m))
-    return sim::Termination{"collision", "hit " + c->object + " at t=" +
+    return sim::Termination{sim::TerminationReason::kCollision, "hit " + c->object + " at t=" +
                                              std::to_string(t0 + c->fraction * (t1 - t0)) + " s, " +
                                              std::to_string(((1 - c->fraction) * x0.v_W_mps + c->fraction * x1.v_W_mps).norm()) + " m/s"};
   // Contact with the target (swept only when the analytic closest approach comes near): the
@@ -78,7 +78,7 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
       rel_min_ = r1 + s * v;
       vrel_min_ = v;
     }
-    return sim::Termination{"hit", "contact at t=" + std::to_string(t1) + " s; closest approach " +
+    return sim::Termination{sim::TerminationReason::kHit, "contact at t=" + std::to_string(t1) + " s; closest approach " +
                                        std::to_string(min_dist_) + " m, " + std::to_string(speed_min_) + " m/s"};
   }
   // Passed: moving away from the target and 1 m beyond the closest approach.
@@ -86,7 +86,7 @@ std::optional<sim::Termination> InterceptObserver::AfterInterval(double t0, cons
   if (r1.dot(rv) > 0 && std::isfinite(min_dist_) && t1 > t_min_ && r1.norm() > min_dist_ + 1.0) {
     const std::string msg = "closest approach " + std::to_string(min_dist_) + " m at t=" +
                             std::to_string(t_min_) + " s, " + std::to_string(speed_min_) + " m/s";
-    return sim::Termination{"target_passed", msg};
+    return sim::Termination{sim::TerminationReason::kTargetPassed, msg};
   }
   return std::nullopt;
 }

@@ -90,16 +90,16 @@ control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& c
     try {
       a = policy_->Act(obs_);
     } catch (const std::exception& e) {
-      *stop = sim::Termination{"policy_error", policy_->name() + " threw: " + e.what()};
+      *stop = sim::Termination{sim::TerminationReason::kPolicyError, policy_->name() + " threw: " + e.what()};
       return sp;
     }
     const bool finite = a.v_G_mps.allFinite() && std::isfinite(a.yaw_rate_radps);
     if (!finite) {
-      *stop = sim::Termination{"policy_error", policy_->name() + " returned a non-finite action"};
+      *stop = sim::Termination{sim::TerminationReason::kPolicyError, policy_->name() + " returned a non-finite action"};
       return sp;
     }
     if (a.v_G_mps.norm() > p.max_speed_mps || std::abs(a.yaw_rate_radps) > p.max_yaw_rate_degps * kDegToRad) {
-      *stop = sim::Termination{"policy_error",
+      *stop = sim::Termination{sim::TerminationReason::kPolicyError,
                                policy_->name() + " exceeded the limits: |v| = " +
                                    std::to_string(a.v_G_mps.norm()) + " m/s, |yaw rate| = " +
                                    std::to_string(a.yaw_rate_radps / kDegToRad) + " deg/s"};
@@ -109,7 +109,7 @@ control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& c
     t_last_valid_ = ctx.t_s;
     last_valid_action_ = a;
   } else if (ctx.t_s - std::max(t_last_valid_, p.start_s) > s_.termination.target_lost_s) {
-    *stop = sim::Termination{"target_lost", "no detection for " +
+    *stop = sim::Termination{sim::TerminationReason::kTargetLost, "no detection for " +
                                                 std::to_string(s_.termination.target_lost_s) + " s"};
     return sp;
   } else if (have_valid_ && ctx.t_s - t_last_valid_ <= p.lost.hold_s) {

@@ -17,19 +17,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Terminations that cut the episode short rather than end it: the time limit, and the run
-// errors of campaign::IsRunError (the harness failed, not the agent).
-bool IsTruncation(const std::string& t) {
-  return t == "completed" || t == "run_error" || t == "integrator_failure" || t == "non_finite_state";
-}
-
 }  // namespace
 
 EnvCore::EnvCore(const std::string& scenario_path) : EnvCore(scenarios::LoadScenarioFile(scenario_path)) {}
 
 EnvCore::EnvCore(const scenarios::ScenarioFile& file) : file_(file), seed_(file.campaign.seed) {
   const auto& s = file_.scenario;
-  if (s.policy.type == "none")
+  if (!s.policy.present())
     throw InputError(s.source_path + ": key 'policy.type': the RL environment needs a policy scenario "
                      "(its policy section sets the start, the forward speed and the distance estimate)");
   if (!s.target.present)
@@ -157,7 +151,7 @@ StepInfo EnvCore::Reset(std::optional<std::uint64_t> seed, double* obs) {
   } catch (const std::exception& e) {
     // As a campaign records it: the episode is over before it began (the first step says so).
     run_.reset();
-    info.termination = "run_error";
+    info.termination = sim::TerminationReason::kRunError;
     info.message = e.what();
   }
   Observe(obs);
@@ -170,7 +164,7 @@ StepInfo EnvCore::Reset(std::optional<std::uint64_t> seed, double* obs) {
 
 void EnvCore::FillEnd(StepInfo* info) const {
   if (!run_) {
-    info->termination = "run_error";
+    info->termination = sim::TerminationReason::kRunError;
     info->truncated = true;
     return;
   }
@@ -181,7 +175,7 @@ void EnvCore::FillEnd(StepInfo* info) const {
   info->t_s = r.t_end_s;
   info->miss_distance_m = s.miss_distance_m;
   info->hit = s.hit;
-  info->terminated = !IsTruncation(r.termination);
+  info->terminated = !sim::IsTruncation(r.termination);
   info->truncated = !info->terminated;
   const auto& rw = rl().reward;
   if (info->terminated) info->reward += (s.hit ? rw.hit_bonus : 0.0) - rw.miss_penalty_per_m * s.miss_distance_m;
@@ -196,7 +190,7 @@ StepInfo EnvCore::Step(const double* action, double* obs) {
   info.cell = cell_;
   if (!run_ || run_->ended()) {  // over before the first agent tick (see Reset)
     done_ = true;
-    info.termination = "run_error";
+    info.termination = sim::TerminationReason::kRunError;
     FillEnd(&info);
     if (!run_) info.message = "the episode's run could not start (see reset()'s info)";
     Observe(obs);

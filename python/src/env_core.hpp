@@ -22,7 +22,7 @@ struct StepInfo {
   bool terminated = false;  // the episode reached a terminal state (hit, passed, lost, crash, ...)
   bool truncated = false;   // cut short: duration reached, or a run error (the harness, not the agent)
   double t_s = 0.0;
-  std::string termination;  // the run's termination once it ended, else ""
+  std::optional<sim::TerminationReason> termination;  // the run's termination once it ended
   std::string message;
   double miss_distance_m = 0.0;  // closest approach so far
   bool hit = false;

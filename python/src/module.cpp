@@ -37,8 +37,8 @@ py::dict InfoDict(const python::StepInfo& i) {
   d["run_seed"] = i.run_seed;
   d["cell"] = i.cell;
   d["miss_distance_m"] = i.miss_distance_m;
-  if (!i.termination.empty()) {
-    d["termination"] = i.termination;
+  if (i.termination) {
+    d["termination"] = sim::TerminationName(*i.termination);
     d["message"] = i.message;
     d["hit"] = i.hit;
   }
@@ -100,7 +100,7 @@ PYBIND11_MODULE(_core, m) {
           d["name"] = f.scenario.name;
           d["description"] = f.scenario.description;
           d["path"] = f.scenario.source_path;
-          d["policy"] = f.scenario.policy.type;
+          d["policy"] = f.scenario.policy.type();
           d["sensor"] = f.scenario.sensor.source;
           d["runs"] = f.campaign.total_runs();
           d["cells"] = f.campaign.cells();
@@ -307,7 +307,7 @@ PYBIND11_MODULE(_core, m) {
         for (int i = 0; i < n; ++i) {
           t.mutable_data()[i] = infos[i].t_s;
           miss.mutable_data()[i] = infos[i].miss_distance_m;
-          if (!infos[i].termination.empty()) ended.append(py::make_tuple(i, InfoDict(infos[i])));
+          if (infos[i].termination) ended.append(py::make_tuple(i, InfoDict(infos[i])));
         }
         return py::make_tuple(obs, rewards, terminated, truncated, final_obs, t, miss, ended);
       });

@@ -196,14 +196,7 @@ bool SetField(Scenario* s, const std::string& path, double value) {
   }
   if (segs.size() > 2 && segs[0].key == "policy" && segs[1].key == "params" && segs[0].index < 0 && segs[1].index < 0) {
     PathSetter in(segs, 2, value, s->source_path);
-    const std::string& t = s->policy.type;
-    if (t == "paper_nn") return in.Into(&s->policy.paper_nn);
-    if (t == "ibvs") return in.Into(&s->policy.ibvs);
-    if (t == "pn") return in.Into(&s->policy.pn);
-    if (t == "pursuit") return in.Into(&s->policy.pursuit);
-    if (t == "plugin") return in.Into(&s->policy.plugin);
-    if (t == "torchscript") return in.Into(&s->policy.torchscript);
-    return false;
+    return policy::VisitPolicyParams(&s->policy.params, false, [&](auto* p) { return in.Into(p); });
   }
   return top.Into(s);
 }

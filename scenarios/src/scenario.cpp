@@ -99,8 +99,8 @@ void CheckScenario(const Scenario& s) {
   // The files the policy loads.
   const std::string dir = fs::path(s.source_path).parent_path().string();
   auto need_file = [](const std::string& key, const std::string& given, const std::string& resolved,
-                      const char* what) {
-    if (given.empty()) throw FieldError(key, std::string("missing: the ") + what);
+                      const std::string& what) {
+    if (given.empty()) throw FieldError(key, "missing: the " + what);
     std::error_code ec;
     if (!fs::is_regular_file(resolved, ec))
       throw FieldError(key, "file not found: '" + given + "'" + (given == resolved ? "" : " (looked for " + resolved + ")"));
@@ -117,21 +117,13 @@ void CheckScenario(const Scenario& s) {
       throw FieldError("sensor.detector.model", e.what());
     }
   }
-  const auto& p = s.policy;
-  if (p.type == "paper_nn") {
-    need_file("policy.params.policy_file", p.paper_nn.policy_file, policy::PaperNnPolicyPath(p.paper_nn, dir),
-              "network file (JSON)");
-    try {
-      policy::ValidatePaperNnParams(p.paper_nn);
-    } catch (const FieldError& e) {
-      throw FieldError("policy.params." + e.key(), e.reason());
-    }
-  } else if (p.type == "plugin") {
-    need_file("policy.params.path", p.plugin.path, policy::PluginLibraryPath(p.plugin, dir),
-              "plug-in's shared library (.so)");
-  } else if (p.type == "torchscript") {
-    need_file("policy.params.path", p.torchscript.path, policy::TorchScriptModulePath(p.torchscript, dir),
-              "TorchScript module (.pt)");
+  // The policy's files (the registry's table), then the checks across its params' fields.
+  for (const policy::PolicyFileRef& f : policy::PolicyFiles(s.policy.params, dir))
+    need_file("policy.params." + f.key, f.given, f.resolved, f.what);
+  try {
+    policy::ValidatePolicyParams(s.policy.params);
+  } catch (const FieldError& e) {
+    throw FieldError("policy.params." + e.key(), e.reason());
   }
 }
 
@@ -170,15 +162,13 @@ Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path) {
   if (root["policy"] && root["policy"]["params"]) {
     const YAML::Node params = root["policy"]["params"];
     const std::string key = "policy.params";
-    const std::string& t = s.policy.type;
-    if (t == "paper_nn") YamlReader::ReadStruct(path, params, key, &s.policy.paper_nn);
-    else if (t == "ibvs") YamlReader::ReadStruct(path, params, key, &s.policy.ibvs);
-    else if (t == "pn") YamlReader::ReadStruct(path, params, key, &s.policy.pn);
-    else if (t == "pursuit") YamlReader::ReadStruct(path, params, key, &s.policy.pursuit);
-    else if (t == "plugin") YamlReader::ReadStruct(path, params, key, &s.policy.plugin);
-    else if (t == "torchscript") YamlReader::ReadStruct(path, params, key, &s.policy.torchscript);
-    else throw InputError(Where(path, params) + ": key 'policy.params': policy type '" + t +
-                          "' takes no params");
+    const bool read = policy::VisitPolicyParams(&s.policy.params, false, [&](auto* p) {
+      YamlReader::ReadStruct(path, params, key, p);
+      return true;
+    });
+    if (!read)
+      throw InputError(Where(path, params) + ": key 'policy.params': policy type '" + s.policy.type() +
+                       "' takes no params");
   }
   ValidateScenario(s, root);
   return s;
@@ -194,13 +184,10 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
     const std::string k = kv.first.Scalar();
     if (k != "name" && k != "description") out[k] = kv.second;
   }
-  const std::string& t = s.policy.type;
-  if (t == "paper_nn") out["policy"]["params"] = ToYamlNode(s.policy.paper_nn);
-  else if (t == "ibvs") out["policy"]["params"] = ToYamlNode(s.policy.ibvs);
-  else if (t == "pn") out["policy"]["params"] = ToYamlNode(s.policy.pn);
-  else if (t == "pursuit") out["policy"]["params"] = ToYamlNode(s.policy.pursuit);
-  else if (t == "plugin") out["policy"]["params"] = ToYamlNode(s.policy.plugin);
-  else if (t == "torchscript") out["policy"]["params"] = ToYamlNode(s.policy.torchscript);
+  policy::VisitPolicyParams(&s.policy.params, false, [&](const auto* p) {
+    out["policy"]["params"] = ToYamlNode(*p);
+    return true;
+  });
   return "# Resolved scenario: every default written out; vehicle from " + s.vehicle_source +
          "\n" + EmitYaml(out);
 }

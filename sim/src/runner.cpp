@@ -89,7 +89,7 @@ class ClosedLoop {
         if (ts == TickStatus::kPause) return true;
         if (ts == TickStatus::kStop) return !End(stop->reason, stop->message, Time(k_), state_);
         if (k_ >= n_ticks_) {
-          Finish("completed", "", Time(k_));
+          Finish(TerminationReason::kCompleted, "", Time(k_));
           return false;
         }
         // The input grid: the next rate tick (or the end). Everything between reads the state
@@ -223,7 +223,7 @@ class ClosedLoop {
         status_ = integ_->Advance(t1_, input_, landed_ ? kInf : ground_d_, dense);
         if (status_ == AdvanceStatus::kFailure) {
           const bool finite = AllFinite(integ_->state());
-          End(finite ? "integrator_failure" : "non_finite_state", integ_->last_error(), integ_->time(),
+          End(finite ? TerminationReason::kIntegratorFailure : TerminationReason::kNonFiniteState, integ_->last_error(), integ_->time(),
               PlantState::Unpack(integ_->state()));
           return IntervalStatus::kEnded;
         }
@@ -253,7 +253,7 @@ class ClosedLoop {
         PlantState c = PlantState::Unpack(integ_->state());
         const double speed = c.v_W_mps.norm();
         if (speed > cfg_.ground.crash_speed_mps) {
-          End("ground_crash", "touched the ground at " + std::to_string(speed) + " m/s", integ_->time(), c);
+          End(TerminationReason::kGroundCrash, "touched the ground at " + std::to_string(speed) + " m/s", integ_->time(), c);
           return IntervalStatus::kEnded;
         }
         SettleOnGround(ground_d_, &c);
@@ -263,7 +263,7 @@ class ClosedLoop {
       }
     }
     if (!AllFinite(integ_->state())) {
-      End("non_finite_state", "plant state became non-finite", integ_->time(), PlantState::Unpack(integ_->state()));
+      End(TerminationReason::kNonFiniteState, "plant state became non-finite", integ_->time(), PlantState::Unpack(integ_->state()));
       return IntervalStatus::kEnded;
     }
     state_ = PlantState::Unpack(integ_->state());
@@ -286,14 +286,14 @@ class ClosedLoop {
   // The largest tilt on the input grid, as its cosine (no acos per tick).
   void NoteTilt(const PlantState& x) { min_cos_tilt_ = std::min(min_cos_tilt_, CosTilt(x.q_WB)); }
 
-  bool End(const std::string& reason, const std::string& msg, double t, const PlantState& x) {
+  bool End(TerminationReason reason, const std::string& msg, double t, const PlantState& x) {
     state_ = x;
     NoteTilt(x);
     Finish(reason, msg, t);
     return true;
   }
 
-  const RunResult& Finish(const std::string& reason, const std::string& msg, double t) {
+  const RunResult& Finish(TerminationReason reason, const std::string& msg, double t) {
     ended_ = true;
     res_.termination = reason;
     res_.message = msg;

@@ -6,7 +6,7 @@ cmake_minimum_required(VERSION 3.20)
 # Run as: cmake -DCLOSURE=<build>/link_closure -P link_deps_test.cmake
 set(forbidden "sundials|SUNDIALS|[Bb]ullet|BULLET")
 set(clean isim_base isim_control isim_image_kinematics isim_render isim_nn isim_method_core isim_method
-          isim_policy isim_policy_plugin isim_policy_torch)
+          isim_policy)
 set(failures "")
 foreach(t ${clean})
   file(STRINGS ${CLOSURE}/${t}.txt deps)
@@ -35,12 +35,11 @@ endforeach()
 # one, by the CLI or the Python package); the modules do link them (the positive control).
 set(heavy "torch|c10|[Mm][Pp][Ii]|opencv_dnn|opencv_imgcodecs|opencv_videoio|OSMESA|EGL")
 foreach(t isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
-          isim_method isim_policy isim_policy_plugin isim_policy_torch isim_scenarios isim_flight
+          isim_method isim_policy isim_scenarios isim_flight
           isim_campaign isim_perception)
   file(STRINGS ${CLOSURE}/${t}.txt deps)
   foreach(d ${deps})
-    # Our own libraries are checked by name above (isim_policy_torch is the torch-free loader).
-    if(d MATCHES "${heavy}" AND NOT d MATCHES "^isim_")
+    if(d MATCHES "${heavy}")
       list(APPEND failures "${t} links ${d} (only a run-time module may)")
     endif()
   endforeach()

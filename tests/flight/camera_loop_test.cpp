@@ -18,7 +18,7 @@ std::vector<render::SensorOutput> Track(Scenario s, const std::string& source) {
   sim::ScriptedCommands cmd(MakeScript(s));
   const sim::RunResult r = sim::RunClosedLoop(s.vehicle.params, s.vehicle.px4, s.MakeRunConfig(),
                                               s.MakeInitialState(), &cmd, {&cam}, nullptr);
-  EXPECT_EQ(r.termination, "completed") << r.message;
+  EXPECT_EQ(r.termination, sim::TerminationReason::kCompleted) << r.message;
   return cam.track();
 }
 

@@ -64,7 +64,7 @@ TEST(InterceptObserver, StraightPassMissDistanceIsTheClosedForm) {
     EXPECT_NEAR(o.offset_at_closest().dot(v.normalized()), 0.0, 1e-9);
     EXPECT_NEAR(o.offset_at_closest().norm(), d_star, 1e-9);
     ASSERT_TRUE(stop.has_value());
-    EXPECT_EQ(stop->reason, "target_passed");
+    EXPECT_EQ(stop->reason, sim::TerminationReason::kTargetPassed);
   }
 }
 
@@ -92,7 +92,7 @@ TEST(InterceptObserver, TwentyMetresPerSecondPassBetweenTwoStepsIsAHit) {
     EXPECT_GT(((p0 + v * t) - c).norm(), 0.45) << "a sample is within reach at t=" << t;
   const auto stop = Fly(&o, p0, v, 0.1, 3.0);
   ASSERT_TRUE(stop.has_value());
-  EXPECT_EQ(stop->reason, "hit");
+  EXPECT_EQ(stop->reason, sim::TerminationReason::kHit);
   EXPECT_TRUE(o.hit());
   EXPECT_NEAR(o.miss_distance_m(), 0.2, 1e-9);       // perpendicular distance of the line
   EXPECT_NEAR(o.time_to_closest_s(), 41.0 / 20.0, 1e-9);
@@ -128,7 +128,7 @@ TEST(InterceptFlight, PoleOnTheWayIsACollision) {
   s.scene.distractors = {pole};
   InterceptSummary icpt;
   const sim::RunResult r = FlyScenario(s, nullptr, &icpt, 1);
-  EXPECT_EQ(r.termination, "collision");
+  EXPECT_EQ(r.termination, sim::TerminationReason::kCollision);
   EXPECT_NE(r.message.find("scene.distractors[0] (pole)"), std::string::npos) << r.message;
   EXPECT_FALSE(icpt.hit);
   // It happened near the pole: about 20 m along the approach.

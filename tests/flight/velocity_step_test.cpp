@@ -35,7 +35,7 @@ TrajectoryRecorder* VelocityStep::rec_ = nullptr;
 sim::RunResult* VelocityStep::result_ = nullptr;
 
 TEST_F(VelocityStep, CompletesAndReachesFifteenMetresPerSecond) {
-  ASSERT_EQ(result_->termination, "completed") << result_->message;
+  ASSERT_EQ(result_->termination, sim::TerminationReason::kCompleted) << result_->message;
   // From 8 s after the step until the yaw step: forward speed 15 +- 0.3 m/s.
   double vmin = 1e9, vmax = -1e9;
   for (const auto& s : S())

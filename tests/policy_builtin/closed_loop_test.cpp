@@ -16,11 +16,11 @@ TEST_P(ClosedLoop, HitsTheStaticBalloonAtSpeed) {
   Scenario s = LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml");
   ASSERT_EQ(s.sensor.source, "oracle");
   ASSERT_EQ(s.target.position_ned_m - s.initial.position_ned_m, Eigen::Vector3d(40, 5, -3));
-  s.policy.type = GetParam();
+  s.policy.params = policy::DefaultPolicyParams(GetParam());
   InterceptSummary icpt;
   const sim::RunResult r = FlyScenario(s, nullptr, &icpt, 1);
   ASSERT_TRUE(icpt.measured);
-  EXPECT_EQ(r.termination, "hit") << r.message;
+  EXPECT_EQ(r.termination, sim::TerminationReason::kHit) << r.message;
   EXPECT_LT(icpt.miss_distance_m, s.target.radius_m + s.vehicle.params.collision_radius_m);
   EXPECT_GE(icpt.speed_at_closest_mps, 14.0);
   RecordProperty("miss_distance_m", std::to_string(icpt.miss_distance_m));
@@ -30,10 +30,10 @@ INSTANTIATE_TEST_SUITE_P(Policies, ClosedLoop, ::testing::Values("paper_nn", "ib
 
 TEST(ClosedLoopErrors, ExcessiveActionIsAPolicyError) {
   Scenario s = LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml");
-  s.policy.type = "pursuit";
+  s.policy.params = policy::PursuitParams{};
   s.policy.max_speed_mps = 5.0;  // pursuit asks for up to 15 m/s
   const sim::RunResult r = FlyScenario(s, nullptr, nullptr, 1);
-  EXPECT_EQ(r.termination, "policy_error");
+  EXPECT_EQ(r.termination, sim::TerminationReason::kPolicyError);
   EXPECT_NE(r.message.find("exceeded the limits"), std::string::npos) << r.message;
 }
 

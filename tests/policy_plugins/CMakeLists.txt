@@ -1,4 +1,4 @@
-# Tests of the policy plug-ins (policy/CMakeLists.txt: isim_policy_plugin, isim_policy_torch).
+# Tests of the policy plug-ins (policy/CMakeLists.txt: isim_policy's loaders, the isim_torch module).
 #   test_policy_plugins      - shared-library plug-ins: example plug-in actions, loader errors.
 #                              No LibTorch.
 #   test_policy_torchscript  - TorchScript policies, cross-checked against the example plug-in.
@@ -24,13 +24,13 @@ set(_isim_plugin_defs
   ISIM_PROBE_PLUGIN="$<TARGET_FILE:isim_test_plugin_probe>")
 
 add_executable(test_policy_plugins plugin_test.cpp)
-target_link_libraries(test_policy_plugins PRIVATE isim_policy_plugin GTest::gtest_main)
+target_link_libraries(test_policy_plugins PRIVATE isim_policy GTest::gtest_main)
 target_compile_definitions(test_policy_plugins PRIVATE ${_isim_plugin_defs})
 add_dependencies(test_policy_plugins isim_example_plugin ${_isim_test_plugins})
 gtest_discover_tests(test_policy_plugins PROPERTIES LABELS unit)
 
 add_executable(test_policy_torchscript torchscript_test.cpp)
-target_link_libraries(test_policy_torchscript PRIVATE isim_policy_torch isim_policy_plugin torch
+target_link_libraries(test_policy_torchscript PRIVATE isim_policy torch
                                                       GTest::gtest_main)
 get_target_property(_isim_torch_inc torch INTERFACE_INCLUDE_DIRECTORIES)
 if(_isim_torch_inc)
@@ -43,7 +43,7 @@ gtest_discover_tests(test_policy_torchscript PROPERTIES LABELS unit DISCOVERY_TI
 # Benchmark (not registered with ctest): bin/bench_policy_plugins.
 if(TARGET benchmark::benchmark)
   add_executable(bench_policy_plugins bench_plugins.cpp)
-  target_link_libraries(bench_policy_plugins PRIVATE isim_policy_torch isim_policy_plugin torch
+  target_link_libraries(bench_policy_plugins PRIVATE isim_policy torch
                                                      benchmark::benchmark)
   if(_isim_torch_inc)
     target_include_directories(bench_policy_plugins SYSTEM PRIVATE ${_isim_torch_inc})

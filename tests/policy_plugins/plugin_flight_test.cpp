@@ -20,40 +20,36 @@ Scenario Paper() {
 void ExpectHit(const Scenario& s) {
   InterceptSummary icpt;
   const sim::RunResult r = FlyScenario(s, nullptr, &icpt, 3);
-  EXPECT_EQ(r.termination, "hit") << r.message;
+  EXPECT_EQ(r.termination, sim::TerminationReason::kHit) << r.message;
   EXPECT_LT(icpt.miss_distance_m, s.target.radius_m + s.vehicle.params.collision_radius_m);
   EXPECT_GE(icpt.speed_at_closest_mps, 14.0);
 }
 
 TEST(PluginFlight, SharedLibraryPluginHitsTheBalloon) {
   Scenario s = Paper();
-  s.policy.type = "plugin";
-  s.policy.plugin.path = ISIM_EXAMPLE_PLUGIN;
-  s.policy.plugin.config = "k=0.002";
+  s.policy.params = policy::PluginParams{ISIM_EXAMPLE_PLUGIN, "k=0.002"};
   ExpectHit(s);
 }
 
 TEST(PluginFlight, TorchScriptModuleHitsTheBalloon) {
   Scenario s = Paper();
-  s.policy.type = "torchscript";
-  s.policy.torchscript.path = policy::testing::SaveTinyPursuit(::testing::TempDir() + "/tiny_pursuit.pt");
+  policy::TorchScriptParams ts;
+  ts.path = policy::testing::SaveTinyPursuit(::testing::TempDir() + "/tiny_pursuit.pt");
+  s.policy.params = ts;
   ExpectHit(s);
 }
 
 TEST(PluginFlight, ThrowingPluginEndsTheRunWithPolicyError) {
   Scenario s = Paper();
-  s.policy.type = "plugin";
-  s.policy.plugin.path = ISIM_EXAMPLE_PLUGIN;
-  s.policy.plugin.config = "throw=5";
+  s.policy.params = policy::PluginParams{ISIM_EXAMPLE_PLUGIN, "throw=5"};
   const sim::RunResult r = FlyScenario(s, nullptr, nullptr, 3);
-  EXPECT_EQ(r.termination, "policy_error");
+  EXPECT_EQ(r.termination, sim::TerminationReason::kPolicyError);
   EXPECT_FALSE(r.message.empty());
 }
 
 TEST(PluginFlight, BadPluginPathIsInputErrorNamingIt) {
   Scenario s = Paper();
-  s.policy.type = "plugin";
-  s.policy.plugin.path = "no_such_plugin.so";
+  s.policy.params = policy::PluginParams{"no_such_plugin.so", ""};
   try {
     FlyScenario(s, nullptr, nullptr, 3);
     FAIL() << "no error";

@@ -88,7 +88,7 @@ class SuccessRate : public ::testing::TestWithParam<Case> {};
 // 15.48 m/s. The floor 0.95 lets ~5 % of the runs change outcome.
 TEST_P(SuccessRate, PaperBalloonCampaign) {
   const Case c = GetParam();
-  const Figures f = Campaign("paper_balloon_15ms.yaml", c.runs, [&](Scenario* s) { s->policy.type = c.policy; });
+  const Figures f = Campaign("paper_balloon_15ms.yaml", c.runs, [&](Scenario* s) { s->policy.params = policy::DefaultPolicyParams(c.policy); });
   EXPECT_GE(f.rate(), c.min_success) << c.policy;
   EXPECT_LE(f.median_miss_m, c.max_median_miss_m) << c.policy;
   EXPECT_GE(f.slowest_hit_mps, 14.5) << c.policy;

@@ -1,4 +1,5 @@
 // The multi-rate closed loop: scheduling, determinism, ground handling, CVODE vs RK4.
+#include <set>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -60,7 +61,7 @@ TEST(Runner, HoverHoldsStill) {
   cfg.duration_s = 5.0;
   ScriptedCommands cmd({});
   const RunResult r = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -10}, 0.5), &cmd, {}, nullptr);
-  EXPECT_EQ(r.termination, "completed");
+  EXPECT_EQ(r.termination, sim::TerminationReason::kCompleted);
   EXPECT_LT((r.final_state.p_W_m - Eigen::Vector3d(0, 0, -10)).norm(), 0.05);
   EXPECT_LT(r.max_tilt_rad, 1e-3);
 }
@@ -76,7 +77,7 @@ std::vector<TrajectorySample> Aggressive(const IntegratorConfig& integrator, Run
   ScriptedCommands cmd({{0.0, {10, 0, 0}, 1.0}, {1.5, {-5, 8, -2}, -1.5}, {3.0, {0, -10, 1}, 2.0}});
   Recorder rec;
   const RunResult r = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -30}, 0), &cmd, observers, &rec);
-  EXPECT_EQ(r.termination, "completed") << r.message;
+  EXPECT_EQ(r.termination, sim::TerminationReason::kCompleted) << r.message;
   if (result) *result = r;
   return rec.samples;
 }
@@ -161,7 +162,7 @@ TEST(Runner, ObserversCheckTheIntervalBeforeAStopBetweenRateTicks) {
   class StopAt final : public CommandSource {
    public:
     control::OffboardSetpoint Command(const TickContext& ctx, std::optional<Termination>* stop) override {
-      if (ctx.t_s > 0.51) *stop = Termination{"policy_error", "stop"};
+      if (ctx.t_s > 0.51) *stop = Termination{TerminationReason::kPolicyError, "stop"};
       return control::OffboardSetpoint{};
     }
   };
@@ -171,7 +172,7 @@ TEST(Runner, ObserversCheckTheIntervalBeforeAStopBetweenRateTicks) {
     int rate_hz() const override { return 1; }
     std::optional<Termination> Tick(const TickContext&) override { return std::nullopt; }
     std::optional<Termination> AfterInterval(double, const PlantState&, double t1, const PlantState&) override {
-      if (t1 >= 0.533) return Termination{"hit", "contact"};
+      if (t1 >= 0.533) return Termination{TerminationReason::kHit, "contact"};
       return std::nullopt;
     }
   };
@@ -181,11 +182,11 @@ TEST(Runner, ObserversCheckTheIntervalBeforeAStopBetweenRateTicks) {
   StopAt stop;
   ContactAt contact;
   const RunResult r = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -10}, 0), &stop, {&contact}, nullptr);
-  EXPECT_EQ(r.termination, "hit") << r.message;
+  EXPECT_EQ(r.termination, sim::TerminationReason::kHit) << r.message;
   EXPECT_DOUBLE_EQ(r.t_end_s, 16.0 / 30.0);
   // Without the contact, the stop is the command source's, at the same tick.
   const RunResult r2 = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -10}, 0), &stop, {}, nullptr);
-  EXPECT_EQ(r2.termination, "policy_error");
+  EXPECT_EQ(r2.termination, sim::TerminationReason::kPolicyError);
   EXPECT_DOUBLE_EQ(r2.t_end_s, 16.0 / 30.0);
 }
 
@@ -258,7 +259,7 @@ TEST(Runner, FastGroundContactIsACrash) {
   control::Px4Params px4 = PaperPx4();
   px4.MPC_Z_VEL_MAX_DN = 10;
   const RunResult r = RunClosedLoop(v, px4, cfg, x0, &dive, {}, nullptr);
-  EXPECT_EQ(r.termination, "ground_crash") << r.message;
+  EXPECT_EQ(r.termination, sim::TerminationReason::kGroundCrash) << r.message;
   EXPECT_NEAR(r.final_state.p_W_m.z(), 0.0, 1e-3);
   EXPECT_LT(r.t_end_s, 10.0);
 }
@@ -270,9 +271,33 @@ TEST(Runner, SlowDescentLandsAndStays) {
   ScriptedCommands cmd({{0.0, {0, 0, 1.0}, 0.0}});  // descend at 1 m/s from 5 m
   Recorder rec;
   const RunResult r = RunClosedLoop(v, PaperPx4(), cfg, HoverState(v, {0, 0, -5}, 0), &cmd, {}, &rec);
-  EXPECT_EQ(r.termination, "completed") << r.message;
+  EXPECT_EQ(r.termination, sim::TerminationReason::kCompleted) << r.message;
   EXPECT_TRUE(rec.samples.back().landed);
   for (const auto& s : rec.samples) EXPECT_LE(s.state.p_W_m.z(), 1e-9);  // never below ground
+}
+
+}  // namespace
+}  // namespace isim::sim
+
+namespace isim::sim {
+namespace {
+
+// The termination reasons' one name table: every reason has its own name and reads back from it,
+// and the two classes are the documented ones.
+TEST(TerminationReason, NamesAreUniqueAndReadBackAndTheClassesAreTheDocumentedOnes) {
+  std::set<std::string> names;
+  for (int i = 0; i <= static_cast<int>(TerminationReason::kRunError); ++i) {
+    const auto r = static_cast<TerminationReason>(i);
+    const std::string& name = TerminationName(r);
+    EXPECT_TRUE(names.insert(name).second) << name;
+    EXPECT_EQ(ParseTerminationReason(name), r) << name;
+    const bool run_error = name == "run_error" || name == "integrator_failure" || name == "non_finite_state";
+    EXPECT_EQ(IsRunError(r), run_error) << name;
+    EXPECT_EQ(IsTruncation(r), run_error || name == "completed") << name;
+  }
+  EXPECT_EQ(names.size(), 10u);
+  EXPECT_EQ(ParseTerminationReason("hitt"), std::nullopt);
+  EXPECT_EQ(ParseTerminationReason(""), std::nullopt);
 }
 
 }  // namespace

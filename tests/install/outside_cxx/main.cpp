@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     std::cout << "name " << s.name << "\n" << "data_dir " << isim::DataDir() << "\n";
     isim::flight::InterceptSummary icpt;
     const isim::sim::RunResult r = isim::flight::FlyScenario(s, nullptr, &icpt, 1);
-    std::cout << "termination " << r.termination << "\n"
+    std::cout << "termination " << isim::sim::TerminationName(r.termination) << "\n"
               << "miss_distance_m " << icpt.miss_distance_m << "\n";
     return icpt.measured && std::isfinite(icpt.miss_distance_m) ? 0 : 1;
   } catch (const std::exception& e) {

@@ -17,7 +17,7 @@ using scenarios::Scenario;
 // What one run produced (one row of runs.csv).
 struct RunRecord {
   RunSpec spec;
-  std::string termination;
+  sim::TerminationReason termination = sim::TerminationReason::kCompleted;
   std::string message;
   flight::InterceptSummary intercept;
   double t_end_s = 0.0;
@@ -27,12 +27,5 @@ struct RunRecord {
 
 // Flies one run of the campaign; `with_trace` also records its policy trace.
 RunRecord FlyRun(const Scenario& base, const CampaignSpec& c, const RunSpec& r, bool with_trace = false);
-
-// Terminations that say the run could not be evaluated (the harness failed, not the policy):
-// run_error (the run's sampled scenario is invalid, its set-up or a sensor threw, or the process
-// died during it), integrator_failure and non_finite_state. They are not misses: the success
-// rate is over the other runs (policy_error, a policy that threw or returned NaN, is the
-// policy's own failure and counts as a miss).
-bool IsRunError(const std::string& termination);
 
 }  // namespace isim::campaign

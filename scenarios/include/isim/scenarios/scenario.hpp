@@ -11,9 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "isim/control/px4_params.hpp"
-#include "isim/policy/builtin.hpp"
-#include "isim/policy/plugin_policy.hpp"
-#include "isim/policy/torchscript_policy.hpp"
+#include "isim/policy/registry.hpp"
 #include "isim/render/camera.hpp"
 #include "isim/render/scene.hpp"
 #include "isim/render/sensor.hpp"
@@ -139,7 +137,9 @@ struct PolicyLostConfig {
 
 // The onboard policy. type "none" flies the scripted `commands:` instead.
 struct PolicyConfig {
-  std::string type = "none";
+  // The kind (policy.type, isim/policy/registry.hpp) and its `params:` (only that kind's are
+  // read and written).
+  policy::PolicyParams params;
   double start_s = 1.0;             // hover until then, then enter interception
   double forward_speed_mps = 15.0;  // final commanded speed along the gimbal z axis
   double ramp_s = 3.0;              // linear ramp from 0 to forward_speed_mps
@@ -147,17 +147,18 @@ struct PolicyConfig {
   double max_yaw_rate_degps = 200.0;// likewise for |ω_y|
   PolicyDistanceConfig distance;
   PolicyLostConfig lost;
-  // The `params:` of the chosen type (only that one is read and written).
-  policy::PaperNnParams paper_nn;
-  policy::IbvsParams ibvs;
-  policy::PnParams pn;
-  policy::PursuitParams pursuit;
-  policy::PluginParams plugin;            // type "plugin": a shared library (C ABI)
-  policy::TorchScriptParams torchscript;  // type "torchscript": a TorchScript module
+
+  // policy.type: the kind's name.
+  const std::string& type() const { return policy::PolicyKindName(params); }
+  bool present() const { return policy::HasPolicy(params); }
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->VisitChoice("type", &type, {"none", "paper_nn", "ibvs", "pn", "pursuit", "plugin", "torchscript"});
+    // Reading a type sets the params to that kind's defaults (LoadScenarioFromNode then reads
+    // policy.params into them); writing writes the kind's name.
+    std::string kind = type();
+    a->VisitChoice("type", &kind, policy::PolicyKindNames());
+    if (kind != type()) params = policy::DefaultPolicyParams(kind);
     a->Visit("start_s", &start_s, Bounds::NonNegative());
     a->Visit("forward_speed_mps", &forward_speed_mps, Bounds::Closed(0, 30));
     a->Visit("ramp_s", &ramp_s, Bounds::NonNegative());

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "isim/sim/termination.hpp"
 #include "isim/control/px4_cascade.hpp"
 #include "isim/sim/integrator.hpp"
 #include "isim/sim/plant.hpp"
@@ -74,7 +75,7 @@ struct TickContext {
 
 // A reason to end the run early, raised by an observer or the command source.
 struct Termination {
-  std::string reason;   // e.g. "hit", "target_passed", "policy_error"
+  TerminationReason reason = TerminationReason::kCompleted;
   std::string message;  // human-readable detail
 };
 
@@ -124,7 +125,7 @@ class TrajectorySink {
 };
 
 struct RunResult {
-  std::string termination = "completed";  // completed | ground_crash | integrator_failure | ...
+  TerminationReason termination = TerminationReason::kCompleted;
   std::string message;
   double t_end_s = 0.0;
   PlantState final_state;
