@@ -9,6 +9,7 @@
 
 #include "isim/sim/integrator.hpp"
 #include "isim/sim/plant.hpp"
+#include "start_integrator.hpp"
 
 namespace isim::sim {
 namespace {
@@ -31,13 +32,10 @@ std::array<double, 4> Command(const VehicleParams& p, int tick) {
 std::vector<PlantState> Fly(const IntegratorConfig& cfg, const VehicleParams& p, double duration,
                             int dense_per_tick = 0, std::vector<double>* dense_t = nullptr,
                             std::vector<PlantState>* dense_x = nullptr) {
-  auto integ = MakeIntegrator(cfg, p, kTick);
-  PlantState s = PlantState();
+  PlantState s;
   s.p_W_m = {0, 0, -50};
   s.rotor.fill(p.HoverCommand());
-  double x[kStateSize];
-  s.Pack(x);
-  integ->Reset(0, x);
+  auto integ = StartFrom(MakeIntegrator(cfg, p, kTick), s);
   PlantInput in;
   std::vector<PlantState> out{s};
   const int n = static_cast<int>(std::lround(duration * 800));
@@ -53,7 +51,7 @@ std::vector<PlantState> Fly(const IntegratorConfig& cfg, const VehicleParams& p,
       dense_t->push_back(t_in[i]);
       dense_x->push_back(PlantState::Unpack(x_in.data() + i * kStateSize));
     }
-    out.push_back(PlantState::Unpack(integ->state()));
+    out.push_back(StateOf(*integ));
   }
   return out;
 }
@@ -153,13 +151,10 @@ TEST(Integrators, RotorStatesFollowTheExactFirstOrderResponse) {
   for (const std::string type : {"rk4", "cvode"}) {
     IntegratorConfig cfg;
     cfg.type = type;
-    auto integ = MakeIntegrator(cfg, p, kTick);
     PlantState s;
     s.p_W_m = {0, 0, -100};
     s.rotor = {0.1, 0.2, 0.3, 0.4};
-    double x[kStateSize];
-    s.Pack(x);
-    integ->Reset(0, x);
+    auto integ = StartFrom(MakeIntegrator(cfg, p, kTick), s);
     PlantInput in;
     in.u = {0.5, 0.5, 0.5, 0.5};
     const double tau = p.rotor_time_constant_s;
@@ -184,12 +179,9 @@ TEST(Integrators, CvodeErrorIsReportedNotThrown) {
   IntegratorConfig cfg;
   cfg.type = "cvode";
   cfg.max_num_steps = 1;
-  auto integ = MakeIntegrator(cfg, p);
   PlantState s;
   s.p_W_m = {0, 0, -50};
-  double x[kStateSize];
-  s.Pack(x);
-  integ->Reset(0, x);
+  auto integ = StartFrom(MakeIntegrator(cfg, p), s);
   PlantInput in;
   in.u.fill(1.0);
   EXPECT_EQ(integ->Advance(10.0, in, kInf), AdvanceStatus::kFailure);

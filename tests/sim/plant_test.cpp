@@ -5,6 +5,7 @@
 
 #include "isim/sim/integrator.hpp"
 #include "isim/sim/plant.hpp"
+#include "start_integrator.hpp"
 
 namespace isim::sim {
 namespace {
@@ -37,12 +38,9 @@ TEST(Plant, HoverIsEquilibrium) {
 
   // Held for 5 s by CVODE, the attitude stays put and the vehicle does not move.
   IntegratorConfig cfg;
-  auto integ = MakeIntegrator(cfg, p);
-  double x[kStateSize];
-  s.Pack(x);
-  integ->Reset(0, x);
+  auto integ = StartFrom(MakeIntegrator(cfg, p), s);
   ASSERT_EQ(integ->Advance(5.0, in, kInf), AdvanceStatus::kOk);
-  const PlantState e = PlantState::Unpack(integ->state());
+  const PlantState e = StateOf(*integ);
   EXPECT_LT(e.q_WB.angularDistance(s.q_WB), 1e-9);
   EXPECT_LT((e.p_W_m - s.p_W_m).norm(), 1e-6);
   EXPECT_LT(e.w_B_radps.norm(), 1e-9);
@@ -62,12 +60,9 @@ TEST(Plant, FreeFallMatchesGravity) {
   EXPECT_NEAR(xd[kVel + 2], p.gravity_mps2, 1e-12);
 
   IntegratorConfig cfg;
-  auto integ = MakeIntegrator(cfg, p);
-  double x[kStateSize];
-  s.Pack(x);
-  integ->Reset(0, x);
+  auto integ = StartFrom(MakeIntegrator(cfg, p), s);
   ASSERT_EQ(integ->Advance(2.0, in, kInf), AdvanceStatus::kOk);
-  const PlantState e = PlantState::Unpack(integ->state());
+  const PlantState e = StateOf(*integ);
   EXPECT_NEAR(e.v_W_mps.z(), p.gravity_mps2 * 2.0, 1e-6);
   EXPECT_NEAR(e.p_W_m.z(), -100 + 0.5 * p.gravity_mps2 * 4.0, 1e-6);
 }
@@ -81,10 +76,7 @@ TEST(Plant, FreeFallStopsAtGroundContact) {
   for (const char* type : {"cvode", "rk4"}) {
     IntegratorConfig cfg;
     cfg.type = type;
-    auto integ = MakeIntegrator(cfg, p);
-    double x[kStateSize];
-    s.Pack(x);
-    integ->Reset(0, x);
+    auto integ = StartFrom(MakeIntegrator(cfg, p), s);
     ASSERT_EQ(integ->Advance(3.0, PlantInput{}, 0.0), AdvanceStatus::kGroundContact) << type;
     // Contact time of a 5 m drop: sqrt(2 h / g).
     EXPECT_NEAR(integ->time(), std::sqrt(2 * 5.0 / p.gravity_mps2), 1e-4) << type;
@@ -140,16 +132,13 @@ TEST(Plant, RotorStepReaches63PercentAtTimeConstant) {
   for (const char* type : {"cvode", "rk4"}) {
     IntegratorConfig cfg;
     cfg.type = type;
-    auto integ = MakeIntegrator(cfg, p);
     PlantState s;
     s.p_W_m = {0, 0, -1000};
-    double x[kStateSize];
-    s.Pack(x);
-    integ->Reset(0, x);
+    auto integ = StartFrom(MakeIntegrator(cfg, p), s);
     PlantInput in;
     in.u.fill(1.0);
     ASSERT_EQ(integ->Advance(p.rotor_time_constant_s, in, kInf), AdvanceStatus::kOk);
-    const PlantState e = PlantState::Unpack(integ->state());
+    const PlantState e = StateOf(*integ);
     const Wrench w = ComputeWrench(p, e, in);
     const double thrust = -(e.q_WB.conjugate() * (w.force_W_N - Eigen::Vector3d(0, 0, p.mass_kg * p.gravity_mps2))).z();
     const double final_thrust = 4 * p.rotor_thrust_max_N;
