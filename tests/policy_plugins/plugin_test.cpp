@@ -11,6 +11,7 @@
 #include "isim/policy/plugin_policy.hpp"
 #include "isim/base/errors.hpp"
 #include "../support/message_of.hpp"
+#include "numbered_observation.hpp"
 
 namespace isim::policy {
 namespace {
@@ -168,43 +169,30 @@ TEST(PluginLoader, ObservationReachesThePlugin) {
 }
 
 TEST(PluginAbi, CMirrorHoldsEveryField) {
-  Observation o;
-  o.t_s = 1.5;
-  o.target_valid = true;
-  o.target_age_s = std::numeric_limits<double>::infinity();
-  o.p_bar = {0.1, -0.2};
-  o.p_px = {64, -128};
-  o.box_size_px = {30, 31};
-  o.focal_px = 640;
-  o.q_WB = Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5);
-  o.yaw_rad = 0.7;
-  o.v_W_mps = {1, 2, 3};
-  o.v_G_mps = {4, 5, 6};
-  o.w_B_radps = {7, 8, 9};
-  o.forward_speed_cmd_mps = 15;
-  o.c_z_source = DistanceSource::kFixed;
+  const Observation o = testing::NumberedObservation(DistanceSource::kFixed);
+  ASSERT_TRUE(std::isinf(o.target_age_s));
   const isim_observation c = ToC(o);
-  EXPECT_EQ(c.t_s, 1.5);
+  EXPECT_EQ(c.t_s, 1);
   EXPECT_EQ(c.target_valid, 1);
   EXPECT_TRUE(std::isinf(c.target_age_s));
-  EXPECT_EQ(c.p_bar[0], 0.1);
-  EXPECT_EQ(c.p_bar[1], -0.2);
-  EXPECT_EQ(c.p_px[0], 64);
-  EXPECT_EQ(c.p_px[1], -128);
-  EXPECT_EQ(c.box_size_px[0], 30);
-  EXPECT_EQ(c.box_size_px[1], 31);
-  EXPECT_EQ(c.focal_px, 640);
-  EXPECT_EQ(c.q_WB[0], 0.5);
-  EXPECT_EQ(c.q_WB[1], 0.5);
-  EXPECT_EQ(c.q_WB[2], -0.5);
-  EXPECT_EQ(c.q_WB[3], 0.5);
-  EXPECT_EQ(c.yaw_rad, 0.7);
+  EXPECT_EQ(c.p_bar[0], 2);
+  EXPECT_EQ(c.p_bar[1], 3);
+  EXPECT_EQ(c.p_px[0], 4);
+  EXPECT_EQ(c.p_px[1], 5);
+  EXPECT_EQ(c.box_size_px[0], 6);
+  EXPECT_EQ(c.box_size_px[1], 7);
+  EXPECT_EQ(c.focal_px, 8);
+  EXPECT_EQ(c.q_WB[0], 9);
+  EXPECT_EQ(c.q_WB[1], 10);
+  EXPECT_EQ(c.q_WB[2], 11);
+  EXPECT_EQ(c.q_WB[3], 12);
+  EXPECT_EQ(c.yaw_rad, 13);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(c.v_W_mps[i], 1 + i);
-    EXPECT_EQ(c.v_G_mps[i], 4 + i);
-    EXPECT_EQ(c.w_B_radps[i], 7 + i);
+    EXPECT_EQ(c.v_W_mps[i], 14 + i);
+    EXPECT_EQ(c.v_G_mps[i], 17 + i);
+    EXPECT_EQ(c.w_B_radps[i], 20 + i);
   }
-  EXPECT_EQ(c.forward_speed_cmd_mps, 15);
+  EXPECT_EQ(c.forward_speed_cmd_mps, 23);
   EXPECT_TRUE(std::isnan(c.c_z_m));
   EXPECT_EQ(c.c_z_source, ISIM_CZ_SOURCE_FIXED);
   isim_action ca{{1, 2, 3}, 4};

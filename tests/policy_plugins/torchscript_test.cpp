@@ -13,6 +13,7 @@
 #include "isim/policy/torchscript_policy.hpp"
 #include "isim/base/errors.hpp"
 #include "../support/message_of.hpp"
+#include "numbered_observation.hpp"
 #include "tiny_modules.hpp"
 
 namespace isim::policy {
@@ -49,20 +50,7 @@ Observation RandomObservation(std::mt19937_64* rng) {
 using isim::testing::MessageOf;
 
 TEST(ObservationVector, LayoutAndNonFiniteReplacements) {
-  Observation o;
-  o.t_s = 1;
-  o.target_valid = true;
-  o.p_bar = {2, 3};
-  o.p_px = {4, 5};
-  o.box_size_px = {6, 7};
-  o.focal_px = 8;
-  o.q_WB = Eigen::Quaterniond(9, 10, 11, 12);  // not normalised: only the layout is checked
-  o.yaw_rad = 13;
-  o.v_W_mps = {14, 15, 16};
-  o.v_G_mps = {17, 18, 19};
-  o.w_B_radps = {20, 21, 22};
-  o.forward_speed_cmd_mps = 23;
-  o.c_z_source = DistanceSource::kBoxSize;
+  Observation o = testing::NumberedObservation(DistanceSource::kBoxSize);
   const std::vector<double> x = ObservationVector(o);
   ASSERT_EQ(x.size(), static_cast<size_t>(kObservationVectorSize));
   const std::vector<double> want = {1, 1, -1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12,
