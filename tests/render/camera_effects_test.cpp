@@ -57,10 +57,24 @@ Eigen::Vector2d Centroid(const cv::Mat& f) {
   return {su / s, sv / s};
 }
 
-// Blue of the sky and of the balloon in the null back-end's clean frame of `s`.
-std::pair<double, double> SkyAndBalloonBlue(Renderer* r, const CameraConfig& cam, const WorldSample& s) {
+// The back-end's clean frame of `s` (no camera effects).
+cv::Mat CleanFrame(Renderer* r, const CameraConfig& cam, const WorldSample& s) {
   cv::Mat clean;
   r->RenderBgra(SceneStateOf(s), StrapdownPose(cam, s.q_WB, s.p_WB_W), &clean);
+  return clean;
+}
+
+// The frame of `s` through a camera with effects `fx` (no noise generator).
+cv::Mat EffectsFrame(Renderer* r, const CameraConfig& cam, const CameraEffectsConfig& fx, const WorldSample& s) {
+  EffectsCamera camera(cam, fx);
+  cv::Mat frame;
+  camera.Render(r, s, nullptr, &frame);
+  return frame;
+}
+
+// Blue of the sky and of the balloon in the null back-end's clean frame of `s`.
+std::pair<double, double> SkyAndBalloonBlue(Renderer* r, const CameraConfig& cam, const WorldSample& s) {
+  const cv::Mat clean = CleanFrame(r, cam, s);
   const SphereImage img = ProjectSphere(IntrinsicsOf(cam), StrapdownPose(cam, s.q_WB, s.p_WB_W),
                                         s.p_WT_W, s.target_radius_m);
   const cv::Vec4b sky = clean.at<cv::Vec4b>(0, 0);
@@ -91,9 +105,7 @@ TEST(MotionBlur, StreakLengthIsImageSpeedTimesExposurePlusBlobWidth) {
   CameraEffectsConfig fx;
   fx.motion_blur.exposure_s = 0.05;
   fx.motion_blur.subframes = 64;
-  EffectsCamera camera(cam, fx);
-  cv::Mat frame;
-  camera.Render(renderer.get(), s, nullptr, &frame);
+  const cv::Mat frame = EffectsFrame(renderer.get(), cam, fx, s);
   const auto [sky, ball] = SkyAndBalloonBlue(renderer.get(), cam, s);
   const cv::Mat f = Coverage(frame, sky, ball);
 
@@ -127,11 +139,8 @@ TEST(MotionBlur, ZeroExposureIsTheCleanRenderByteForByte) {
   CameraEffectsConfig fx;
   fx.motion_blur.exposure_s = 0.0;
   fx.motion_blur.subframes = 16;
-  EffectsCamera camera(cam, fx);
-  cv::Mat frame, clean;
-  camera.Render(renderer.get(), s, nullptr, &frame);
-  renderer->RenderBgra(SceneStateOf(s), StrapdownPose(cam, s.q_WB, s.p_WB_W), &clean);
-  EXPECT_TRUE(Identical(frame, clean));
+  const cv::Mat frame = EffectsFrame(renderer.get(), cam, fx, s);
+  EXPECT_TRUE(Identical(frame, CleanFrame(renderer.get(), cam, s)));
 }
 
 // Chord midpoint (u) of the balloon pixels in one row: the ellipse centre's u at that row's time.
@@ -155,9 +164,7 @@ TEST(RollingShutter, MovingBalloonIsShearedByImageSpeedTimesRowDelay) {
   CameraEffectsConfig fx;
   fx.rolling_shutter.readout_s = 0.05;
   fx.rolling_shutter.bands = 48;  // 15 rows a band
-  EffectsCamera camera(cam, fx);
-  cv::Mat frame;
-  camera.Render(renderer.get(), s, nullptr, &frame);
+  const cv::Mat frame = EffectsFrame(renderer.get(), cam, fx, s);
   const auto [sky, ball] = SkyAndBalloonBlue(renderer.get(), cam, s);
   const cv::Mat f = Coverage(frame, sky, ball);
 
@@ -188,11 +195,8 @@ TEST(RollingShutter, StillWorldIsNotSheared) {
   const WorldSample s = SidewaysPass(0.0, 10.0, 2.0);
   CameraEffectsConfig fx;
   fx.rolling_shutter.readout_s = 0.05;
-  EffectsCamera camera(cam, fx);
-  cv::Mat frame, clean;
-  camera.Render(renderer.get(), s, nullptr, &frame);
-  renderer->RenderBgra(SceneStateOf(s), StrapdownPose(cam, s.q_WB, s.p_WB_W), &clean);
-  EXPECT_TRUE(Identical(frame, clean));
+  const cv::Mat frame = EffectsFrame(renderer.get(), cam, fx, s);
+  EXPECT_TRUE(Identical(frame, CleanFrame(renderer.get(), cam, s)));
 }
 
 DistortionConfig Lens() {
@@ -253,9 +257,7 @@ TEST(Distortion, RenderedBalloonCentreIsAtProjectPoints) {
   const WorldSample s = OffAxisBalloon();
   CameraEffectsConfig fx;
   fx.distortion = Lens();
-  EffectsCamera camera(cam, fx);
-  cv::Mat frame;
-  camera.Render(renderer.get(), s, nullptr, &frame);
+  const cv::Mat frame = EffectsFrame(renderer.get(), cam, fx, s);
   const auto [sky, ball] = SkyAndBalloonBlue(renderer.get(), cam, s);
 
   std::vector<cv::Point2d> expected;
