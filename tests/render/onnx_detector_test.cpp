@@ -48,6 +48,16 @@ void ExpectBox(const Eigen::Vector4d& got, double x1, double y1, double x2, doub
   EXPECT_NEAR(got(3), y2, 1e-4);
 }
 
+// The scale and the resized and padded sizes of a letterbox.
+void ExpectLetterbox(const LetterboxGeometry& g, double r, int resized_w_px, int resized_h_px, int pad_left_px,
+                     int pad_top_px) {
+  EXPECT_DOUBLE_EQ(g.r, r);
+  EXPECT_EQ(g.resized_w_px, resized_w_px);
+  EXPECT_EQ(g.resized_h_px, resized_h_px);
+  EXPECT_EQ(g.pad_left_px, pad_left_px);
+  EXPECT_EQ(g.pad_top_px, pad_top_px);
+}
+
 std::string MessageOf(const std::function<void()>& f) {
   try {
     f();
@@ -70,20 +80,11 @@ std::string Slurp(const std::string& path) {
 
 TEST(Letterbox, GeometryCentresTheScaledFrame) {
   // 640 x 480 into 320 x 192: r = min(0.5, 0.4) = 0.4, 256 x 192, 32 px each side.
-  const LetterboxGeometry a = ComputeLetterbox(640, 480, 320, 192);
-  EXPECT_DOUBLE_EQ(a.r, 0.4);
-  EXPECT_EQ(a.resized_w_px, 256);
-  EXPECT_EQ(a.resized_h_px, 192);
-  EXPECT_EQ(a.pad_left_px, 32);
-  EXPECT_EQ(a.pad_top_px, 0);
+  ExpectLetterbox(ComputeLetterbox(640, 480, 320, 192), 0.4, 256, 192, 32, 0);
   // 1280 x 720 into 500 x 300: r = 0.390625, 500 x 281 (281.25 rounded), top floor(19 / 2) = 9;
   // the vertical scale actually applied is 281 / 720, not r.
   const LetterboxGeometry b = ComputeLetterbox(1280, 720, 500, 300);
-  EXPECT_DOUBLE_EQ(b.r, 0.390625);
-  EXPECT_EQ(b.resized_w_px, 500);
-  EXPECT_EQ(b.resized_h_px, 281);
-  EXPECT_EQ(b.pad_left_px, 0);
-  EXPECT_EQ(b.pad_top_px, 9);
+  ExpectLetterbox(b, 0.390625, 500, 281, 0, 9);
   EXPECT_DOUBLE_EQ(b.sx, 0.390625);
   EXPECT_DOUBLE_EQ(b.sy, 281.0 / 720.0);
   ExpectBox(InputBoxToFrame({0, 9, 500, 290}, b), -0.5, -0.5, 1279.5, 719.5);
