@@ -1,6 +1,7 @@
 // Balloon labels (labels.hpp) against closed forms: the on-axis sphere's box, the ray casts
 // against each distractor shape, occlusion by a pole in front of the balloon.
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,17 @@ SceneConfig Empty() {
   SceneConfig s;
   s.distractors.clear();
   return s;
+}
+
+// A distractor of `kind` with its foot at `base_W_m`, the other fields at their defaults.
+DistractorConfig Distractor(const std::string& kind, const Eigen::Vector3d& base_W_m, double height_m,
+                            double radius_m) {
+  DistractorConfig d;
+  d.kind = kind;
+  d.base_W_m = base_W_m;
+  d.height_m = height_m;
+  d.radius_m = radius_m;
+  return d;
 }
 
 SceneState Balloon(const Eigen::Vector3d& p, double r) {
@@ -68,12 +80,7 @@ TEST(Labels, BalloonCutByTheBorderIsClippedAndItsFractionIsTheAreaInside) {
 TEST(Labels, RayCastsMeetEachShapeWhereTheGeometrySays) {
   SceneConfig s = Empty();
   s.ground.ground_down_m = 0.0;
-  DistractorConfig pole;
-  pole.kind = "pole";
-  pole.base_W_m = {10, 0, 0};
-  pole.height_m = 20;
-  pole.radius_m = 0.5;
-  s.distractors = {pole};
+  s.distractors = {Distractor("pole", {10, 0, 0}, 20, 0.5)};
   int which = -3;
   // Horizontal ray along north at 5 m height: the pole's near face at 9.5 m.
   EXPECT_NEAR(FirstSceneHit(s, {0, 0, -5}, {1, 0, 0}, &which), 9.5, 1e-12);
@@ -84,22 +91,13 @@ TEST(Labels, RayCastsMeetEachShapeWhereTheGeometrySays) {
   EXPECT_NEAR(FirstSceneHit(s, {0, 0, -5}, {0, 0, 1}, &which), 5.0, 1e-12);
   EXPECT_EQ(which, -2);
   // A tree: the cone's surface at height z has radius R (h_top - z) / (0.7 h).
-  DistractorConfig tree;
-  tree.kind = "tree";
-  tree.base_W_m = {10, 0, 0};
-  tree.height_m = 10;
-  tree.radius_m = 0.2;
+  DistractorConfig tree = Distractor("tree", {10, 0, 0}, 10, 0.2);
   tree.canopy_radius_m = 3.5;
   s.distractors = {tree};
   const double z = -6.0;  // 6 m up: the cone's radius there is 3.5 * (10 - 6) / 7 = 2
   EXPECT_NEAR(FirstSceneHit(s, {0, 0, z}, {1, 0, 0}, &which), 8.0, 1e-9);
   // A sphere (radius 1 resting 2 m up: centre 3 m up).
-  DistractorConfig ball;
-  ball.kind = "sphere";
-  ball.base_W_m = {10, 0, 0};
-  ball.radius_m = 1.0;
-  ball.height_m = 4.0;
-  s.distractors = {ball};
+  s.distractors = {Distractor("sphere", {10, 0, 0}, 4.0, 1.0)};
   EXPECT_NEAR(FirstSceneHit(s, {0, 0, -3}, {1, 0, 0}, &which), 9.0, 1e-9);
 }
 
@@ -107,14 +105,9 @@ TEST(Labels, APoleInFrontHidesTheBalloonOrHalfOfIt) {
   const Intrinsics K = K640();
   SceneConfig s = Empty();
   s.ground.ground_down_m = 0.0;
-  DistractorConfig pole;
-  pole.kind = "pole";
-  pole.height_m = 15;
   const SceneState b = Balloon({20, 0, -10}, 0.3);
   // A pole wider than the balloon's cone where it stands: hidden, not labelled.
-  pole.base_W_m = {10, 0, 0};
-  pole.radius_m = 0.5;
-  s.distractors = {pole};
+  s.distractors = {Distractor("pole", {10, 0, 0}, 15, 0.5)};
   TargetLabel l = LabelTarget(K, LookingNorth(), b, s);
   EXPECT_FALSE(l.labelled);
   EXPECT_TRUE(l.in_front);
@@ -122,9 +115,7 @@ TEST(Labels, APoleInFrontHidesTheBalloonOrHalfOfIt) {
   EXPECT_EQ(l.occluder, 0);
   // A wide pole, 5 m ahead, whose west edge touches the line of sight: every ray east of the
   // centre line enters it, so it hides the balloon's east half.
-  pole.base_W_m = {5, 5.0, 0};
-  pole.radius_m = 5.0;
-  s.distractors = {pole};
+  s.distractors = {Distractor("pole", {5, 5.0, 0}, 15, 5.0)};
   l = LabelTarget(K, LookingNorth(), b, s);
   ASSERT_TRUE(l.labelled);
   EXPECT_NEAR(l.unoccluded_fraction, 0.5, 0.08);
