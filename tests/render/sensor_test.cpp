@@ -25,6 +25,14 @@ WorldSample Sample(double t) {
   return s;
 }
 
+// The rendered source through the no-GL back-end.
+SensorConfig NullRenderedSensor() {
+  SensorConfig cfg;
+  cfg.source = "render";
+  cfg.render.backend = "null";
+  return cfg;
+}
+
 TEST(CameraSensor, OutputArrivesAfterLatencyAtCameraRate) {
   CameraConfig cam;
   cam.latency_s = 0.15;
@@ -141,9 +149,7 @@ TEST(CameraSensor, BadConfigIsInputError) {
 TEST(CameraSensor, NullRendererPathDetectsLikeTheOracle) {
   // The "render" source through the no-GL back-end: same answer as the oracle within a pixel.
   CameraConfig cam;
-  SensorConfig oracle_cfg, render_cfg;
-  render_cfg.source = "render";
-  render_cfg.render.backend = "null";
+  SensorConfig oracle_cfg, render_cfg = NullRenderedSensor();
   CameraSensor oracle(cam, oracle_cfg, SceneConfig{}), rendered(cam, render_cfg, SceneConfig{});
   std::mt19937_64 rng(1);
   for (int k = 0; k < 5; ++k) {
@@ -162,9 +168,7 @@ TEST(CameraSensor, OnnxDetectorFeedsTheSameDetectionOutput) {
   // tiny_boxes.onnx always answers (10, 20, 50, 60) at 0.7 in input pixels; a 1280 x 720 frame
   // into 320 x 192 is r = 0.25 with a 6 px top pad: x = x_in / 0.25 - 0.5, y = (y_in - 6) / 0.25 - 0.5.
   CameraConfig cam;
-  SensorConfig cfg;
-  cfg.source = "render";
-  cfg.render.backend = "null";
+  SensorConfig cfg = NullRenderedSensor();
   cfg.detector.type = "onnx";
   cfg.detector.model = "tiny_boxes.onnx";
   cfg.detector.input_size = {320, 192};
@@ -189,9 +193,7 @@ namespace {
 
 TEST(CameraSensor, DefaultEffectsKeepTheCleanFrameBitForBit) {
   CameraConfig cam;
-  SensorConfig cfg;
-  cfg.source = "render";
-  cfg.render.backend = "null";
+  SensorConfig cfg = NullRenderedSensor();
   cfg.keep_frames = true;
   ASSERT_FALSE(cfg.effects.any());
   CameraSensor sensor(cam, cfg, SceneConfig{});
@@ -224,9 +226,7 @@ TEST(CameraSensor, EffectsNeedTheRenderSourceAndValidConfigs) {
   } catch (const FieldError& e) {
     EXPECT_EQ(e.key(), "sensor.effects");
   }
-  cfg = SensorConfig{};
-  cfg.source = "render";
-  cfg.render.backend = "null";
+  cfg = NullRenderedSensor();
   cfg.effects.rolling_shutter.bands = 1;
   try {
     CameraSensor(CameraConfig{}, cfg, SceneConfig{});
@@ -238,9 +238,7 @@ TEST(CameraSensor, EffectsNeedTheRenderSourceAndValidConfigs) {
 
 TEST(CameraSensor, NoisyCapturesAreReproducibleFromTheRunGenerator) {
   CameraConfig cam;
-  SensorConfig cfg;
-  cfg.source = "render";
-  cfg.render.backend = "null";
+  SensorConfig cfg = NullRenderedSensor();
   cfg.keep_frames = true;
   cfg.effects.noise.enabled = true;
   CameraSensor a(cam, cfg, SceneConfig{}), b(cam, cfg, SceneConfig{}), c(cam, cfg, SceneConfig{});
