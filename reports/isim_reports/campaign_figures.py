@@ -33,6 +33,21 @@ def _finite(runs, key):
     return np.array([r[key] for r in runs if math.isfinite(r[key])], dtype=float)
 
 
+def _bin_count(n):
+    """Histogram bins for n values: twice sqrt(n), at least 8, at most 40."""
+    return min(40, max(8, int(np.sqrt(n)) * 2))
+
+
+def _runs_histogram_labels(ax, v, median_colour, unit, xlabel, title):
+    """A histogram's median line (labelled in `unit`), axis labels (y: runs), title and legend."""
+    median = campaign_stats.quantile(v, 0.5)
+    ax.axvline(median, color=median_colour, lw=1.2, label="median %.3g %s" % (median, unit))
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("runs")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+
+
 def miss_histogram(runs, hit_radius_m, path):
     """Histogram of the miss distance, hits and misses stacked, hit radius marked."""
     hits = np.array([r["miss_distance_m"] for r in runs if r["hit"] and math.isfinite(r["miss_distance_m"])])
@@ -42,17 +57,13 @@ def miss_histogram(runs, hit_radius_m, path):
         return False
     fig, ax = plt.subplots(figsize=(7, 4))
     # Bin width from the data (not the hit radius), the axis wide enough to show the radius.
-    width = max(float(allv.max()), 1e-6) * 1.02 / min(40, max(8, int(np.sqrt(allv.size)) * 2))
+    width = max(float(allv.max()), 1e-6) * 1.02 / _bin_count(allv.size)
     bins = np.arange(0.0, max(float(allv.max()), hit_radius_m) * 1.02 + width, width)
     ax.hist([hits, miss], bins=bins, stacked=True, color=[HIT_COLOUR, MISS_COLOUR],
             label=["hit (%d)" % hits.size, "miss (%d)" % miss.size], edgecolor="white", linewidth=0.5)
     ax.axvline(hit_radius_m, color="black", ls="--", lw=1, label="hit radius %.3g m" % hit_radius_m)
-    ax.axvline(campaign_stats.quantile(allv, 0.5), color="#1f4e9c", lw=1.2,
-               label="median %.3g m" % campaign_stats.quantile(allv, 0.5))
-    ax.set_xlabel("miss distance (closest approach, centre to centre) (m)")
-    ax.set_ylabel("runs")
-    ax.set_title("Miss distance, %d runs with a closest approach" % allv.size)
-    ax.legend(fontsize=8)
+    _runs_histogram_labels(ax, allv, "#1f4e9c", "m", "miss distance (closest approach, centre to centre) (m)",
+                           "Miss distance, %d runs with a closest approach" % allv.size)
     return _save(fig, path)
 
 
@@ -271,13 +282,9 @@ def time_to_closest(runs, path):
     if v.size == 0:
         return False
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.hist(v, bins=min(40, max(8, int(np.sqrt(v.size)) * 2)), color="#5b8fd1", edgecolor="white")
-    ax.axvline(campaign_stats.quantile(v, 0.5), color="#c0392b", lw=1.2,
-               label="median %.3g s" % campaign_stats.quantile(v, 0.5))
-    ax.set_xlabel("time of closest approach (s, simulation time)")
-    ax.set_ylabel("runs")
-    ax.set_title("Time to closest approach (%d runs)" % v.size)
-    ax.legend(fontsize=8)
+    ax.hist(v, bins=_bin_count(v.size), color="#5b8fd1", edgecolor="white")
+    _runs_histogram_labels(ax, v, "#c0392b", "s", "time of closest approach (s, simulation time)",
+                           "Time to closest approach (%d runs)" % v.size)
     return _save(fig, path)
 
 
