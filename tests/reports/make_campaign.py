@@ -4,6 +4,8 @@ videos/index.json with tiny H.264 files, verify/ and particle/ outputs).
 
 The miss distances are fixed by a seeded generator; summary.json is computed here with the
 definitions of campaign/src/campaign_summary.cpp and campaign/src/statistics.cpp so that it agrees with runs.csv (unless `corrupt`).
+Its quantiles and Wilson interval are the report's own (isim_reports.campaign_stats): this file
+only produces data; report_test.py checks the report's numbers against its own computation.
 
 Run errors (terminations run_error, integrator_failure, non_finite_state) are not outcomes:
 hits, the success rate and its Wilson interval are over the valid runs, the statistics come
@@ -18,8 +20,13 @@ import json
 import math
 import os
 import subprocess
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                "reports"))
+from isim_reports import campaign_stats  # noqa: E402
 
 HIT_RADIUS_M = 0.45  # target 0.15 + vehicle 0.30
 GRIDS = {  # path -> values, first varying slowest (campaign_spec.cpp PlanRun)
@@ -47,31 +54,11 @@ TRACE_HEADER = ("t_s,target_valid,p_bar_x,p_bar_y,p_x_px,p_y_px,box_w_px,box_h_p
                 "p_n_m,p_e_m,p_d_m,target_n_m,target_e_m,target_d_m,speed_mps,distance_m,c_z_true_m")
 
 
-def quantile(v, q):
-    """campaign_summary.cpp Quantile."""
-    v = sorted(v)
-    if not v:
-        return None
-    pos = q * (len(v) - 1)
-    i = int(math.floor(pos))
-    f = pos - i
-    return v[i] * (1 - f) + v[i + 1] * f if i + 1 < len(v) else v[i]
-
-
-def wilson(k, n, z=1.959963984540054):
-    if n == 0:
-        return None
-    p = k / n
-    den = 1 + z * z / n
-    c = (p + z * z / (2.0 * n)) / den
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / den
-    return max(0.0, c - h), min(1.0, c + h)
-
-
 def stats(v):
     if not v:
         return {"mean": None, "median": None, "p95": None, "max": None}
-    return {"mean": sum(v) / len(v), "median": quantile(v, 0.5), "p95": quantile(v, 0.95), "max": max(v)}
+    return {"mean": sum(v) / len(v), "median": campaign_stats.quantile(v, 0.5),
+            "p95": campaign_stats.quantile(v, 0.95), "max": max(v)}
 
 
 def num(x):
@@ -173,10 +160,10 @@ def build(out, grid_dims=2, runs_per_cell=4, seed=3, traces=True, corrupt=None, 
     terms = {}
     for r in rows:
         terms[r["termination"]] = terms.get(r["termination"], 0) + 1
-    ci = wilson(k, n)
+    ci = campaign_stats.wilson(k, n) if n else None  # summary.json: null without valid runs
     summary = {"scenario": "synthetic_sweep", "seed": 11, "runs": len(rows), "hits": k,
                "success_rate": k / n if n else None, "success_rate_ci95": list(ci) if ci else None,
-               "miss_distance_m": stats(miss), "cep_m": quantile(radial, 0.5),
+               "miss_distance_m": stats(miss), "cep_m": campaign_stats.quantile(radial, 0.5),
                "hit_radius_m": HIT_RADIUS_M,
                "time_to_closest_s": stats([r["time_to_closest_s"] for r in valid if r["time_to_closest_s"] is not None]),
                "speed_at_closest_mps": stats([r["speed_at_closest_mps"] for r in valid if r["speed_at_closest_mps"] is not None]),
