@@ -20,6 +20,14 @@ std::array<double, kStateSize> Derivative(const VehicleParams& p, const PlantSta
   return xd;
 }
 
+// The default vehicle without air drag: a free fall is then exactly g.
+VehicleParams DragFree() {
+  VehicleParams p;
+  p.drag_linear_Nspm.setZero();
+  p.drag_quadratic_Ns2pm2.setZero();
+  return p;
+}
+
 TEST(Plant, HoverIsEquilibrium) {
   const VehicleParams p;
   PlantState s;
@@ -47,9 +55,7 @@ TEST(Plant, HoverIsEquilibrium) {
 }
 
 TEST(Plant, FreeFallMatchesGravity) {
-  VehicleParams p;
-  p.drag_linear_Nspm.setZero();
-  p.drag_quadratic_Ns2pm2.setZero();
+  const VehicleParams p = DragFree();
   PlantState s;
   s.p_W_m = {0, 0, -100};
   s.q_WB = QuatFromRPY(0.3, -0.2, 1.0);  // attitude is irrelevant with rotors off
@@ -68,9 +74,7 @@ TEST(Plant, FreeFallMatchesGravity) {
 }
 
 TEST(Plant, FreeFallStopsAtGroundContact) {
-  VehicleParams p;
-  p.drag_linear_Nspm.setZero();
-  p.drag_quadratic_Ns2pm2.setZero();
+  const VehicleParams p = DragFree();
   PlantState s;
   s.p_W_m = {0, 0, -5};
   for (const char* type : {"cvode", "rk4"}) {
