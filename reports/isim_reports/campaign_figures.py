@@ -38,14 +38,21 @@ def _bin_count(n):
     return min(40, max(8, int(np.sqrt(n)) * 2))
 
 
+def _label(ax, xlabel, ylabel, title, grid=False, **legend):
+    """Axis labels and title, a light grid if `grid`, the legend (font size 8; `legend`: its other arguments)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    if grid:
+        ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, **legend)
+
+
 def _runs_histogram_labels(ax, v, median_colour, unit, xlabel, title):
     """A histogram's median line (labelled in `unit`), axis labels (y: runs), title and legend."""
     median = campaign_stats.quantile(v, 0.5)
     ax.axvline(median, color=median_colour, lw=1.2, label="median %.3g %s" % (median, unit))
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("runs")
-    ax.set_title(title)
-    ax.legend(fontsize=8)
+    _label(ax, xlabel, "runs", title)
 
 
 def miss_histogram(runs, hit_radius_m, path):
@@ -85,11 +92,8 @@ def miss_cdf(runs, hit_radius_m, path):
                     xytext=(6, -12), fontsize=8)
     ax.set_xlim(0, max(v[-1], hit_radius_m) * 1.05)
     ax.set_ylim(0, 1.02)
-    ax.set_xlabel("miss distance (m)")
-    ax.set_ylabel("fraction of runs with miss <= d")
-    ax.set_title("Miss distance CDF (%d runs)" % v.size)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    _label(ax, "miss distance (m)", "fraction of runs with miss <= d", "Miss distance CDF (%d runs)" % v.size,
+           grid=True, loc="lower right")
     return _save(fig, path)
 
 
@@ -114,11 +118,8 @@ def impact_points(runs, hit_radius_m, cep_m, path):
     ax.set_xlim(-ext, ext)
     ax.set_ylim(ext, -ext)  # down is down
     ax.set_aspect("equal")
-    ax.set_xlabel("horizontal offset, right of the approach (m)")
-    ax.set_ylabel("vertical offset, down (m)")
-    ax.set_title("Impact points in the target plane (%d runs)" % h.size)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper right")
+    _label(ax, "horizontal offset, right of the approach (m)", "vertical offset, down (m)",
+           "Impact points in the target plane (%d runs)" % h.size, grid=True, loc="upper right")
     return _save(fig, path)
 
 
