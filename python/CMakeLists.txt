@@ -10,7 +10,8 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 pybind11_add_module(isim_python_core MODULE NO_EXTRAS
   src/module.cpp
   src/env_core.cpp
-  src/vector_core.cpp)
+  src/vector_core.cpp
+  src/to_python.cpp)
 target_link_libraries(isim_python_core PRIVATE isim_campaign isim_flight)
 set(ISIM_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/interceptsim)
 set_target_properties(isim_python_core PROPERTIES

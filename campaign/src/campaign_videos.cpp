@@ -10,6 +10,7 @@
 #include "isim/campaign/run_one.hpp"
 #include "isim/flight/fly.hpp"
 #include "isim/base/atomic_file.hpp"
+#include "isim/base/json_archive.hpp"
 #include "isim/base/yaml_archive.hpp"
 #include "isim/base/errors.hpp"
 #include "isim/scenarios/scenario_file.hpp"
@@ -90,18 +91,12 @@ int WriteCampaignVideos(const CampaignVideoOptions& o) {
     flight::VideoOptions vo = o.video;
     if (vo.title.empty()) vo.title = s.name + " run " + std::to_string(m.run) + " (" + label + ")";
     const flight::VideoResult v = flight::WriteRunVideos(s, spec.seed, traj.samples, trace, track, onboard, chase, vo);
-    nlohmann::json e;
+    nlohmann::json e = JsonWriter::WriteStruct(v);
     e["label"] = label;
     e["run"] = m.run;
     e["miss_distance_m"] = m.miss;
     e["onboard"] = fs::relative(onboard, o.out_dir).string();
     e["chase"] = fs::relative(chase, o.out_dir).string();
-    e["fps"] = v.fps;
-    e["frames"] = v.frames;
-    e["width"] = v.width_px;
-    e["height"] = v.height_px;
-    e["chase_width"] = v.chase_width_px;
-    e["chase_height"] = v.chase_height_px;
     index["videos"].push_back(e);
     std::cerr << "videos: run " << m.run << " (" << label << ", miss " << m.miss << " m): " << v.frames
               << " frames -> " << onboard << "\n";

@@ -9,6 +9,7 @@
 #include "isim/flight/intercept_observer.hpp"
 #include "isim/flight/policy_run.hpp"
 #include "isim/base/atomic_file.hpp"
+#include "isim/base/json_archive.hpp"
 #include "isim/sim/scripted_commands.hpp"
 
 namespace isim::flight {
@@ -103,31 +104,9 @@ std::string TrajectoryCsv(const std::vector<sim::TrajectorySample>& samples) {
 }
 
 nlohmann::json FlyResultJson(const Scenario& s, const sim::RunResult& r, const InterceptSummary& intercept) {
-  nlohmann::json j;
+  nlohmann::json j = JsonWriter::WriteStruct(r);
   j["scenario"] = s.name;
-  j["termination"] = sim::TerminationName(r.termination);
-  j["message"] = r.message;
-  j["t_end_s"] = r.t_end_s;
-  j["max_tilt_deg"] = r.max_tilt_rad * 180.0 / M_PI;
-  j["final_position_ned_m"] = {r.final_state.p_W_m.x(), r.final_state.p_W_m.y(), r.final_state.p_W_m.z()};
-  j["final_velocity_ned_mps"] = {r.final_state.v_W_mps.x(), r.final_state.v_W_mps.y(), r.final_state.v_W_mps.z()};
-  j["rate_ticks"] = r.rate_ticks;
-  j["integrator_steps"] = r.integrator_steps;
-  j["rhs_evaluations"] = r.rhs_evaluations;
-  if (intercept.measured) {
-    j["hit"] = intercept.hit;
-    j["miss_distance_m"] = intercept.miss_distance_m;
-    j["time_to_closest_s"] = intercept.time_to_closest_s;
-    j["speed_at_closest_mps"] = intercept.speed_at_closest_mps;
-    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    j["impact_point_m"] = {num(intercept.impact_h_m), num(intercept.impact_v_m)};
-    j["image_error_at_closest"] = num(intercept.image_error_at_closest);
-    j["convergence_time_s"] = num(intercept.convergence_time_s);
-    j["steady_image_error"] = num(intercept.steady_image_error);
-    j["lyapunov_violation_fraction"] = num(intercept.lyapunov_violation_fraction);
-    j["peak_lateral_accel_mps2"] = intercept.peak_lateral_accel_mps2;
-    j["detection_dropouts"] = intercept.detection_dropouts;
-  }
+  if (intercept.measured) j.update(JsonWriter::WriteStruct(intercept));
   return j;
 }
 

@@ -30,6 +30,25 @@ struct StepInfo {
   int run_index = 0;             // the campaign run the episode flies (PlanRun index)
   std::uint64_t run_seed = 0;
   int cell = 0;
+
+  // The info dict of a step or reset (reward, terminated and truncated are returned beside it):
+  // termination, message and hit only once the episode ended.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("t_s", &t_s);
+    a->Visit("episode", &episode);
+    a->Visit("run_index", &run_index);
+    a->Visit("run_seed", &run_seed);
+    a->Visit("cell", &cell);
+    a->Visit("miss_distance_m", &miss_distance_m);
+    if (termination) {
+      std::string reason = sim::TerminationName(*termination);
+      a->VisitChoice("termination", &reason, sim::TerminationNames());
+      termination = sim::ParseTerminationReason(reason);
+      a->Visit("message", &message);
+      a->Visit("hit", &hit);
+    }
+  }
 };
 
 // Episode plan: episode e after reset(seed) flies campaign run e of the scenario's campaign

@@ -18,6 +18,7 @@
 #include "isim/policy/method/policy_file.hpp"
 #include "isim/scenarios/campaign_spec.hpp"
 #include "isim/scenarios/scenario_file.hpp"
+#include "to_python.hpp"
 #include "vector_core.hpp"
 
 namespace py = pybind11;
@@ -25,25 +26,8 @@ using namespace isim;
 
 namespace {
 
-py::object JsonToPython(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
-
-py::dict InfoDict(const python::StepInfo& i) {
-  py::dict d;
-  d["t_s"] = i.t_s;
-  d["episode"] = i.episode;
-  d["run_index"] = i.run_index;
-  d["run_seed"] = i.run_seed;
-  d["cell"] = i.cell;
-  d["miss_distance_m"] = i.miss_distance_m;
-  if (i.termination) {
-    d["termination"] = sim::TerminationName(*i.termination);
-    d["message"] = i.message;
-    d["hit"] = i.hit;
-  }
-  return d;
-}
+using python::ToPython;
+using python::ToPythonDict;
 
 py::array_t<double> Vector(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
@@ -82,7 +66,7 @@ py::tuple Fly(const std::string& path, std::uint64_t seed, int run) {
   py::dict traj;
   for (std::size_t c = 0; c < cols.size(); ++c)
     traj[py::str(cols[c])] = table[py::make_tuple(py::slice(0, rec.samples.size(), 1), c)].attr("copy")();
-  return py::make_tuple(JsonToPython(result), traj);
+  return py::make_tuple(ToPython(result), traj);
 }
 
 }  // namespace
@@ -137,13 +121,7 @@ PYBIND11_MODULE(_core, m) {
             py::gil_scoped_release release;
             s = campaign::RunBatch(o);
           }
-          py::dict d;
-          d["runs"] = s.runs;
-          d["valid_runs"] = s.valid_runs;
-          d["run_errors"] = s.run_errors;
-          d["hits"] = s.hits;
-          d["first_run_error"] = s.first_run_error;
-          return d;
+          return ToPythonDict(s);
         },
         py::arg("path"), py::arg("out_dir"), py::arg("runs") = 0, py::arg("jobs") = 0, py::arg("resume") = false,
         py::arg("traces") = false);
@@ -175,7 +153,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("path"))
       .def_readonly("source", &policy::method::PolicyFile::source)
       .def_property_readonly("json", [](const policy::method::PolicyFile& f) {
-        return JsonToPython(policy::method::PolicyFileToJson(f));
+        return ToPython(policy::method::PolicyFileToJson(f));
       })
       .def(
           "command",
@@ -217,7 +195,7 @@ PYBIND11_MODULE(_core, m) {
                py::gil_scoped_release release;
                info = e.Reset(seed, obs.mutable_data());
              }
-             return py::make_tuple(obs, InfoDict(info));
+             return py::make_tuple(obs, ToPythonDict(info));
            },
            py::arg("seed") = py::none())
       .def("step",
@@ -230,7 +208,7 @@ PYBIND11_MODULE(_core, m) {
                py::gil_scoped_release release;
                info = e.Step(action.data(), obs.mutable_data());
              }
-             return py::make_tuple(obs, info.reward, info.terminated, info.truncated, InfoDict(info));
+             return py::make_tuple(obs, info.reward, info.terminated, info.truncated, ToPythonDict(info));
            },
            py::arg("action"))
       .def("policy_action",
@@ -268,7 +246,7 @@ PYBIND11_MODULE(_core, m) {
                v.Reset(seed, obs.mutable_data(), &infos);
              }
              py::list li;
-             for (const auto& i : infos) li.append(InfoDict(i));
+             for (const auto& i : infos) li.append(ToPythonDict(i));
              return py::make_tuple(obs, li);
            },
            py::arg("seed") = py::none())
@@ -307,7 +285,7 @@ PYBIND11_MODULE(_core, m) {
         for (int i = 0; i < n; ++i) {
           t.mutable_data()[i] = infos[i].t_s;
           miss.mutable_data()[i] = infos[i].miss_distance_m;
-          if (infos[i].termination) ended.append(py::make_tuple(i, InfoDict(infos[i])));
+          if (infos[i].termination) ended.append(py::make_tuple(i, ToPythonDict(infos[i])));
         }
         return py::make_tuple(obs, rewards, terminated, truncated, final_obs, t, miss, ended);
       });

@@ -95,8 +95,14 @@ class ArchiveReader {
   void Read(const Node& n, const std::string& key, long long* v, const Bounds& b) const {
     *v = self().ReadInteger(n, key, b);
   }
+  void Read(const Node& n, const std::string& key, long* v, const Bounds& b) const {
+    *v = static_cast<long>(self().ReadInteger(n, key, b));
+  }
   void Read(const Node& n, const std::string& key, unsigned long long* v, const Bounds& b) const {
     *v = self().ReadUnsigned(n, key, b);
+  }
+  void Read(const Node& n, const std::string& key, unsigned long* v, const Bounds& b) const {
+    *v = static_cast<unsigned long>(self().ReadUnsigned(n, key, b));
   }
   void Read(const Node& n, const std::string& key, bool* v, const Bounds&) const {
     *v = self().ReadBool(n, key);
@@ -108,6 +114,12 @@ class ArchiveReader {
     if (!Derived::IsSequence(n) || Derived::Size(n) != 3)
       self().Fail(n, key, std::string("expected ") + Derived::kSequence + " of 3 numbers");
     for (int i = 0; i < 3; ++i)
+      (*v)[i] = self().ReadDouble(Derived::Element(n, i), key + "[" + std::to_string(i) + "]", b);
+  }
+  void Read(const Node& n, const std::string& key, Eigen::Vector2d* v, const Bounds& b) const {
+    if (!Derived::IsSequence(n) || Derived::Size(n) != 2)
+      self().Fail(n, key, std::string("expected ") + Derived::kSequence + " of 2 numbers");
+    for (int i = 0; i < 2; ++i)
       (*v)[i] = self().ReadDouble(Derived::Element(n, i), key + "[" + std::to_string(i) + "]", b);
   }
   template <class E>
@@ -150,10 +162,13 @@ class ArchiveWriter {
   static Node Write(double v) { return Derived::Scalar(v); }
   static Node Write(int v) { return Derived::Scalar(static_cast<long long>(v)); }
   static Node Write(long long v) { return Derived::Scalar(v); }
+  static Node Write(long v) { return Derived::Scalar(static_cast<long long>(v)); }
   static Node Write(unsigned long long v) { return Derived::Scalar(v); }
+  static Node Write(unsigned long v) { return Derived::Scalar(static_cast<unsigned long long>(v)); }
   static Node Write(bool v) { return Derived::Scalar(v); }
   static Node Write(const std::string& v) { return Derived::Scalar(v); }
   static Node Write(const Eigen::Vector3d& v) { return Derived::Vector3(v); }
+  static Node Write(const Eigen::Vector2d& v) { return Derived::Sequence({Derived::Scalar(v.x()), Derived::Scalar(v.y())}); }
   template <class E>
   static Node Write(const std::vector<E>& v) {
     std::vector<Node> items;

@@ -8,6 +8,8 @@
 // JsonWriter emits every field.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,9 @@ class JsonWriter : public ArchiveWriter<JsonWriter, nlohmann::json> {
   static nlohmann::json Scalar(const S& v) {
     return v;
   }
+  // JSON has no NaN or infinity: a non-finite number is null (what nlohmann::json writes for
+  // one anyway; null is what a reader reads back as NaN where the field's Bounds allow NaN).
+  static nlohmann::json Scalar(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
   static nlohmann::json Vector3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
   static nlohmann::json Sequence(std::vector<nlohmann::json> items) {
     nlohmann::json a = nlohmann::json::array();
@@ -91,6 +96,7 @@ class JsonReader : public ArchiveReader<JsonReader, const nlohmann::json*> {
   static std::size_t Size(Node n) { return n->size(); }
   static Node Element(Node n, std::size_t i) { return &(*n)[i]; }
   double ReadDouble(Node n, const std::string& key, const Bounds& b) const {
+    if (n->is_null() && b.allow_nan) return std::numeric_limits<double>::quiet_NaN();
     if (!n->is_number()) Fail(n, key, "expected a number");
     const double v = n->get<double>();
     CheckBounds(n, key, v, b);

@@ -28,6 +28,20 @@ struct CampaignSummary {
   int hits = 0;
   double success_rate = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;  // over valid runs
   std::string first_run_error;  // "run N: termination: message" of the first run error
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("runs", &runs);
+    a->Visit("valid_runs", &valid_runs);
+    a->Visit("run_errors", &run_errors);
+    a->Visit("hits", &hits);
+    a->Visit("success_rate", &success_rate, Bounds::AnyOrNaN());
+    Eigen::Vector2d ci95(ci95_lo, ci95_hi);  // Wilson, as summary.json's success_rate_ci95
+    a->Visit("success_rate_ci95", &ci95, Bounds::AnyOrNaN());
+    ci95_lo = ci95.x();
+    ci95_hi = ci95.y();
+    a->Visit("first_run_error", &first_run_error);
+  }
 };
 
 // Runs (or resumes) a campaign in this process alone. Throws InputError for bad input before

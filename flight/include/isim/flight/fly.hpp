@@ -50,6 +50,26 @@ struct InterceptSummary {
   // of each interval), m/s^2
   double peak_lateral_accel_mps2 = 0.0;
   int detection_dropouts = 0;  // camera frames from policy.start_s on without a detection (out of view too)
+
+  // As result.json holds it (when measured): the impact point as [h, v]; non-finite figures
+  // are written as null. Not written: measured, hit_radius_m (the scenario's).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("hit", &hit);
+    a->Visit("miss_distance_m", &miss_distance_m);
+    a->Visit("time_to_closest_s", &time_to_closest_s);
+    a->Visit("speed_at_closest_mps", &speed_at_closest_mps);
+    Eigen::Vector2d impact_point_m(impact_h_m, impact_v_m);
+    a->Visit("impact_point_m", &impact_point_m, Bounds::AnyOrNaN());
+    impact_h_m = impact_point_m.x();
+    impact_v_m = impact_point_m.y();
+    a->Visit("image_error_at_closest", &image_error_at_closest, Bounds::AnyOrNaN());
+    a->Visit("convergence_time_s", &convergence_time_s, Bounds::AnyOrNaN());
+    a->Visit("steady_image_error", &steady_image_error, Bounds::AnyOrNaN());
+    a->Visit("lyapunov_violation_fraction", &lyapunov_violation_fraction, Bounds::AnyOrNaN());
+    a->Visit("peak_lateral_accel_mps2", &peak_lateral_accel_mps2);
+    a->Visit("detection_dropouts", &detection_dropouts);
+  }
 };
 
 // Runs the scenario once (scripted commands, or the policy with the camera in the loop when

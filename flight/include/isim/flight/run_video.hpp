@@ -31,6 +31,17 @@ struct VideoResult {
   double fps = 0.0;
   int width_px = 0, height_px = 0;    // onboard
   int chase_width_px = 0, chase_height_px = 0;
+
+  // As a campaign's videos/index.json lists it.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("fps", &fps);
+    a->Visit("frames", &frames);
+    a->Visit("width", &width_px);
+    a->Visit("height", &height_px);
+    a->Visit("chase_width", &chase_width_px);
+    a->Visit("chase_height", &chase_height_px);
+  }
 };
 
 // The run must have been flown with FlyScenario(s, seed, ...) recording all three.

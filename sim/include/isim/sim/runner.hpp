@@ -6,6 +6,7 @@
 // on the inputs, never on wall time.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -133,6 +134,25 @@ struct RunResult {
   long long rhs_evaluations = 0;
   long long integrator_steps = 0;
   double max_tilt_rad = 0.0;
+
+  // As result.json holds it: the termination by name, the tilt in degrees, the final position
+  // and velocity (the rest of the final state is not written).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    std::string reason = TerminationName(termination);
+    a->VisitChoice("termination", &reason, TerminationNames());
+    termination = *ParseTerminationReason(reason);
+    a->Visit("message", &message);
+    a->Visit("t_end_s", &t_end_s);
+    double max_tilt_deg = max_tilt_rad * 180.0 / M_PI;
+    a->Visit("max_tilt_deg", &max_tilt_deg);
+    max_tilt_rad = max_tilt_deg * M_PI / 180.0;
+    a->Visit("final_position_ned_m", &final_state.p_W_m);
+    a->Visit("final_velocity_ned_mps", &final_state.v_W_mps);
+    a->Visit("rate_ticks", &rate_ticks);
+    a->Visit("integrator_steps", &integrator_steps);
+    a->Visit("rhs_evaluations", &rhs_evaluations);
+  }
 };
 
 // Least common multiple of all loop rates and observer rates (throws InputError if > 1 MHz).

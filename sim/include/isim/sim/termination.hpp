@@ -6,6 +6,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace isim::sim {
 
@@ -26,6 +27,8 @@ enum class TerminationReason : int {
 
 // The name of `reason` ("completed", "hit", ...).
 const std::string& TerminationName(TerminationReason reason);
+// Every reason's name, in enum order.
+const std::vector<std::string>& TerminationNames();
 // The reason of `name`, nullopt for a name that is none.
 std::optional<TerminationReason> ParseTerminationReason(std::string_view name);
 
