@@ -1,8 +1,8 @@
 # python/: the `interceptsim` Python package (pybind11): scenario files, runs and campaigns,
 # policy files, and the Gymnasium-style RL environments (InterceptEnv, VectorInterceptEnv).
-# Built into <build>/python/interceptsim/, importable with
-#   PYTHONPATH=<build>/python /usr/bin/python3 -c "import interceptsim"
-# and installed by `cmake --install` into the interpreter's site-packages layout under the prefix.
+# Assembled into <build>/python/ (pyproject.toml, interceptsim/ with the _core module), a project
+# pip installs: cmake/Venv.cmake installs it into <build>/venv (build/venv/bin/python -c "import
+# interceptsim"); `cmake --install` puts the package into <prefix>/${ISIM_INSTALL_PYTHONDIR}.
 set(PYBIND11_FINDPYTHON ON)
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
@@ -28,7 +28,15 @@ foreach(f ${ISIM_PYTHON_SOURCES})
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/interceptsim/${f})
   list(APPEND ISIM_PYTHON_COPIES ${ISIM_PYTHON_PACKAGE_DIR}/${f})
 endforeach()
+# pyproject.toml beside the package: <build>/python/ is the installable project.
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/pyproject.toml
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml
+          ${CMAKE_BINARY_DIR}/python/pyproject.toml
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml)
+list(APPEND ISIM_PYTHON_COPIES ${CMAKE_BINARY_DIR}/python/pyproject.toml)
 add_custom_target(isim_python ALL DEPENDS ${ISIM_PYTHON_COPIES} isim_python_core)
+# What the venv's install of <build>/python/ depends on (cmake/Venv.cmake).
+set(ISIM_PYTHON_PROJECT_FILES ${ISIM_PYTHON_COPIES} isim_python_core PARENT_SCOPE)
 
 # Installed as <prefix>/${ISIM_INSTALL_PYTHONDIR}/interceptsim (top-level CMakeLists.txt).
 install(TARGETS isim_python_core LIBRARY DESTINATION ${ISIM_INSTALL_PYTHONDIR}/interceptsim)
