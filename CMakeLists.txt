@@ -82,6 +82,8 @@ add_subdirectory(reports)    # Python: figures and the HTML report from result f
 if(ISIM_PYTHON)
   add_subdirectory(python)   # the interceptsim Python package (pybind11): runs, campaigns, RL envs
 endif()
+# <build>/venv: the Python packages installed from their pyproject.toml; the tests run its python.
+include(cmake/Venv.cmake)
 # The run-time modules (isim_torch, isim_onnx, isim_mpi): built with everything that may load them.
 get_property(ISIM_MODULES GLOBAL PROPERTY ISIM_MODULES)
 add_custom_target(isim_modules DEPENDS ${ISIM_MODULES})
