@@ -1,4 +1,5 @@
-# pytest suites run by Debian's /usr/bin/python3 (tests/python, tests/rl, tests/detect).
+# pytest suites run by the build venv's python (cmake/Venv.cmake: Debian's /usr/bin/python3 with
+# the project's packages installed): tests/python, tests/rl, tests/detect, tests/reports.
 
 # Stops the configuration when /usr/bin/python3 cannot import the given modules, naming the
 # Debian packages that provide them and the option that leaves the suite out.
@@ -20,7 +21,7 @@ function(isim_add_pytests prefix)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "NAMES;LABELS;ENVIRONMENT")
   foreach(name ${arg_NAMES})
     add_test(NAME ${prefix}.${name}
-             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
+             COMMAND ${ISIM_VENV_RUN} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
     string(REPLACE "@NAME@" "${name}" env "${arg_ENVIRONMENT}")
     set_tests_properties(${prefix}.${name} PROPERTIES LABELS "${arg_LABELS}" ENVIRONMENT "${env}")
   endforeach()

@@ -20,7 +20,7 @@ set(_vid ${CMAKE_CURRENT_BINARY_DIR}/video_paper)
 add_test(NAME video.FlyWritesVideos
   COMMAND interceptsim fly ${PROJECT_SOURCE_DIR}/scenarios/paper_balloon_15ms.yaml --out ${_vid} --video ${_vid}/run.mp4)
 add_test(NAME video.H264FrameCountAndSize
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_video.py ${_vid} ${_vid}/run.mp4 10 1280 720 960 540)
+  COMMAND ${ISIM_VENV_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/check_video.py ${_vid} ${_vid}/run.mp4 10 1280 720 960 540)
 set_tests_properties(video.FlyWritesVideos PROPERTIES LABELS integration FIXTURES_SETUP video_paper TIMEOUT 300)
 set_tests_properties(video.H264FrameCountAndSize PROPERTIES LABELS integration FIXTURES_REQUIRED video_paper)
 add_test(NAME video.RejectsNonMp4Name

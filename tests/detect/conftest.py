@@ -1,14 +1,10 @@
-"""Shared set-up of the isim_detect tests (learning/detect): the package on sys.path,
-one torch thread (the machine is shared), small synthetic datasets written once per session."""
-import pathlib
-import sys
-
+"""Shared set-up of the isim_detect tests (learning/detect, installed in the build venv): one
+torch thread (the machine is shared), small synthetic datasets written once per session.
+synthetic.py (beside this file) imports because pytest puts this folder on sys.path ("prepend"
+import mode)."""
 import pytest
 import torch
 
-HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "learning" / "detect"))
-sys.path.insert(0, str(HERE))
 torch.set_num_threads(1)
 
 import synthetic  # noqa: E402

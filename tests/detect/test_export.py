@@ -4,7 +4,6 @@ exits 2 on bad input."""
 import dataclasses
 import json
 import os
-import pathlib
 import subprocess
 import sys
 
@@ -19,7 +18,6 @@ from isim_detect.train import TrainConfig, export_onnx, train
 SHORT = TrainConfig(input_size=SMALL, crop_size=(96, 64), batch=4, warmup_steps=5, threads=1)
 CV_DNN_OPS = {"Constant", "Conv", "Relu", "LeakyRelu", "Sigmoid", "Mul", "Add", "Sub", "Div", "MaxPool", "Resize",
               "Upsample", "Concat", "Reshape", "Transpose", "Exp", "Slice", "BatchNormalization"}
-PACKAGE = pathlib.Path(__file__).resolve().parents[2] / "learning" / "detect"
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +58,7 @@ def test_export_is_deterministic_for_a_seed(train_split, tmp_path):
 
 
 def _cli(*args):
-    env = {**os.environ, "PYTHONPATH": str(PACKAGE), "OMP_NUM_THREADS": "1"}
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
     return subprocess.run([sys.executable, "-m", "isim_detect", *args], env=env, capture_output=True, text=True)
 
 

@@ -65,7 +65,7 @@ if(TARGET interceptsim)
                        FIXTURES_SETUP policy_particle)
   # The output folders hold what the commands promise (checked by a script reading the files).
   add_test(NAME policy.cli.OutputsComplete
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py ${_out})
+           COMMAND ${ISIM_VENV_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py ${_out})
   set_tests_properties(policy.cli.OutputsComplete PROPERTIES
                        FIXTURES_REQUIRED "policy_verify;policy_particle")
   set_tests_properties(policy.cli.VerifyRejectsMissingPolicy policy.cli.TrainSmoke
@@ -73,9 +73,9 @@ if(TARGET interceptsim)
                        policy.cli.OutputsComplete PROPERTIES LABELS smoke)
 endif()
 
-# reports/: the plotting module refuses bad input with exit status 2 (never a traceback).
+# reports/: the plotting module (the build venv's isim_reports) refuses bad input with exit
+# status 2 (never a traceback).
 add_test(NAME policy.reports.MethodMapsRejectsMissingFolder
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh 2 "verify.json"
-                 /usr/bin/python3 -m isim_reports.method_maps verify ${CMAKE_CURRENT_BINARY_DIR}/no_such_dir)
-set_tests_properties(policy.reports.MethodMapsRejectsMissingFolder PROPERTIES LABELS smoke
-                     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
+                 ${ISIM_VENV_RUN} -m isim_reports.method_maps verify ${CMAKE_CURRENT_BINARY_DIR}/no_such_dir)
+set_tests_properties(policy.reports.MethodMapsRejectsMissingFolder PROPERTIES LABELS smoke)

@@ -1,6 +1,6 @@
 # Tests of learning/rl (the isim_rl package: the paper actor in PyTorch, its policy-file export,
-# PPO, evaluation, the CLI), pytest run by Debian's /usr/bin/python3 against the interceptsim
-# package in the build tree; labels python and integration. One ctest per file. Needs Debian's
+# PPO, evaluation, the CLI), pytest run by the build venv's python (cmake/Venv.cmake: isim_rl and
+# interceptsim installed there); labels python and integration. One ctest per file. Needs Debian's
 # python3-torch, python3-scipy and python3-yaml (.ci/install-deps installs them); without them the
 # configuration stops and says so, unless -DISIM_RL_TESTS=OFF leaves these tests out.
 option(ISIM_RL_TESTS "Test learning/rl (needs python3-torch, python3-scipy, python3-yaml)" ON)
@@ -10,4 +10,4 @@ endif()
 isim_require_python_modules(tests/rl "torch;scipy;yaml;pytest"
                             "python3-torch;python3-scipy;python3-yaml;python3-pytest" ISIM_RL_TESTS)
 isim_add_pytests(rl NAMES actor export ppo evaluate cli experiment LABELS "python;integration"
-                 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/learning/rl" "ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "ISIM_CLI=$<TARGET_FILE:interceptsim>" "OMP_NUM_THREADS=1")
+                 ENVIRONMENT "ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "ISIM_CLI=$<TARGET_FILE:interceptsim>" "OMP_NUM_THREADS=1")

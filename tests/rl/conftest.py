@@ -1,4 +1,4 @@
-"""Shared paths and scenarios for the isim_rl tests (policy/rl; set by ctest, see CMakeLists.txt)."""
+"""Shared paths and scenarios for the isim_rl tests (learning/rl; set by ctest, see CMakeLists.txt)."""
 import os
 import pathlib
 
