@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """End-to-end check of a report on a real campaign of a shipped scenario (issue 7, acceptance
 1-3): written by `interceptsim batch ... --videos 3`, `verify`, `particle` and `report`.
 
-usage: e2e_check.py CAMPAIGN_DIR
+usage: <build>/venv/bin/python e2e_check.py CAMPAIGN_DIR   (exit 77: skipped, no chromium)
 
 - every <img>/<video> reference of report.html resolves to a non-empty file inside the folder,
   and the campaign, per-run (best, median, worst) and method figures are all there;
@@ -18,8 +17,9 @@ import re
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import report_test as rt  # noqa: E402
+import report_test as rt  # beside this file: Python puts the script's folder on sys.path
+
+SKIP = 77  # ctest's SKIP_RETURN_CODE
 
 CAMPAIGN_FIGURES = ["miss_histogram.png", "miss_cdf.png", "impact_points.png", "pbar_bundle.png",
                     "time_to_closest.png", "terminations.png", "verify/verify_maps.png",
@@ -68,7 +68,7 @@ def main(folder):
     exe = rt.chromium_binary()
     if not exe:
         print("chromium not installed: headless check skipped")
-        return rt.SKIP
+        return SKIP
     profile = rt.fresh(os.path.join(folder, "..", "chromium_profile_e2e"))
     r = subprocess.run([exe, "--headless", "--no-sandbox", "--disable-gpu", "--user-data-dir=" + profile,
                         "--virtual-time-budget=10000", "--dump-dom", "file://" + os.path.join(folder, "report.html")],

@@ -1,6 +1,11 @@
-"""Tests of the campaign report (isim_reports.campaign_report) on synthetic campaign folders.
+"""Tests of the campaign report (isim_reports.campaign_report) on synthetic campaign folders,
+run by pytest with the build venv's python (isim_reports installed there); one ctest per test.
 
-usage: report_test.py CASE WORK [--cli INTERCEPTSIM]
+  ISIM_TEST_WORK=WORK [ISIM_CLI=INTERCEPTSIM] python -m pytest report_test.py[::test_CASE]
+
+WORK: the folder the cases write into (default: a temporary one). The full report (fixture
+`full`, WORK/full) is made once per pytest run, or, with ISIM_REPORTS_FULL_BUILT=1, taken as made
+by an earlier run of test_build (ctest: the fixture test reports.SyntheticCampaignReport).
 
   build     make WORK/full (2-D sweep, traces, videos, verify/particle) and its report (fixture)
   numbers   the summary numbers printed in WORK/full/report.html equal those computed here from
@@ -12,7 +17,7 @@ usage: report_test.py CASE WORK [--cli INTERCEPTSIM]
   links     every <img>/<video>/<source> of WORK/full/report.html is a relative link to an existing
             non-empty file, and the figures listed in the issue are there (acceptance 1)
   chromium  headless Chromium loads WORK/full/report.html: no broken image, as many images as
-            figures, every video with a duration > 0 (acceptance 2; exit 77 = skipped without chromium)
+            figures, every video with a duration > 0 (acceptance 2; skipped without chromium)
   mismatch  a summary.json that disagrees with runs.csv: the report prints runs.csv's numbers and
             lists each difference
   grids     1-D sweep (bars), 3-D sweep (panels), no sweep (no cell figure); the cells table
@@ -21,7 +26,10 @@ usage: report_test.py CASE WORK [--cli INTERCEPTSIM]
             its own definition (every row), the report's over the valid runs
   badinput  missing folder/runs.csv/summary.json, malformed files, unknown --run: exit 2 naming
             the file, nothing written, a previous report left as it was
-  cli       `interceptsim report`: prints the report's path; exit 2 (file named) for bad input
+  cli       `interceptsim report` ($ISIM_CLI): prints the report's path; exit 2 (file named) for
+            bad input
+make_campaign.py (beside this file) imports because pytest, or Python running e2e_check.py,
+puts this folder on sys.path.
 """
 
 import csv
@@ -37,17 +45,14 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, HERE)
-import make_campaign  # noqa: E402
+import make_campaign
 
-PYTHON = "/usr/bin/python3"
-SKIP = 77
+PYTHON = sys.executable  # the venv's: its isim_reports is the one tested
 
 
-class Failure(Exception):
+class Failure(AssertionError):
     pass
 
 
@@ -57,7 +62,7 @@ def check(cond, msg):
 
 
 def run_report(folder, *extra):
-    env = dict(os.environ, PYTHONPATH=os.path.join(SOURCE, "reports"), MPLBACKEND="Agg")
+    env = dict(os.environ, MPLBACKEND="Agg")
     return subprocess.run([PYTHON, "-m", "isim_reports.campaign_report", folder] + list(extra),
                           capture_output=True, text=True, env=env, timeout=120)
 
@@ -234,8 +239,34 @@ def cells_rows(folder):
     return out
 
 
-def case_build(work):
-    folder = fresh(os.path.join(work, "full"))
+@pytest.fixture(scope="session")
+def work(tmp_path_factory):
+    """WORK: $ISIM_TEST_WORK (ctest), else a temporary folder."""
+    path = os.environ.get("ISIM_TEST_WORK")
+    if not path:
+        return str(tmp_path_factory.mktemp("reports"))
+    path = os.path.abspath(path)
+    os.makedirs(path, exist_ok=True)
+    return path
+
+
+@pytest.fixture(scope="session")
+def full(work):
+    """WORK/full with its report: made here once, or as made by test_build's earlier run."""
+    folder = os.path.join(work, "full")
+    if os.environ.get("ISIM_REPORTS_FULL_BUILT") == "1":
+        check(os.path.isfile(os.path.join(folder, "report.html")), "no %s/report.html: run test_build first" % folder)
+    else:
+        build_full(folder)
+    return folder
+
+
+def test_build(full):
+    check(os.environ.get("ISIM_REPORTS_FULL_BUILT") != "1", "ISIM_REPORTS_FULL_BUILT=1: nothing was built")
+
+
+def build_full(folder):
+    fresh(folder)
     rows = make_campaign.build(folder, grid_dims=2)
     make_campaign.add_videos(folder, rows, labels=("best", "worst"))
     make_campaign.add_method(folder)
@@ -245,8 +276,8 @@ def case_build(work):
     check("warning" not in r.stderr, "unexpected warnings: " + r.stderr)
 
 
-def case_numbers(work):
-    folder = os.path.join(work, "full")
+def test_numbers(full):
+    folder = full
     page = check_numbers(folder)
     check(not page.warnings, "a consistent summary.json was flagged: %s" % page.warnings)
     # The miss-distance statistics are not trivially equal: a wrong quantile would differ.
@@ -274,8 +305,8 @@ def expected_figures(folder):
     return ["report/" + f for f in EXPECTED_FIGURES + per_run]
 
 
-def case_links(work):
-    folder = os.path.join(work, "full")
+def test_links(full):
+    folder = full
     page = parse(os.path.join(folder, "report.html"))
     check(page.links, "no links in report.html")
     for tag, src in page.links:
@@ -308,12 +339,11 @@ def chromium_binary():
     return None
 
 
-def case_chromium(work):
+def test_chromium(work, full):
     exe = chromium_binary()
     if not exe:
-        print("chromium not installed: skipped")
-        return SKIP
-    folder = os.path.join(work, "full")
+        pytest.skip("chromium not installed")
+    folder = full
     profile = fresh(os.path.join(work, "chromium_profile"))
     r = subprocess.run([exe, "--headless", "--no-sandbox", "--disable-gpu", "--user-data-dir=" + profile,
                         "--virtual-time-budget=8000", "--dump-dom", "file://" + os.path.join(folder, "report.html")],
@@ -334,7 +364,7 @@ def case_chromium(work):
     check(sorted(round(float(d)) for d in durations) == [2, 2, 3, 3], "durations %s" % durations)
 
 
-def case_mismatch(work):
+def test_mismatch(work):
     folder = fresh(os.path.join(work, "mismatch"))
 
     def corrupt(s):
@@ -358,7 +388,7 @@ def case_mismatch(work):
     check(not any("run_" in s or "pbar_bundle" in s for s in imgs), "trace figures without traces: %s" % imgs)
 
 
-def case_grids(work):
+def test_grids(work):
     for dims, want_cells in ((1, 2), (3, 12), (0, 0)):
         folder = fresh(os.path.join(work, "grid%d" % dims))
         make_campaign.build(folder, grid_dims=dims, runs_per_cell=3, traces=False)
@@ -373,8 +403,8 @@ def case_grids(work):
         check_numbers(folder)
 
 
-def case_errors(work):
-    folder = os.path.join(work, "full")
+def test_errors(full):
+    folder = full
     t = truth(folder)
     rows = read_rows(folder)
     # The fixture tells the definitions apart: each kind of run error, a policy_error counted as
@@ -414,7 +444,7 @@ def case_errors(work):
     check(any(cells[c]["runs"] != cells[c]["valid runs"] for c in cells), "fixture: no cell with a run error")
 
 
-def case_allerrors(work):
+def test_allerrors(work):
     for dims in (1, 0):
         folder = fresh(os.path.join(work, "allerrors%d" % dims))
         rows = make_campaign.build(folder, grid_dims=dims, runs_per_cell=3, traces=False, run_errors="all")
@@ -440,7 +470,7 @@ def case_allerrors(work):
                   "cells table without valid runs: %s" % cells)
 
 
-def case_legacy(work):
+def test_legacy(work):
     folder = fresh(os.path.join(work, "legacy"))
     make_campaign.build(folder, grid_dims=2, traces=False, legacy=True)
     summary = json.load(open(os.path.join(folder, "summary.json")))
@@ -491,7 +521,7 @@ def snapshot(folder):
     return out
 
 
-def case_badinput(work):
+def test_badinput(work):
     base = fresh(os.path.join(work, "bad"))
     expect_exit2(os.path.join(base, "no_such_dir"), "no_such_dir")
     proto = os.path.join(base, "proto")
@@ -540,7 +570,8 @@ def case_badinput(work):
     expect_exit2(d, "run_00000.csv", before=before)
 
 
-def case_cli(work, cli):
+def test_cli(work):
+    cli = os.environ.get("ISIM_CLI")
     if not cli or not os.access(cli, os.X_OK):
         raise Failure("no executable interceptsim at %s (build the interceptsim target)" % cli)
     folder = fresh(os.path.join(work, "cli"))
@@ -557,32 +588,3 @@ def case_cli(work, cli):
     check(r.returncode == 2, "missing summary.json: exit %d, expected 2" % r.returncode)
     check("summary.json" in r.stderr, "stderr does not name summary.json: " + r.stderr)
     check(not os.path.exists(html_path), "report.html written for bad input")
-
-
-CASES = {"build": case_build, "numbers": case_numbers, "links": case_links, "chromium": case_chromium,
-         "errors": case_errors, "mismatch": case_mismatch, "grids": case_grids, "allerrors": case_allerrors,
-         "legacy": case_legacy, "badinput": case_badinput}
-
-
-def main(argv):
-    if len(argv) < 3 or (argv[1] not in CASES and argv[1] != "cli"):
-        sys.stderr.write(__doc__)
-        return 2
-    work = os.path.abspath(argv[2])
-    os.makedirs(work, exist_ok=True)
-    try:
-        if argv[1] == "cli":
-            rc = case_cli(work, argv[argv.index("--cli") + 1] if "--cli" in argv else None)
-        else:
-            rc = CASES[argv[1]](work)
-    except Failure as e:
-        print("FAIL %s: %s" % (argv[1], e))
-        return 1
-    if rc == SKIP:
-        return SKIP
-    print("ok %s" % argv[1])
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))
