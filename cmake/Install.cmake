@@ -8,14 +8,17 @@
 #   include/isim/...                         every library's include/ tree, plugin_abi.h included
 #   lib/cmake/InterceptSim/                  InterceptSimConfig.cmake, ...ConfigVersion.cmake and
 #                                            the exported targets (namespace InterceptSim::)
+#   ${ISIM_INSTALL_PYTHONDIR}/               the Python packages interceptsim (python/CMakeLists.txt),
+#                                            isim_rl, isim_detect, isim_reports
 #   share/interceptsim/                      isim::DataDir() of the installed CLI (base/data_dir.hpp),
 #                                            in the source tree's layout, so that the shipped
 #                                            scenarios' relative names still resolve:
 #     scenarios/*.yaml, scenarios/vehicles/    the shipped scenarios and the vehicle file
 #     policy/networks/, policy/configs/        the shipped network and its training config
 #     policy/examples/example_plugin.c         the example plug-in's source
-#     reports/isim_reports/                    the Python package `verify`, `particle` and
-#                                              `report` run (PYTHONPATH set by the CLI)
+#     reports/isim_reports/                    the copy of isim_reports that `verify`, `particle`
+#                                              and `report` run (PYTHONPATH set by the CLI,
+#                                              cli/reports_plot.cpp)
 include(CMakePackageConfigHelpers)
 
 # The C++ libraries, bottom up. Static as built (no BUILD_SHARED_LIBS), so the export carries
@@ -74,3 +77,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/policy/networks ${PROJECT_SOURCE_DIR}/po
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/render/models DESTINATION ${ISIM_INSTALL_DATADIR}/render)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/reports/isim_reports DESTINATION ${ISIM_INSTALL_DATADIR}/reports
   PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
+# The pure-Python packages, beside interceptsim in ISIM_INSTALL_PYTHONDIR (top-level CMakeLists.txt).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/learning/rl/isim_rl ${PROJECT_SOURCE_DIR}/learning/detect/isim_detect
+                  ${PROJECT_SOURCE_DIR}/reports/isim_reports
+  DESTINATION ${ISIM_INSTALL_PYTHONDIR} PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)

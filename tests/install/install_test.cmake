@@ -8,11 +8,14 @@ cmake_minimum_required(VERSION 3.20)
 #      network file resolve inside the install), and run `batch` + `report` on it (the installed
 #      isim_reports package);
 #   4. build and run an outside C++ program that links the exported C++ libraries
-#      (tests/install/outside_cxx) and flies an installed shipped scenario.
+#      (tests/install/outside_cxx) and flies an installed shipped scenario;
+#   5. import the installed Python packages (isim_detect, isim_reports, and with
+#      WITH_INTERCEPTSIM interceptsim and isim_rl) from PYTHON_DIR, and fly with interceptsim.
 # Every step must succeed; the first failure ends the test with its output.
 # Run as: cmake -DBUILD_DIR=<build> -DSOURCE_DIR=<source> -DWORK=<scratch dir>
 #   -DGENERATOR=<generator> -DC_COMPILER=<cc> -DCXX_COMPILER=<c++> [-DC_LAUNCHER=..]
-#   [-DCXX_LAUNCHER=..] -P install_test.cmake
+#   [-DCXX_LAUNCHER=..] [-DPYTHON_DIR=<ISIM_INSTALL_PYTHONDIR> [-DWITH_INTERCEPTSIM=ON]]
+#   -P install_test.cmake
 foreach(v BUILD_DIR SOURCE_DIR WORK GENERATOR C_COMPILER CXX_COMPILER)
   if(NOT DEFINED ${v} OR "${${v}}" STREQUAL "")
     message(FATAL_ERROR "install_test.cmake: ${v} not set")
@@ -160,10 +163,31 @@ if(at_name EQUAL -1 OR at_data EQUAL -1)
   message(FATAL_ERROR "outside_cxx printed something else:\n${step_out}")
 endif()
 
-# 5. The Python package from the install (when built): it flies the installed scenario with the
-# installed data, as the installed CLI did in step 3. (Its code has newlines, not semicolons:
-# step() passes its arguments on as a CMake list.)
+# 5. The Python packages from the install: each imports from PYTHON_DIR (isim_rl needs
+# interceptsim). (The code has newlines, not semicolons: step() passes its arguments on as a
+# CMake list.)
 if(PYTHON_DIR)
+  set(modules isim_detect isim_reports)
+  if(WITH_INTERCEPTSIM)
+    list(APPEND modules interceptsim isim_rl)
+  endif()
+  list(JOIN modules ", " imports)
+  step("import ${imports} from the install" ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR}
+       ISIM_DATA_DIR=${data} /usr/bin/python3 -c "import ${imports}
+for m in (${imports}): print(m.__file__)")
+  foreach(m ${modules})
+    string(FIND "${step_out}" "${prefix}/${PYTHON_DIR}/${m}/__init__.py\n" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "${m} was not imported from ${prefix}/${PYTHON_DIR}:\n${step_out}")
+    endif()
+  endforeach()
+  if(NOT EXISTS ${prefix}/${PYTHON_DIR}/isim_reports/templates/campaign_report.html.j2)
+    message(FATAL_ERROR "not installed: ${prefix}/${PYTHON_DIR}/isim_reports/templates/campaign_report.html.j2")
+  endif()
+endif()
+# interceptsim flies the installed scenario with the installed data, as the installed CLI did
+# in step 3.
+if(PYTHON_DIR AND WITH_INTERCEPTSIM)
   step("python from the install" ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ISIM_DATA_DIR=${data}
        /usr/bin/python3 -c "import interceptsim, json
 r, _ = interceptsim.fly('${data}/scenarios/paper_balloon_15ms.yaml')
