@@ -1,6 +1,6 @@
 """Throughput of the RL environments (a benchmark, not a test):
 
-    PYTHONPATH=build/python /usr/bin/python3 -m interceptsim.bench [--scenario FILE] [--steps N] [--repeats R]
+    build/venv/bin/python -m interceptsim.bench [--scenario FILE] [--steps N] [--repeats R]
 
 For num_envs 1, 8 and 32 it steps VectorInterceptEnv with the scenario policy's actions
 (policy_actions(), the paper network in C++) on 1 and 2 threads and reports environment steps

@@ -1,10 +1,13 @@
 """Command line of isim_detect: train the balloon detector and export it, or evaluate it.
 
-    PYTHONPATH=render/detector_training /usr/bin/python3 -m isim_detect train --data DIR \
+    build/venv/bin/python -m isim_detect train --data DIR \
         --out MODEL.onnx [--epochs E] [--input-size W H] [--seed S] [--threads T] [--batch B]
         [--lr LR] [--crop W H] [--limit N]
-    PYTHONPATH=render/detector_training /usr/bin/python3 -m isim_detect eval --data DIR \
+    build/venv/bin/python -m isim_detect eval --data DIR \
         --model MODEL.onnx [--conf C] [--iou I]
+
+(build/venv: the build tree's venv, cmake/Venv.cmake. Installed by `cmake --install`:
+python3 -m isim_detect; installed by pip (learning/detect/pyproject.toml): also isim-detect.)
 
 train writes MODEL.onnx (1 x 3 x H x W letterboxed RGB in [0, 1] -> 1 x N x 6: cx, cy, w, h in
 input px, objectness, class score), MODEL.pt (the PyTorch state beside it) and MODEL.onnx.json

@@ -1,9 +1,12 @@
 """Command line of isim_rl: PPO fine-tuning of the paper's controller, and evaluation.
 
-    PYTHONPATH=build/python:policy/rl /usr/bin/python3 -m isim_rl train --scenario S \
+    build/venv/bin/python -m isim_rl train --scenario S \
         --init lyapunov|random --steps N --seed K --out DIR [--eval-every M --eval-episodes E]
-    PYTHONPATH=build/python:policy/rl /usr/bin/python3 -m isim_rl eval --scenario S \
+    build/venv/bin/python -m isim_rl eval --scenario S \
         --policy FILE.json|actor.pt [--episodes E --eval-seed X]
+
+(build/venv: the build tree's venv, cmake/Venv.cmake. Installed by `cmake --install`:
+python3 -m isim_rl; installed by pip (learning/rl/pyproject.toml): also the script isim-rl.)
 
 train writes DIR/curve.csv (a row at env step 0 and after every PPO update; the eval_* columns
 are filled where an evaluation ran: at step 0, every M environment steps and at the end; empty

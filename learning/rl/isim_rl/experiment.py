@@ -2,7 +2,7 @@
 against a random initialisation, same budget, several seeds, on one scenario; learning curves,
 a table, and the re-verification of every fine-tuned network.
 
-    PYTHONPATH=build/python:policy/rl /usr/bin/python3 -m isim_rl.experiment \\
+    build/venv/bin/python -m isim_rl.experiment \\
         --scenario scenarios/moving_target.yaml --seeds 1 2 3 --steps 150000 --out docs/rl_experiment
 
 Each training is `python3 -m isim_rl train` (its own process, two at a time), evaluated on the
