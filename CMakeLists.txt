@@ -53,6 +53,7 @@ if(ISIM_SANITIZE OR ISIM_FUZZ)
 endif()
 
 include(cmake/Dependencies.cmake)
+include(cmake/RuntimeModules.cmake)
 # Install layout (cmake/Install.cmake): GNU directories; the shipped data under
 # ${CMAKE_INSTALL_DATADIR}/interceptsim (base/ compiles in where that is, see data_dir.hpp).
 include(GNUInstallDirs)
@@ -99,7 +100,7 @@ endif()
 # The link closure of every library, for the layering test (tests/base/link_deps_test.cmake).
 include(cmake/LinkClosure.cmake)
 isim_write_link_closure(${CMAKE_BINARY_DIR}/link_closure
-  isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
+  isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn
   isim_method isim_policy isim_scenarios isim_flight isim_campaign
   isim_perception ${ISIM_MODULES})
 # cmake --install: the CLI, the libraries, their headers, the shipped data, the CMake package.

@@ -7,6 +7,7 @@ add_library(isim_base
   src/fault_point.cpp
   src/format.cpp
   src/module_loader.cpp
+  src/object_paths.cpp
   src/progress_line.cpp
   src/random.cpp
   src/serialize.cpp

@@ -19,13 +19,7 @@ target_link_libraries(isim_campaign PUBLIC isim_flight isim_scenarios PRIVATE Th
 # only it sees mpi.h and links Open MPI.
 if(ISIM_MPI)
   target_compile_definitions(isim_campaign PRIVATE ISIM_WITH_MPI)
-  add_library(isim_mpi MODULE src/batch_mpi.cpp)
-  target_include_directories(isim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(isim_mpi PRIVATE isim_base MPI::MPI_C)
+  isim_add_runtime_module(isim_mpi SOURCES src/batch_mpi.cpp INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/src
+    LINK isim_base MPI::MPI_C)
   target_compile_definitions(isim_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
-  target_link_options(isim_mpi PRIVATE -Wl,--exclude-libs,ALL)
-  set_target_properties(isim_mpi PROPERTIES
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
-  set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_mpi)
 endif()

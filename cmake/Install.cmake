@@ -24,7 +24,7 @@ include(CMakePackageConfigHelpers)
 # The C++ libraries, bottom up. Static as built (no BUILD_SHARED_LIBS), so the export carries
 # their private dependencies as $<LINK_ONLY:...> and InterceptSimConfig.cmake finds them all.
 set(ISIM_EXPORTED_LIBRARIES
-  isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn isim_method_core
+  isim_base isim_control isim_sim isim_image_kinematics isim_render isim_nn
   isim_method isim_policy isim_scenarios isim_flight
   isim_campaign isim_perception)
 set(ISIM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/InterceptSim)

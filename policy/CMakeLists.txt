@@ -2,33 +2,27 @@
 # base/ (and render/'s image kinematics), never on sim/.
 #
 # The paper's method (src/method/, include/isim/policy/method/):
-#   isim_nn           - Eigen MLP evaluator + JSON policy-file loader. The simulator's hot path
-#                       links this one.
-#   isim_method_core  - problem, dataset search, verification, particle simulation, the case
-#                       study (everything but training).
-#   isim_method       - isim_method_core + network training. Training is LibTorch code in the
-#                       isim_torch module (below), loaded when a network is first trained: no
-#                       library links LibTorch.
+#   isim_nn      - Eigen MLP evaluator + JSON policy-file loader. The simulator's hot path links
+#                  this one.
+#   isim_method  - problem, dataset search, verification, particle simulation, the case study
+#                  and network training. Training is LibTorch code in the isim_torch module
+#                  (below), loaded when a network is first trained: no library links LibTorch.
 add_library(isim_nn
   src/method/nn_mlp.cpp
   src/method/nn_policy_file.cpp)
 target_include_directories(isim_nn PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_nn PUBLIC isim_base Eigen3::Eigen nlohmann_json::nlohmann_json)
 
-add_library(isim_method_core
+add_library(isim_method
   src/method/dataset.cpp
   src/method/paper_ibvs.cpp
+  src/method/paper_ibvs_train.cpp
   src/method/particle.cpp
   src/method/problem.cpp
   src/method/solver.cpp
+  src/method/training.cpp
   src/method/verification.cpp)
-target_include_directories(isim_method_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(isim_method_core PUBLIC isim_nn isim_image_kinematics PRIVATE Threads::Threads)
-
-add_library(isim_method
-  src/method/paper_ibvs_train.cpp
-  src/method/training.cpp)
-target_link_libraries(isim_method PUBLIC isim_method_core PRIVATE isim_policy Threads::Threads)
+target_link_libraries(isim_method PUBLIC isim_nn isim_image_kinematics PRIVATE isim_policy Threads::Threads)
 
 # isim_policy: the Policy interface, the policy kinds' registry (registry.hpp), the built-in
 # policies (paper_nn, ibvs, pn, pursuit) and the plug-in loaders: shared-library policies (C ABI
@@ -54,21 +48,14 @@ target_link_libraries(isim_policy PUBLIC isim_base isim_nn isim_image_kinematics
 #                          the entry point isim_module_isim_torch.
 #   isim_example_plugin  - the example plug-in (policy/examples/example_plugin.c), a MODULE in
 #                          ${CMAKE_BINARY_DIR}/lib; tests load it.
-add_library(isim_torch MODULE
-  src/torch/torch_module.cpp
-  src/torch/torchscript_libtorch.cpp
-  src/torch/training_libtorch.cpp)
-target_link_libraries(isim_torch PRIVATE isim_policy isim_nn torch Threads::Threads)
-target_link_options(isim_torch PRIVATE -Wl,--exclude-libs,ALL)
-set_target_properties(isim_torch PROPERTIES
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+isim_add_runtime_module(isim_torch
+  SOURCES src/torch/torch_module.cpp src/torch/torchscript_libtorch.cpp src/torch/training_libtorch.cpp
+  LINK isim_policy isim_nn torch Threads::Threads)
 # LibTorch's headers are not -Wextra clean; keep our warnings, silence theirs.
 get_target_property(_torch_inc torch INTERFACE_INCLUDE_DIRECTORIES)
 if(_torch_inc)
   target_include_directories(isim_torch SYSTEM PRIVATE ${_torch_inc})
 endif()
-set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_torch)
 
 # isim_plugin_abi: the plug-in C ABI alone (include/isim/policy/plugin_abi.h), header only, no
 # dependencies; exported as InterceptSim::plugin_abi for plug-ins built outside (cmake/Install.cmake).

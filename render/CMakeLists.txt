@@ -40,14 +40,8 @@ target_include_directories(isim_render
 target_link_libraries(isim_render PUBLIC isim_base isim_image_kinematics Eigen3::Eigen
   opencv_core opencv_imgproc opencv_calib3d)
 
-add_library(isim_media MODULE src/media/media_module.cpp)
-target_include_directories(isim_media PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(isim_media PRIVATE isim_base opencv_core opencv_imgcodecs opencv_videoio)
-target_link_options(isim_media PRIVATE -Wl,--exclude-libs,ALL)
-set_target_properties(isim_media PROPERTIES
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
-set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_media)
+isim_add_runtime_module(isim_media SOURCES src/media/media_module.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include LINK isim_base opencv_core opencv_imgcodecs opencv_videoio)
 
 # The learned detector (onnx_detector.hpp): letterbox, decoders, NMS and cv::dnn inference, as a
 # static library (the tests link it) and as the isim_onnx module (libisim_onnx.so in
@@ -55,13 +49,7 @@ set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_media)
 # (src/detect/onnx_module.hpp): only what uses it loads OpenCV's DNN module.
 add_library(isim_render_onnx src/detect/onnx_detector.cpp)
 target_link_libraries(isim_render_onnx PUBLIC isim_render opencv_dnn)
-add_library(isim_onnx MODULE src/detect/onnx_module.cpp)
-target_link_libraries(isim_onnx PRIVATE isim_render_onnx)
-target_link_options(isim_onnx PRIVATE -Wl,--exclude-libs,ALL)
-set_target_properties(isim_onnx PROPERTIES
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
-set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_onnx)
+isim_add_runtime_module(isim_onnx SOURCES src/detect/onnx_module.cpp LINK isim_render_onnx)
 
 # The OpenGL renderers: the isim_gl module (libisim_gl.so in ${CMAKE_BINARY_DIR}/lib, installed
 # in lib/interceptsim, src/gl/backends.hpp), the only target that links OSMesa or EGL (Mesa and
@@ -69,36 +57,21 @@ set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_onnx)
 # loads its entry points through the back-end, so nothing links libGL.
 set(ISIM_RENDER_BACKENDS "null")
 if(TARGET PkgConfig::OSMESA OR TARGET PkgConfig::EGL)
-  add_library(isim_gl MODULE
-    src/gl/gl_module.cpp
-    src/gl/gl_api.cpp
-    src/gl/gl_meshes.cpp
-    src/gl/gl_projection.cpp
-    src/gl/gl_renderer.cpp
-    src/gl/gl_scene.cpp
-    src/gl/gl_shaders.cpp)
-  target_include_directories(isim_gl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/gl)
-  target_link_libraries(isim_gl PRIVATE isim_render)
-  target_link_options(isim_gl PRIVATE -Wl,--exclude-libs,ALL)
-  set_target_properties(isim_gl PROPERTIES
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
-  set_property(GLOBAL APPEND PROPERTY ISIM_MODULES isim_gl)
+  isim_add_runtime_module(isim_gl
+    SOURCES src/gl/gl_module.cpp src/gl/gl_api.cpp src/gl/gl_meshes.cpp src/gl/gl_projection.cpp
+            src/gl/gl_renderer.cpp src/gl/gl_scene.cpp src/gl/gl_shaders.cpp
+    INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/src/gl LINK isim_render)
 endif()
 # Which back-ends this build has: compiled into the module, and known to isim_render
 # (BackendCompiledIn, renderer.hpp).
-if(TARGET PkgConfig::OSMESA)
-  target_sources(isim_gl PRIVATE src/gl/backend_osmesa.cpp)
-  target_link_libraries(isim_gl PRIVATE PkgConfig::OSMESA)
-  target_compile_definitions(isim_gl PRIVATE ISIM_RENDER_HAVE_OSMESA=1)
-  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_OSMESA=1)
-  list(APPEND ISIM_RENDER_BACKENDS "osmesa")
-endif()
-if(TARGET PkgConfig::EGL)
-  target_sources(isim_gl PRIVATE src/gl/backend_egl.cpp)
-  target_link_libraries(isim_gl PRIVATE PkgConfig::EGL)
-  target_compile_definitions(isim_gl PRIVATE ISIM_RENDER_HAVE_EGL=1)
-  target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_EGL=1)
-  list(APPEND ISIM_RENDER_BACKENDS "egl")
-endif()
+foreach(backend osmesa egl)
+  string(TOUPPER ${backend} BACKEND)
+  if(TARGET PkgConfig::${BACKEND})
+    target_sources(isim_gl PRIVATE src/gl/backend_${backend}.cpp)
+    target_link_libraries(isim_gl PRIVATE PkgConfig::${BACKEND})
+    target_compile_definitions(isim_gl PRIVATE ISIM_RENDER_HAVE_${BACKEND}=1)
+    target_compile_definitions(isim_render PRIVATE ISIM_RENDER_HAVE_${BACKEND}=1)
+    list(APPEND ISIM_RENDER_BACKENDS ${backend})
+  endif()
+endforeach()
 message(STATUS "isim_render back-ends: ${ISIM_RENDER_BACKENDS}")

@@ -2,7 +2,8 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <system_error>
+
+#include "object_paths.hpp"
 
 // Set by base/CMakeLists.txt: the source tree, the configured install data folder and the path
 // from the install's bin folder to it.
@@ -21,18 +22,8 @@ namespace isim {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool IsDirectory(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_directory(p, ec);
-}
-
-// The running executable's folder (/proc/self/exe), empty if it cannot be read.
-fs::path ExecutableDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : exe.parent_path();
-}
+using internal::ExecutableDir;
+using internal::IsDirectory;
 
 std::string FindDataDir() {
   if (const char* env = std::getenv("ISIM_DATA_DIR"); env && *env) return env;

@@ -7,7 +7,8 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
-#include <system_error>
+
+#include "object_paths.hpp"
 
 // Set by base/CMakeLists.txt: the build tree's module folder, the configured install module
 // folder and the paths to it from the install's bin folder and from its Python package.
@@ -28,28 +29,9 @@ namespace isim {
 
 const char* const kModuleAbi = "interceptsim-modules-1";
 
-namespace {
-
 namespace fs = std::filesystem;
-
-bool IsFile(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_regular_file(p, ec);
-}
-
-// The folder of the executable or shared library this code was linked into (the interceptsim
-// binary, a test, the Python package's _core module), empty if the loader cannot say.
-fs::path OwnObjectDir() {
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<const void*>(&OwnObjectDir), &info) == 0 || info.dli_fname == nullptr ||
-      *info.dli_fname == '\0')
-    return {};
-  std::error_code ec;
-  const fs::path p = fs::canonical(info.dli_fname, ec);
-  return ec ? fs::path() : p.parent_path();
-}
-
-}  // namespace
+using internal::IsRegularFile;
+using internal::OwnObjectDir;
 
 std::vector<std::string> ModuleCandidates(const std::string& name) {
   const std::string file = "lib" + name + ".so";
@@ -72,7 +54,7 @@ const void* LoadModule(const std::string& name, const std::string& needed_for) {
   if (auto it = loaded.find(name); it != loaded.end()) return it->second;
   std::string tried;
   for (const std::string& path : ModuleCandidates(name)) {
-    if (!IsFile(path)) {
+    if (!IsRegularFile(path)) {
       tried += "\n  " + path + ": no such file";
       continue;
     }

@@ -10,6 +10,7 @@ cmake_minimum_required(VERSION 3.20)
 #   sees a load when there is one).
 # Run as: cmake -DCLI=... -DCORE=... -DSOURCE=... -DWORK=... -P startup_libraries_test.cmake
 set(heavy "libtorch|libc10|libmpi|libopen-pal|libopencv_dnn|libopencv_imgcodecs|libopencv_videoio|libgdal|libavcodec|libOSMesa|libEGL_mesa|libLLVM|libisim_")
+include(${CMAKE_CURRENT_LIST_DIR}/../support/report_failures.cmake)
 set(failures "")
 foreach(binary ${CLI} ${CORE})
   if(binary STREQUAL "" OR NOT EXISTS ${binary})
@@ -75,8 +76,4 @@ loaded(snapshot snapshot ${SOURCE}/scenarios/camera_flyby.yaml --t 1 --out ${WOR
 if(NOT snapshot MATCHES "libisim_media" OR NOT snapshot MATCHES "libopencv_imgcodecs")
   list(APPEND failures "snapshot should load the isim_media module and OpenCV imgcodecs (loaded: ${snapshot})")
 endif()
-if(failures)
-  list(JOIN failures "\n  " msg)
-  message(FATAL_ERROR "start-up:\n  ${msg}")
-endif()
-message(STATUS "start-up libraries ok")
+isim_report_failures("start-up libraries")

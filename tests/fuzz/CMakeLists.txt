@@ -7,7 +7,7 @@
 # test fuzz.replay_<target> runs every file of corpus/<target>/ (seeds from the shipped files)
 # and crashers/<target>/ (inputs that once failed, kept after their fix) through the target.
 set(_fuzz_libs_scenario isim_scenarios)
-set(_fuzz_libs_policy_json isim_method_core)
+set(_fuzz_libs_policy_json isim_method)
 set(_fuzz_libs_runs_csv isim_campaign)
 foreach(t scenario policy_json runs_csv)
   set(_dirs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})

@@ -2,8 +2,8 @@
 #   test_policy_nn        - isim_nn: MLP JSON form, Eigen evaluator, policy files
 #   test_policy_method    - solver, dataset, verification, particle, case study, shipped network
 #   test_policy_training  - LibTorch training, Eigen vs LibTorch, the training pipeline
-# Only the last one loads LibTorch (loading it costs ~0.5 s per process, and ctest runs one
-# process per test), so the others link isim_method_core.
+# Only the last one loads LibTorch (the isim_torch module, ~0.5 s per process, and ctest runs one
+# process per test).
 # Labels: unit (fast), regression (regenerates the shipped network), smoke (CLI + plotting).
 add_executable(test_policy_nn nn_test.cpp)
 target_link_libraries(test_policy_nn PRIVATE isim_nn GTest::gtest_main)
@@ -12,7 +12,7 @@ gtest_discover_tests(test_policy_nn TEST_PREFIX "policy." PROPERTIES LABELS unit
 
 file(GLOB ISIM_POLICY_METHOD_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/method_*_test.cpp)
 add_executable(test_policy_method ${ISIM_POLICY_METHOD_TESTS})
-target_link_libraries(test_policy_method PRIVATE isim_method_core GTest::gtest_main Threads::Threads)
+target_link_libraries(test_policy_method PRIVATE isim_method GTest::gtest_main Threads::Threads)
 target_compile_definitions(test_policy_method PRIVATE
   ISIM_POLICY_DIR="${PROJECT_SOURCE_DIR}/policy")
 gtest_discover_tests(test_policy_method TEST_PREFIX "policy." PROPERTIES LABELS unit)
