@@ -11,6 +11,7 @@ add_library(isim_base
   src/progress_line.cpp
   src/random.cpp
   src/serialize.cpp
+  src/nearest_key.cpp
   src/yaml_archive.cpp)
 target_include_directories(isim_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(isim_base PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})

@@ -27,6 +27,9 @@ isim::cli::Registrar reg{
       app->add_option("--out", o->out_dir, "Output directory")->required();
       app->add_option("--runs", o->runs_override, "Runs per grid cell (overrides campaign.runs)")
           ->check(CLI::Range(1, 10000000));
+      app->add_option("--policy", o->policy_override,
+                      "Fly this policy instead of the scenario's: a policy file (.json, e.g. an RL fine-tuning's "
+                      "export; flown as paper_nn), a TorchScript module (.pt) or a plug-in (.so)");
       app->add_option("--jobs", o->jobs, "Worker threads, per MPI rank (default: the CPUs this process may use)")
           ->check(CLI::Range(1, 1024));
       app->add_flag("--resume", o->resume,

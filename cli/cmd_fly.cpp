@@ -20,6 +20,8 @@ struct FlyOptions {
   std::uint64_t seed = 1;
   std::string video;
   double video_fps = 0.0;
+  std::string policy;
+  double duration_s = 0.0;
 };
 
 isim::cli::Registrar reg{
@@ -28,11 +30,20 @@ isim::cli::Registrar reg{
     "(and DIR/trace.csv, the policy ticks, when the scenario has a policy)",
     [](CLI::App* app) {
       auto o = std::make_shared<FlyOptions>();
+      app->footer(
+          "Exit status: 0 when the run was flown (whatever its outcome: hit, miss, crash, policy error); 1 on "
+          "a runtime failure, or when the run ended in a run error (integrator_failure, non_finite_state: "
+          "the harness could not evaluate it; its files are still written); 2 on bad input, found before "
+          "anything is written.");
       app->add_option("scenario", o->scenario, "Scenario YAML file")->required();
       app->add_option("--out", o->out, "Output directory (created if missing)")->required();
       app->add_option("--integrator", o->integrator, "Override integrator.type")
           ->check(CLI::IsMember({"cvode", "rk4"}));
       app->add_option("--seed", o->seed, "Seed of the sensor noise and the policy")->capture_default_str();
+      app->add_option("--policy", o->policy,
+                      "Fly this policy instead of the scenario's: a policy file (.json, e.g. an RL fine-tuning's "
+                      "export; flown as paper_nn), a TorchScript module (.pt) or a plug-in (.so)");
+      app->add_option("--duration", o->duration_s, "Override duration_s (seconds)")->check(CLI::Range(1e-3, 1e6));
       app->add_option("--video", o->video,
                       "Also render FILE.mp4 (onboard view with HUD) and FILE_chase.mp4 (chase view), H.264");
       app->add_option("--video-fps", o->video_fps, "Playback frame rate of the videos (default: the camera rate)")
@@ -41,6 +52,8 @@ isim::cli::Registrar reg{
         // Load and validate everything before anything is written.
         isim::scenarios::Scenario s = isim::scenarios::LoadScenario(o->scenario);
         if (!o->integrator.empty()) s.integrator.type = o->integrator;
+        if (o->duration_s > 0) s.duration_s = o->duration_s;
+        if (!o->policy.empty()) isim::scenarios::OverridePolicy(&s, o->policy);
         if (!o->video.empty()) {
           if (std::filesystem::path(o->video).extension() != ".mp4")
             throw isim::InputError("--video " + o->video + ": must name a .mp4 file");
@@ -76,6 +89,12 @@ isim::cli::Registrar reg{
         std::cout << s.name << ": " << isim::sim::TerminationName(r.termination) << (r.message.empty() ? "" : " (" + r.message + ")")
                   << " at t=" << r.t_end_s << " s; " << rec.samples.size() << " samples -> "
                   << o->out << "/trajectory.csv\n";
+        // A run error is the harness failing, not the flight's outcome: a runtime failure.
+        if (isim::sim::IsRunError(r.termination)) {
+          std::cerr << "interceptsim: failure: the run ended in a run error (" << isim::sim::TerminationName(r.termination)
+                    << "): " << r.message << "; its files are in " << o->out << "\n";
+          return 1;
+        }
         return 0;
       };
     }};

@@ -35,6 +35,10 @@ isim::cli::Registrar reg{
       app->add_flag("--quiet", o->quiet, "No progress on stderr");
       return [o]() -> int {
         const auto t0 = std::chrono::steady_clock::now();
+        if (const std::string kind = isim::FileKind(o->config);
+            !kind.empty() && kind != isim::kTrainingDocument)
+          throw isim::InputError(o->config + ": this is " + kind + ", not a training config (YAML, e.g. "
+                                 "policy/configs/paper_ibvs_train.yaml)");
         m::PaperIbvsConfig cfg = isim::LoadYamlFile<m::PaperIbvsConfig>(o->config);
         try {
           m::Validate(cfg);

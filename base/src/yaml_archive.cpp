@@ -100,6 +100,7 @@ YAML::Node YamlWriter::Vector3(const Eigen::Vector3d& v) {
 
 YAML::Node LoadYamlNode(const std::string& path) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a file");
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(path + ": file not found");
   std::ifstream in(path, std::ios::binary);
@@ -116,6 +117,25 @@ YAML::Node ParseYamlText(const std::string& text, const std::string& path) {
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
+std::string DocumentKind(const YAML::Node& root) {
+  if (!root.IsMap()) return "";
+  if (root["format"] && root["format"].IsScalar() && root["format"].Scalar() == "interceptsim.mlp_policy")
+    return kPolicyDocument;
+  if (root["vehicle"]) return kScenarioDocument;
+  if (root["problem"] && root["training"]) return kTrainingDocument;
+  return "";
+}
+
+std::string FileKind(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return "a folder";
+  try {
+    return DocumentKind(LoadYamlNode(path));
+  } catch (const std::exception&) {
+    return "";
   }
 }
 

@@ -59,6 +59,7 @@ BatchInputs LoadInputs(const BatchOptions& o) {
     in.base = std::move(file.scenario);
     in.c = std::move(file.campaign);
   }
+  if (!o.policy_override.empty()) scenarios::OverridePolicy(&in.base, o.policy_override);
   if (o.runs_override > 0) in.c.runs = o.runs_override;
   {
     const Scenario first = scenarios::ScenarioForRun(in.base, in.c, scenarios::PlanRun(in.c, 0));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include "isim/base/data_dir.hpp"
 #include "isim/base/yaml_archive.hpp"
@@ -18,18 +19,28 @@ namespace fs = std::filesystem;
 namespace {
 
 
-// Finds a vehicle file named in a scenario: relative to the scenario's folder first, then to
-// the data folder's scenarios/ (isim::DataDir(): the source tree, or the installed data; so
-// `vehicles/paper_quad.yaml` works from anywhere).
-std::string ResolveVehiclePath(const std::string& scenario_path, const std::string& name) {
+// The places a vehicle file named in a scenario is looked for, in order: relative to the
+// scenario's folder, then to the data folder's scenarios/ (isim::DataDir(): the source tree, or
+// the installed data; so `vehicles/paper_quad.yaml` works from anywhere).
+std::vector<std::string> VehicleCandidates(const std::string& scenario_path, const std::string& name) {
   const fs::path p(name);
-  if (p.is_absolute()) return name;
-  const fs::path beside = fs::path(scenario_path).parent_path() / p;
-  std::error_code ec;  // e.g. a name too long for the file system: not there (fs::exists threw)
-  if (fs::exists(beside, ec)) return beside.lexically_normal().string();
-  const fs::path tree = fs::path(DataDir()) / "scenarios" / p;
-  if (fs::exists(tree, ec)) return tree.string();
-  return beside.lexically_normal().string();  // reported as missing by the loader
+  if (p.is_absolute()) return {name};
+  return {(fs::path(scenario_path).parent_path() / p).lexically_normal().string(),
+          (fs::path(DataDir()) / "scenarios" / p).string()};
+}
+
+// The vehicle file `v` (the scenario's `vehicle:` scalar) names; InputError at the key naming
+// every place looked at when it is none of them.
+std::string ResolveVehiclePath(const std::string& scenario_path, const YAML::Node& v) {
+  const std::vector<std::string> candidates = VehicleCandidates(scenario_path, v.Scalar());
+  std::string looked;
+  for (const std::string& c : candidates) {
+    std::error_code ec;  // e.g. a name too long for the file system: not there
+    if (fs::is_regular_file(c, ec)) return c;
+    looked += (looked.empty() ? "" : ", ") + c;
+  }
+  throw InputError(Where(scenario_path, v) + ": key 'vehicle': vehicle file '" + v.Scalar() +
+                   "' not found (looked for " + looked + ")");
 }
 
 // "file:line:col" of the node at dotted `key` ("a.b[2].c") in `root`, or of its deepest
@@ -75,6 +86,11 @@ void CheckScenario(const Scenario& s) {
   const double hover = s.vehicle.params.HoverCommand();
   if (!(hover < 1.0))
     throw FieldError("vehicle", "the rotors cannot lift this vehicle (hover command " + std::to_string(hover) + " >= 1)");
+  try {
+    sim::ValidateTargetMotionConfig(s.target.motion);
+  } catch (const FieldError& e) {
+    throw FieldError("target.motion." + e.key(), e.reason());
+  }
   render::ValidateCameraConfig(s.camera);
   ValidateDatasetConfig(s.dataset);
   render::ValidateSceneConfig(s.scene);
@@ -139,6 +155,14 @@ void ValidateScenario(const Scenario& s, const YAML::Node& root) {
 
 Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path) {
   if (!root.IsMap()) throw InputError(Where(path, root) + ": a scenario file must be a mapping");
+  // The wrong kind of file: say which, and what takes it.
+  const std::string kind = DocumentKind(root);
+  if (kind == kPolicyDocument)
+    throw InputError(path + ": this is " + kind + ", not a scenario file (YAML); to fly this policy, give a "
+                     "scenario and the policy file with --policy (e.g. interceptsim fly "
+                     "scenarios/paper_balloon_15ms.yaml --policy " + path + ")");
+  if (kind == kTrainingDocument)
+    throw InputError(path + ": this is " + kind + " for `interceptsim train`, not a scenario file (YAML)");
   Scenario s;
   YamlReader::ReadStruct(path, root, "", &s);
   s.source_path = path;
@@ -148,7 +172,7 @@ Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path) {
     throw InputError(path + ": key 'vehicle': missing (a vehicle file such as "
                      "vehicles/paper_quad.yaml, or an inline mapping)");
   } else if (v.IsScalar()) {
-    const std::string vpath = ResolveVehiclePath(path, v.Scalar());
+    const std::string vpath = ResolveVehiclePath(path, v);
     s.vehicle_source = vpath;
     YamlReader::ReadStruct(vpath, LoadYamlNode(vpath), "", &s.vehicle);
   } else if (v.IsMap()) {
@@ -172,6 +196,37 @@ Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path) {
   }
   ValidateScenario(s, root);
   return s;
+}
+
+void OverridePolicy(Scenario* s, const std::string& file, const std::string& option) {
+  if (!s->policy.present())
+    throw InputError(option + " " + file + ": " + s->source_path + " has no policy to replace (policy.type: none, "
+                     "scripted commands); give a scenario with a policy");
+  std::error_code ec;
+  const std::string path = fs::absolute(file, ec).lexically_normal().string();
+  const std::string ext = fs::path(file).extension().string();
+  if (ext == ".json") {
+    policy::PaperNnParams p;
+    if (const auto* own = std::get_if<policy::PaperNnParams>(&s->policy.params)) p = *own;
+    p.policy_file = path;
+    s->policy.params = p;
+  } else if (ext == ".pt") {
+    policy::TorchScriptParams p;
+    p.path = path;
+    s->policy.params = p;
+  } else if (ext == ".so") {
+    policy::PluginParams p;
+    p.path = path;
+    s->policy.params = p;
+  } else {
+    throw InputError(option + " " + file + ": expected a policy file (.json), a TorchScript module (.pt) or a "
+                     "plug-in (.so)");
+  }
+  try {
+    CheckScenario(*s);
+  } catch (const FieldError& e) {
+    throw InputError(option + " " + file + ": key '" + e.key() + "': " + e.reason());
+  }
 }
 
 std::string ResolvedScenarioYaml(const Scenario& s) {

@@ -4,9 +4,18 @@
 #include <cmath>
 #include <random>
 
+#include "isim/base/errors.hpp"
+#include "isim/base/format.hpp"
 #include "isim/base/random.hpp"
 
 namespace isim::sim {
+
+void ValidateTargetMotionConfig(const TargetMotionConfig& c) {
+  if (c.type == "random_walk" && c.velocity_ned_mps.norm() > c.max_speed_mps)
+    throw FieldError("velocity_ned_mps", "a random walk starts no faster than its max_speed_mps (" +
+                                             ExactNumber(c.max_speed_mps) + " m/s); |velocity_ned_mps| is " +
+                                             ExactNumber(c.velocity_ned_mps.norm()) + " m/s");
+}
 
 TargetMotion::TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p0, double horizon,
                            std::uint64_t seed)
@@ -17,6 +26,7 @@ TargetMotion::TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p
           : c_.type == "weave" ? Kind::kWeave
                                : Kind::kRandomWalk;
   if (kind_ != Kind::kRandomWalk) return;
+  ValidateTargetMotionConfig(c_);
   std::mt19937_64 rng(seed);
   const double dt = c_.random_walk_step_s;
   const int n = static_cast<int>(std::ceil(std::max(horizon, dt) / dt)) + 1;

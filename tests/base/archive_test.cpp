@@ -191,3 +191,28 @@ TEST(JsonArchive, RejectsBadInputNamingTheKey) {
 
 }  // namespace
 }  // namespace isim
+
+namespace isim {
+namespace {
+
+// "Did you mean": a slip of the keyboard (a swap, a missing, extra or wrong letter, the case)
+// names the known key; a word that is no slip of any names none.
+TEST(NearestKey, SuggestsTheKeyASlipOfTheKeyboardMeant) {
+  const std::vector<std::string> known = {"radius_m", "position_ned_m", "present", "motion"};
+  EXPECT_EQ(NearestKey("raduis_m", known), "radius_m");       // swapped neighbours
+  EXPECT_EQ(NearestKey("radus_m", known), "radius_m");        // a letter missing
+  EXPECT_EQ(NearestKey("positionn_ned_m", known), "position_ned_m");
+  EXPECT_EQ(NearestKey("Present", known), "present");         // case
+  EXPECT_EQ(NearestKey("radius", known), "radius_m");         // 2 edits in 6 letters
+  EXPECT_EQ(NearestKey("colour", known), "");                 // nothing near
+  EXPECT_EQ(NearestKey("mo", known), "");                     // 4 edits from "motion"
+  EXPECT_EQ(NearestKey("anything", {}), "");
+}
+
+TEST(JsonArchive, UnknownKeyMessageSuggestsTheNearestKnownKey) {
+  EXPECT_NE(JsonError(R"({"cuont": 1})").find("did you mean 'count'?"), std::string::npos);
+  EXPECT_EQ(JsonError(R"({"zzzzzz": 1})").find("did you mean"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace isim

@@ -199,6 +199,20 @@ TEST(FaultsInTheLoop, NonFiniteStateIsARunErrorNotAMiss) {
   });
 }
 
+// fly of a run that ends in a run error exits 1, says why, and still writes the run's files.
+TEST(FaultsInTheLoop, FlyOfARunErrorExitsOneAndKeepsItsFiles) {
+  const std::string dir = Scenario("flyerr", kPaperPolicy, "integrator: {type: cvode, max_num_steps: 1}\n");
+  const auto r = isim::testing::RunCommand(kCli, "fly " + dir + "/scenario.yaml --out " + dir + "/fly");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("the run ended in a run error (integrator_failure)"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(Slurp(dir + "/fly/result.json"));
+  EXPECT_EQ(j["termination"], "integrator_failure");
+  EXPECT_TRUE(fs::exists(dir + "/fly/trajectory.csv"));
+  // The same scenario flown without the step limit exits 0, whatever its outcome.
+  const std::string ok = Scenario("flyok", kPaperPolicy, "");
+  EXPECT_EQ(isim::testing::RunCommand(kCli, "fly " + ok + "/scenario.yaml --out " + ok + "/fly").code, 0);
+}
+
 TEST(FaultsInTheLoop, ACampaignOfOnlyRunErrorsExitsOneWithTheFirstReason) {
   const std::string dir = Scenario("allerr", kPaperPolicy,
                                    "integrator: {type: cvode, max_num_steps: 1}\ncampaign: {runs: 3}\n");

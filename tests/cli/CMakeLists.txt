@@ -6,13 +6,16 @@ target_compile_definitions(test_cli PRIVATE ISIM_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_dependencies(test_cli interceptsim)
 gtest_discover_tests(test_cli PROPERTIES LABELS integration)
 
-# Every shipped scenario is also a short smoke test (conventions #12).
+# Every shipped scenario is also a short smoke test (conventions #12): loaded, validated and flown
+# for its first 0.5 s (fly --duration; the camera, sensor and renderer run), failing on a run
+# error (fly exits 1) as on bad input (2). The policies fly whole in the regression and
+# closed-loop tests.
 file(GLOB ISIM_SHIPPED_SCENARIOS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 foreach(scn ${ISIM_SHIPPED_SCENARIOS})
   get_filename_component(name ${scn} NAME_WE)
   add_test(NAME smoke_${name}
-    COMMAND interceptsim fly ${scn} --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_${name})
-  set_tests_properties(smoke_${name} PROPERTIES LABELS smoke TIMEOUT 120)
+    COMMAND interceptsim fly ${scn} --duration 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_${name})
+  set_tests_properties(smoke_${name} PROPERTIES LABELS smoke TIMEOUT 60)
 endforeach()
 
 # Videos (issue 7): fly the paper scenario with --video, then ffprobe both files.

@@ -31,7 +31,7 @@ TEST(Cli, BadScenariosExitTwoAndWriteNothing) {
       {"unknown_key.yaml", "'initial.velocty_ned_mps': unknown key"},
       {"wrong_type.yaml", "'duration_s': expected a number"},
       {"negative_mass.yaml", "'vehicle.mass_kg': value -1.1 is out of range"},
-      {"missing_vehicle.yaml", "file not found"},
+      {"missing_vehicle.yaml", "key 'vehicle': vehicle file 'vehicles/no_such_quad.yaml' not found (looked for"},
       {"does_not_exist.yaml", "does_not_exist.yaml: file not found"},
   };
   for (const auto& [file, message] : cases) {
@@ -181,6 +181,100 @@ TEST(Cli, VideoRecordingDoesNotChangeTheRun) {
   ASSERT_EQ(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(video + "/run.mp4"));
   for (const char* f : {"/result.json", "/trajectory.csv", "/trace.csv"}) EXPECT_EQ(Slurp(video + f), Slurp(plain + f)) << f;
+}
+
+}  // namespace
+
+namespace {
+
+// A scenario file of one line changed from the paper's: the vehicle by absolute path, `key: old`
+// replaced by `key: new`.
+std::string PaperWith(const std::string& dir, const std::string& old_text, const std::string& new_text) {
+  fs::create_directories(dir);
+  std::string text = Slurp(kShipped + "paper_balloon_15ms.yaml");
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const std::size_t at = text.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    if (at != std::string::npos) text.replace(at, a.size(), b);
+  };
+  replace("vehicle: vehicles/paper_quad.yaml", "vehicle: " + kShipped + "vehicles/paper_quad.yaml");
+  replace("policy_file: policy/networks/paper_ibvs.json",
+          "policy_file: " + std::string(ISIM_SOURCE_DIR) + "/policy/networks/paper_ibvs.json");
+  if (!old_text.empty()) replace(old_text, new_text);
+  std::ofstream(dir + "/scenario.yaml") << text;
+  return dir + "/scenario.yaml";
+}
+
+// Lengths, positions and radii have physical bounds: a balloon of radius 1e308 m or a start
+// 1e308 m away is bad input (exit 2, file:line:key), not a "hit" or a flight.
+TEST(Cli, LengthsPositionsAndRadiiHavePhysicalBounds) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"radius_m: 0.15", "radius_m: 1.0e308"},
+      {"position_ned_m: [0, 0, -10]", "position_ned_m: [1.0e308, 0, -10]"},
+  };
+  for (const auto& [old_text, new_text] : cases) {
+    const std::string dir = FreshDir("bounds");
+    const std::string scn = PaperWith(dir, old_text, new_text);
+    const Outcome r = RunCli("fly " + scn + " --out " + dir + "/out");
+    EXPECT_EQ(r.code, 2) << new_text << ": " << r.output;
+    EXPECT_NE(r.output.find("is out of range"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/out")) << new_text;
+  }
+}
+
+// The wrong kind of file is named as such, with what takes it.
+TEST(Cli, TheWrongKindOfFileIsNamedAsSuch) {
+  const std::string policy = std::string(ISIM_SOURCE_DIR) + "/policy/networks/paper_ibvs.json";
+  const std::string config = std::string(ISIM_SOURCE_DIR) + "/policy/configs/paper_ibvs_train.yaml";
+  const std::string scenario = kShipped + "paper_balloon_15ms.yaml";
+  const std::string dir = FreshDir("kinds");
+  const std::pair<std::string, std::string> cases[] = {
+      {"fly " + policy + " --out " + dir + "/a", "this is a policy file (JSON), not a scenario file (YAML); to fly this policy"},
+      {"batch " + config + " --out " + dir + "/b", "this is a training config (YAML) for `interceptsim train`"},
+      {"verify " + scenario + " --out " + dir + "/c", "this is a scenario file (YAML), not a policy file (JSON"},
+      {"train " + scenario + " --out " + dir + "/d.json", "this is a scenario file (YAML), not a training config"},
+      {"fly " + kShipped + " --out " + dir + "/e", "is a folder, not a file"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Outcome r = RunCli(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir)) << "output written despite bad input";
+}
+
+// fly and batch --policy FILE fly that policy: the resolved scenario names it (absolute), and
+// flying the shipped network through --policy gives the shipped scenario's own results; bad
+// uses exit 2 naming the option.
+TEST(Cli, PolicyOptionFliesTheGivenPolicyFile) {
+  const std::string network = std::string(ISIM_SOURCE_DIR) + "/policy/networks/paper_ibvs.json";
+  const std::string dir = FreshDir("policy_option");
+  // A copy of the network elsewhere, so the override is visible in the resolved scenario.
+  fs::create_directories(dir);
+  fs::copy_file(network, dir + "/copy.json");
+  const Outcome own = RunCli("fly " + kShipped + "paper_balloon_15ms.yaml --out " + dir + "/own");
+  const Outcome over = RunCli("fly " + kShipped + "paper_balloon_15ms.yaml --policy " + dir + "/copy.json --out " + dir + "/over");
+  ASSERT_EQ(own.code, 0) << own.output;
+  ASSERT_EQ(over.code, 0) << over.output;
+  EXPECT_EQ(Slurp(dir + "/own/trajectory.csv"), Slurp(dir + "/over/trajectory.csv"));
+  EXPECT_NE(Slurp(dir + "/over/scenario.resolved.yaml").find("policy_file: " + fs::canonical(dir).string() + "/copy.json"),
+            std::string::npos);
+  const Outcome batch = RunCli("batch " + kShipped + "paper_balloon_15ms.yaml --runs 2 --no-progress --policy " + dir +
+                               "/copy.json --out " + dir + "/batch");
+  ASSERT_EQ(batch.code, 0) << batch.output;
+  EXPECT_NE(Slurp(dir + "/batch/scenario.resolved.yaml").find("/copy.json"), std::string::npos);
+  const std::pair<std::string, std::string> bad[] = {
+      {"fly " + kShipped + "velocity_step.yaml --policy " + network, "has no policy to replace"},
+      {"fly " + kShipped + "paper_balloon_15ms.yaml --policy " + dir + "/nope.json", "--policy " + dir + "/nope.json: key 'policy.params.policy_file': file not found"},
+      {"batch " + kShipped + "paper_balloon_15ms.yaml --policy " + kShipped + "velocity_step.yaml", "expected a policy file (.json)"},
+      {"fly " + kShipped + "paper_balloon_15ms.yaml --policy " + kShipped + "x.json", "file not found"},
+  };
+  for (const auto& [args, message] : bad) {
+    const Outcome r = RunCli(args + " --out " + dir + "/bad");
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << args;
+  }
 }
 
 }  // namespace

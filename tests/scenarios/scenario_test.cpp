@@ -69,8 +69,13 @@ TEST(Scenario, BadFilesNameTheProblem) {
   EXPECT_NE(ErrorOf(kData + "/wrong_type.yaml").find("'duration_s': expected a number"), std::string::npos);
   EXPECT_NE(ErrorOf(kData + "/negative_mass.yaml").find("'vehicle.mass_kg'"), std::string::npos)
       << ErrorOf(kData + "/negative_mass.yaml");
-  EXPECT_NE(ErrorOf(kData + "/missing_vehicle.yaml").find("no_such_quad.yaml: file not found"), std::string::npos)
-      << ErrorOf(kData + "/missing_vehicle.yaml");
+  // A missing vehicle file: the scenario's file:line, the key, and every place looked at.
+  const std::string vehicle = ErrorOf(kData + "/missing_vehicle.yaml");
+  EXPECT_NE(vehicle.find("missing_vehicle.yaml:2:"), std::string::npos) << vehicle;
+  EXPECT_NE(vehicle.find("key 'vehicle': vehicle file 'vehicles/no_such_quad.yaml' not found (looked for "),
+            std::string::npos) << vehicle;
+  EXPECT_NE(vehicle.find("tests/scenarios/data/vehicles/no_such_quad.yaml, "), std::string::npos) << vehicle;
+  EXPECT_NE(vehicle.find("scenarios/vehicles/no_such_quad.yaml)"), std::string::npos) << vehicle;
   EXPECT_NE(ErrorOf(kData + "/nope.yaml").find("nope.yaml: file not found"), std::string::npos);
 }
 

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "isim/base/errors.hpp"
+
 namespace isim::sim {
 namespace {
 
@@ -267,13 +269,19 @@ TEST(TargetMotion, RandomWalkSpeedNeverExceedsItsCap) {
 }
 
 // The cap holds from t = 0 too: a walk configured to start faster than its cap starts at the cap.
-// DISABLED: fails on environment.cpp as it is (the initial velocity is stored as the first knot
-// before the cap is applied, so the target flies one step at the uncapped speed); reported, not
-// fixed here. Run with --gtest_also_run_disabled_tests.
-TEST(TargetMotion, DISABLED_RandomWalkStartingAboveItsCapIsCappedFromTheStart) {
+// A random walk that would start faster than its cap (and fly its first step at that speed) is
+// refused, naming the key; one that starts at the cap is not, and stays within it.
+TEST(TargetMotion, RandomWalkStartingAboveItsCapIsRefusedAndOneAtItStaysWithin) {
   TargetMotionConfig c = FreeWalkConfig();
   c.velocity_ned_mps = {12.0, 0.0, 0.0};
   c.max_speed_mps = 10.0;
+  try {
+    const TargetMotion m(c, kStart_m, 5.0, 1);
+    ADD_FAILURE() << "accepted a walk starting at 12 m/s with a 10 m/s cap";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.key(), "velocity_ned_mps");
+  }
+  c.velocity_ned_mps = {6.0, 8.0, 0.0};  // |v| = 10
   const TargetMotion m(c, kStart_m, 5.0, 1);
   for (double t_s = 0; t_s <= 5; t_s += 0.01)
     EXPECT_LE(m.Velocity(t_s).norm(), c.max_speed_mps * (1 + 1e-12)) << t_s;

@@ -7,6 +7,7 @@
 
 #include "isim/policy/method/policy_file.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/base/yaml_archive.hpp"
 
 namespace isim::policy::method {
 
@@ -60,7 +61,16 @@ PolicyFile LoadPolicyFile(const std::string& path) {
   if (!in) throw InputError(path + ": cannot open policy file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return ParsePolicyJson(ss.str(), path);
+  try {
+    return ParsePolicyJson(ss.str(), path);
+  } catch (const InputError&) {
+    // The wrong kind of file: say which, and what takes it.
+    const std::string kind = FileKind(path);
+    if (kind.empty() || kind == kPolicyDocument) throw;
+    throw InputError(path + ": this is " + kind + ", not a policy file (JSON, e.g. policy/networks/paper_ibvs.json, "
+                     "or the policy.json an RL fine-tuning exports)" +
+                     (kind == kScenarioDocument ? std::string("; `fly` and `batch` take scenario files") : std::string()));
+  }
 }
 
 std::shared_ptr<const PolicyFile> LoadPolicyFileShared(const std::string& path) {

@@ -33,6 +33,11 @@
 
 namespace isim {
 
+// The key of `known` closest to `key` in edit distance (insertions, deletions, substitutions and
+// swaps of neighbours, case-insensitive), when close enough to be a slip of the keyboard: at most
+// one edit per three characters (at least one); "" otherwise.
+std::string NearestKey(const std::string& key, const std::vector<std::string>& known);
+
 template <class Derived, class Node>
 class ArchiveReader {
  public:
@@ -64,12 +69,14 @@ class ArchiveReader {
     self().Fail(child, Key(name), "'" + s + "' is not one of: " + Join(choices));
   }
 
-  // Throws for any key of this mapping that no Visit named.
+  // Throws for any key of this mapping that no Visit named, suggesting the nearest known key.
   void CheckNoUnknownKeys() const {
     self().ForEachKey([this](const std::string& k, const Node& key_node) {
-      if (!seen_.count(k))
-        self().Fail(key_node, Key(k.c_str()),
-                    "unknown key (known keys here: " + Join({seen_.begin(), seen_.end()}) + ")");
+      if (seen_.count(k)) return;
+      const std::string near = NearestKey(k, {seen_.begin(), seen_.end()});
+      self().Fail(key_node, Key(k.c_str()),
+                  "unknown key (" + (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                      "known keys here: " + Join({seen_.begin(), seen_.end()}) + ")");
     });
   }
 

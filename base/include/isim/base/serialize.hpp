@@ -32,6 +32,14 @@ struct Bounds {
   static Bounds NonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static Bounds Closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Bounds Open(double lo, double hi) { return {lo, hi, true, true}; }
+  // The physical bounds of lengths: a position's coordinates lie within kMaxWorldExtent_m of the
+  // origin (a scene is a few km across), a size (the radius or height of a target, an obstacle,
+  // the vehicle) is positive and at most kMaxObjectSize_m, a distance at most the world's extent.
+  static constexpr double kMaxWorldExtent_m = 1e5;
+  static constexpr double kMaxObjectSize_m = 100.0;
+  static Bounds Position() { return Closed(-kMaxWorldExtent_m, kMaxWorldExtent_m); }
+  static Bounds Size() { return {0.0, kMaxObjectSize_m, true, false}; }
+  static Bounds Distance() { return {0.0, kMaxWorldExtent_m, true, false}; }
   // Any finite or infinite value, or NaN meaning "not set".
   static Bounds AnyOrNaN() {
     Bounds b;

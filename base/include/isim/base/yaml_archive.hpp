@@ -115,6 +115,17 @@ YAML::Node LoadYamlNode(const std::string& path);
 // Parses YAML text; `path` names it in errors (InputError "path:line:col: YAML syntax error").
 YAML::Node ParseYamlText(const std::string& text, const std::string& path);
 
+// The kinds of InterceptSim document, told apart by their top-level keys, for the messages that
+// say a command was given the wrong kind of file.
+inline constexpr const char* kScenarioDocument = "a scenario file (YAML)";
+inline constexpr const char* kPolicyDocument = "a policy file (JSON)";
+inline constexpr const char* kTrainingDocument = "a training config (YAML)";
+// Which of them `root` is ("" for none of them).
+std::string DocumentKind(const YAML::Node& root);
+// The same for the file at `path` (read and parsed; JSON is YAML), "a folder" for a directory,
+// "" when it cannot be read or parsed. Never throws.
+std::string FileKind(const std::string& path);
+
 // Reads T from a node that came from `file`.
 template <class T>
 T FromYamlNode(const YAML::Node& node, const std::string& file) {

@@ -19,6 +19,7 @@ struct BatchOptions {
   bool resume = false;
   bool progress = true;         // progress on stderr
   bool traces = true;           // write DIR/traces/run_NNNNN.csv (policy ticks) per run
+  std::string policy_override;  // non-empty: fly this policy file instead (scenarios::OverridePolicy)
 };
 
 struct CampaignSummary {

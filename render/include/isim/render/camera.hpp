@@ -50,8 +50,8 @@ struct CameraConfig {
     a->Visit("latency_s", &latency_s, Bounds::Closed(0.0, 10.0));
     a->Visit("mount_rpy_deg", &mount_rpy_deg, Bounds::Closed(-180.0, 180.0));
     a->Visit("mount_offset_B_m", &mount_offset_B_m, Bounds::Closed(-10.0, 10.0));
-    a->Visit("near_m", &near_m, Bounds::Positive());
-    a->Visit("far_m", &far_m, Bounds::Positive());
+    a->Visit("near_m", &near_m, Bounds::Distance());
+    a->Visit("far_m", &far_m, Bounds::Distance());
   }
 };
 

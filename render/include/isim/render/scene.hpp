@@ -49,8 +49,8 @@ struct SkyConfig {
   void Serialize(Archive* a) {
     a->Visit("zenith_rgb", &zenith_rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("horizon_rgb", &horizon_rgb, Bounds::Closed(0.0, 1.0));
-    a->Visit("fog_start_m", &fog_start_m, Bounds::Positive());
-    a->Visit("fog_end_m", &fog_end_m, Bounds::Positive());
+    a->Visit("fog_start_m", &fog_start_m, Bounds::Distance());
+    a->Visit("fog_end_m", &fog_end_m, Bounds::Distance());
     a->Visit("sun_elevation_deg", &sun_elevation_deg, Bounds::Closed(-90.0, 90.0));
     a->Visit("sun_azimuth_deg", &sun_azimuth_deg, Bounds::Closed(-360.0, 360.0));
     a->Visit("ambient", &ambient, Bounds::Closed(0.0, 1.0));
@@ -84,10 +84,10 @@ struct DistractorConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->VisitChoice("kind", &kind, {"pole", "tree", "sphere"});
-    a->Visit("base_W_m", &base_W_m);
-    a->Visit("height_m", &height_m, Bounds::Positive());
-    a->Visit("radius_m", &radius_m, Bounds::Positive());
-    a->Visit("canopy_radius_m", &canopy_radius_m, Bounds::Positive());
+    a->Visit("base_W_m", &base_W_m, Bounds::Position());
+    a->Visit("height_m", &height_m, Bounds{0.0, 1000.0, true, false});
+    a->Visit("radius_m", &radius_m, Bounds::Size());
+    a->Visit("canopy_radius_m", &canopy_radius_m, Bounds::Size());
     a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("trunk_rgb", &trunk_rgb, Bounds::Closed(0.0, 1.0));
   }

@@ -47,8 +47,8 @@ struct InitialState {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit("position_ned_m", &position_ned_m);
-    a->Visit("velocity_ned_mps", &velocity_ned_mps);
+    a->Visit("position_ned_m", &position_ned_m, Bounds::Position());
+    a->Visit("velocity_ned_mps", &velocity_ned_mps, Bounds::Closed(-100, 100));
     a->Visit("attitude_rpy_deg", &attitude_rpy_deg, Bounds::Closed(-180, 180));
     a->Visit("body_rates_degps", &body_rates_degps);
     a->Visit("rotors_at_hover", &rotors_at_hover);
@@ -101,8 +101,8 @@ struct TargetConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("present", &present);
-    a->Visit("position_ned_m", &position_ned_m);
-    a->Visit("radius_m", &radius_m, Bounds::Positive());
+    a->Visit("position_ned_m", &position_ned_m, Bounds::Position());
+    a->Visit("radius_m", &radius_m, Bounds::Size());
     a->Visit("motion", &motion);
   }
 };
@@ -116,8 +116,8 @@ struct PolicyDistanceConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->VisitChoice("source", &source, {"fixed", "true", "box_size"});
-    a->Visit("fixed_m", &fixed_m, Bounds::Positive());
-    a->Visit("target_radius_m", &target_radius_m, Bounds::Positive());
+    a->Visit("fixed_m", &fixed_m, Bounds::Distance());
+    a->Visit("target_radius_m", &target_radius_m, Bounds::Size());
   }
 };
 
@@ -232,6 +232,14 @@ Scenario LoadScenarioFromNode(const YAML::Node& root, const std::string& path);
 // whole-hertz camera rate, a vehicle that can lift itself); `root`, when given, locates errors
 // in the file. Throws InputError.
 void ValidateScenario(const Scenario& s, const YAML::Node& root = YAML::Node());
+
+// Replaces the scenario's policy with the one in `file` (fly and batch --policy): a JSON policy
+// file (the method's or an RL fine-tuning's export) flies as paper_nn, its other params kept when
+// the scenario's policy is paper_nn already; a .pt file as torchscript; a .so file as plugin. The
+// file is made absolute, so the resolved scenario replays it from anywhere. Throws InputError
+// naming `option` when the scenario has no policy, the file's kind is none of these, or the
+// scenario is then invalid (e.g. the file is missing).
+void OverridePolicy(Scenario* s, const std::string& file, const std::string& option = "--policy");
 
 // The scenario with every default written out and the vehicle inline; LoadScenario reads it
 // back to the same Scenario.

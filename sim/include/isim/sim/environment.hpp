@@ -27,9 +27,9 @@ struct TargetMotionConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->VisitChoice("type", &type, {"static", "constant_velocity", "weave", "random_walk"});
-    a->Visit("velocity_ned_mps", &velocity_ned_mps);
+    a->Visit("velocity_ned_mps", &velocity_ned_mps, Bounds::Closed(-100, 100));
     a->Visit("weave_axis_ned", &weave_axis_ned);
-    a->Visit("weave_amplitude_m", &weave_amplitude_m, Bounds::NonNegative());
+    a->Visit("weave_amplitude_m", &weave_amplitude_m, Bounds::Closed(0.0, Bounds::kMaxWorldExtent_m));
     a->Visit("weave_frequency_hz", &weave_frequency_hz, Bounds::NonNegative());
     a->Visit("random_walk_accel_sigma_mps2", &random_walk_accel_sigma_mps2, Bounds::NonNegative());
     a->Visit("random_walk_step_s", &random_walk_step_s, Bounds{0.001, 10.0, false, false});
@@ -37,9 +37,14 @@ struct TargetMotionConfig {
   }
 };
 
+// The checks across the fields: a random walk starts no faster than its cap (it never exceeds
+// it). Throws FieldError keyed like the config ("velocity_ned_mps").
+void ValidateTargetMotionConfig(const TargetMotionConfig& c);
+
 class TargetMotion {
  public:
-  // p0: position at t = 0; horizon_s: how far a random walk is generated (held after).
+  // p0: position at t = 0; horizon_s: how far a random walk is generated (held after). Throws
+  // FieldError for a config ValidateTargetMotionConfig rejects.
   TargetMotion(const TargetMotionConfig& c, const Eigen::Vector3d& p0, double horizon_s,
                std::uint64_t seed);
   Eigen::Vector3d Position(double t_s) const;

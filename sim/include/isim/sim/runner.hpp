@@ -49,7 +49,7 @@ struct GroundConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("enabled", &enabled);
-    a->Visit("altitude_m", &altitude_m);
+    a->Visit("altitude_m", &altitude_m, Bounds::Position());
     a->Visit("crash_speed_mps", &crash_speed_mps, Bounds::Positive());
   }
 };

@@ -31,15 +31,15 @@ struct VehicleParams {
   void Serialize(Archive* a) {
     a->Visit("mass_kg", &mass_kg, Bounds::Positive());
     a->Visit("inertia_kgm2", &inertia_kgm2, Bounds::Positive());
-    a->Visit("arm_m", &arm_m, Bounds::Positive());
+    a->Visit("arm_m", &arm_m, Bounds::Size());
     a->Visit("rotor_time_constant_s", &rotor_time_constant_s, Bounds::Positive());
     a->Visit("rotor_thrust_max_N", &rotor_thrust_max_N, Bounds::Positive());
-    a->Visit("rotor_torque_coeff_m", &rotor_torque_coeff_m, Bounds::NonNegative());
+    a->Visit("rotor_torque_coeff_m", &rotor_torque_coeff_m, Bounds::Closed(0.0, 1.0));
     a->Visit("drag_linear_Nspm", &drag_linear_Nspm, Bounds::NonNegative());
     a->Visit("drag_quadratic_Ns2pm2", &drag_quadratic_Ns2pm2, Bounds::NonNegative());
     a->Visit("rot_damping_Nmspr", &rot_damping_Nmspr, Bounds::NonNegative());
     a->Visit("gravity_mps2", &gravity_mps2, Bounds::NonNegative());
-    a->Visit("collision_radius_m", &collision_radius_m, Bounds::Positive());
+    a->Visit("collision_radius_m", &collision_radius_m, Bounds::Size());
   }
 };
 
