@@ -67,10 +67,21 @@ def _number(text):
         return text
 
 
+def _pandas():
+    """The pandas module (optional), or ModuleNotFoundError naming Debian's package."""
+    try:
+        import pandas
+    except ModuleNotFoundError as e:
+        if e.name != "pandas":  # pandas is there but broken: its own error says more
+            raise
+        raise ModuleNotFoundError("as_='pandas' needs pandas: apt-get install python3-pandas "
+                                  "(or use as_='records' or 'numpy')", name="pandas") from e
+    return pandas
+
+
 def _read_runs(path, as_):
     if as_ == "pandas":
-        import pandas  # optional: Debian's python3-pandas
-        return pandas.read_csv(path, keep_default_na=False, na_values=[""])
+        return _pandas().read_csv(path, keep_default_na=False, na_values=[""])
     with open(path, newline="") as f:
         rows = [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(f)]
     if as_ == "records":
@@ -97,10 +108,13 @@ def _read_runs(path, as_):
 def batch(path, out=None, runs=None, jobs=None, resume=False, traces=False, as_="records"):
     """Runs the scenario's campaign as `interceptsim batch` does (the same rows), into `out` (a
     temporary directory when None) and returns its runs.csv as a list of dicts (as_="records"),
-    a numpy structured array ("numpy") or a pandas DataFrame ("pandas", if pandas is installed).
+    a numpy structured array ("numpy") or a pandas DataFrame ("pandas", if pandas is installed:
+    without it, ModuleNotFoundError naming python3-pandas, before anything runs).
     runs: runs per cell (campaign.runs by default); jobs: worker threads (all CPUs by default)."""
     if as_ not in ("records", "numpy", "pandas"):
         raise ValueError(f"as_ must be 'records', 'numpy' or 'pandas', not {as_!r}")
+    if as_ == "pandas":
+        _pandas()  # not after the campaign
     if out is None:
         with tempfile.TemporaryDirectory(prefix="interceptsim_batch_") as d:
             _core.batch(os.fspath(path), d, int(runs or 0), int(jobs or 0), False, bool(traces))

@@ -1,6 +1,8 @@
 """fly() and batch() from Python: the CLI's runs, as dicts and numpy arrays."""
+import importlib.util
 import json
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -49,3 +51,18 @@ def test_batch_as_pandas_when_pandas_is_there():
     pandas = pytest.importorskip("pandas")
     df = isim.batch(PAPER, runs=3, jobs=1, as_="pandas")
     assert isinstance(df, pandas.DataFrame) and list(df["run"]) == [0, 1, 2]
+
+
+@pytest.mark.parametrize("how", ["absent", "blocked"])
+def test_batch_as_pandas_without_pandas_names_the_debian_package(work, monkeypatch, how):
+    """absent: pandas not installed (Debian's python3 without python3-pandas); blocked: an
+    installed pandas hidden (sys.modules["pandas"] = None makes `import pandas` fail)."""
+    if how == "blocked":
+        monkeypatch.setitem(sys.modules, "pandas", None)
+    elif importlib.util.find_spec("pandas") is not None:
+        pytest.skip("pandas is installed")
+    with pytest.raises(ImportError) as e:
+        isim.batch(PAPER, out=work / "p", runs=2, jobs=1, as_="pandas")
+    assert isinstance(e.value, ModuleNotFoundError) and e.value.name == "pandas"
+    assert "as_='pandas' needs pandas: apt-get install python3-pandas" in str(e.value)
+    assert not (work / "p").exists()  # refused before the campaign ran
