@@ -17,6 +17,7 @@ def test_experiment_smoke(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert [(r["init"], r["seed"]) for r in s["rows"]] == [("lyapunov", 1), ("lyapunov", 2), ("random", 1), ("random", 2),
                                                          ("lyapunov_penalised", 1), ("lyapunov_penalised", 2)]
+    assert s["steps"] == s["steps_taken"] == 1024 and {r["steps_taken"] for r in s["rows"]} == {1024}  # 8 x 128
     assert "lyapunov_penalty: 0.05" in (out / "moving_target_lyapunov_penalty.yaml").read_text()
     # The Lyapunov start is the paper policy: the same held-out success for every seed, and it
     # hits some of the moving balloons; a random network hits none.

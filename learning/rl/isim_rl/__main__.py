@@ -1,7 +1,7 @@
 """Command line of isim_rl: PPO fine-tuning of the paper's controller, and evaluation.
 
     build/venv/bin/python -m isim_rl train --scenario S \
-        --init lyapunov|random --steps N --seed K --out DIR [--eval-every M --eval-episodes E]
+        --init lyapunov|random --steps N --seed K --out DIR [--force] [--eval-every M --eval-episodes E]
     build/venv/bin/python -m isim_rl eval --scenario S \
         --policy FILE.json|actor.pt [--episodes E --eval-seed X]
 
@@ -14,6 +14,14 @@ otherwise), DIR/actor.pt (actor and critic state, the config, the final evaluati
 DIR/policy.json (the actor in the policy-file format, flown by `interceptsim fly/batch` with
 policy.params.policy_file pointing to it). Every PPOConfig field is an option (--num-envs,
 --actor-lr, ...). Bad arguments and missing or invalid files exit with status 2.
+
+DIR must not exist or be empty: train refuses an existing, non-empty one (exit 2) unless
+--force, which replaces it. The run is written into DIR.partial-PID beside DIR and renamed to DIR
+when complete, so DIR holds one whole run or nothing: a failed run removes its DIR.partial-PID
+and leaves an old DIR as it was (a killed one leaves DIR.partial-PID). There is no resume: runs
+are not checkpointed (the vector environment's episodes in flight cannot be saved). --steps is
+rounded up to a whole number of rollouts (--num-envs x --rollout-steps steps), with a note on
+stderr; the outputs record the steps taken (policy.json's training.steps_requested: --steps).
 """
 import argparse
 import csv
@@ -22,7 +30,9 @@ import json
 import math
 import os
 import pathlib
+import shutil
 import sys
+import textwrap
 
 import interceptsim
 
@@ -38,51 +48,100 @@ class UsageError(Exception):
     pass
 
 
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """--help shows every option's default ("(default: X)", argparse's value), except for
+    required options and for help texts that state their default themselves. Lines are not
+    broken inside a word or at its hyphens (paths stay whole)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.required or "(default" in text:
+            return text
+        return super()._get_help_string(action)
+
+    def _split_lines(self, text, width):
+        return textwrap.wrap(" ".join(text.split()), width, break_on_hyphens=False, break_long_words=False)
+
+
 def _existing_file(path, what):
     if not os.path.isfile(path):
         raise UsageError(f"{what} not found: {path}")
     return path
 
 
+CONFIG_OPTIONS_SKIPPED = ("total_steps", "seed", "progress")  # --steps, --seed, --no-progress
+
+
+def _true_false(s):
+    try:
+        return {"true": True, "false": False}[s.lower()]
+    except KeyError:
+        raise argparse.ArgumentTypeError(f"expected true or false, got {s!r}")
+
+
+def _widths(s):
+    return tuple(int(v) for v in s.split(","))
+
+
 def _config_options(parser):
+    """An option per PPOConfig field, its default the field's."""
     from .ppo import PPOConfig
     for f in dataclasses.fields(PPOConfig):
-        if f.name in ("total_steps", "seed", "progress"):
-            continue  # --steps, --seed, --no-progress
+        if f.name in CONFIG_OPTIONS_SKIPPED:
+            continue
         opt = "--" + f.name.replace("_", "-")
         if f.type in (bool, "bool"):
-            parser.add_argument(opt, type=lambda s: {"true": True, "false": False}[s.lower()], default=None,
-                                metavar="true|false", help=f"PPOConfig.{f.name} (default {f.default})")
+            parser.add_argument(opt, type=_true_false, default=f.default, metavar="true|false",
+                                help=f"PPOConfig.{f.name}")
         elif f.name == "critic_hidden":
-            parser.add_argument(opt, type=lambda s: tuple(int(v) for v in s.split(",")), default=None,
-                                metavar="W,W", help=f"critic hidden widths (default {','.join(map(str, f.default))})")
+            parser.add_argument(opt, type=_widths, default=f.default, metavar="W,W",
+                                help=f"critic hidden widths (default: {','.join(map(str, f.default))})")
+        elif f.name == "env_threads":
+            parser.add_argument(opt, type=int, default=f.default,
+                                help="C++ worker threads of the training and evaluation environments "
+                                     "(default: min(their number of environments, CPUs))")
         else:
-            kind = int if f.type in (int, "int") or f.name == "env_threads" else float
-            parser.add_argument(opt, type=kind, default=None, help=f"PPOConfig.{f.name} (default {f.default})")
+            kind = int if f.type in (int, "int") else float
+            parser.add_argument(opt, type=kind, default=f.default, help=f"PPOConfig.{f.name}")
 
 
 def _parser():
-    p = argparse.ArgumentParser(prog="python3 -m isim_rl", description=__doc__.split("\n")[0])
+    from .evaluate import EVAL_SEED
+    from .ppo import SEED_STRIDE
+    p = argparse.ArgumentParser(prog="python3 -m isim_rl", description=__doc__.split("\n")[0],
+                                formatter_class=HelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
-    t = sub.add_parser("train", help="PPO on a scenario's VectorInterceptEnv")
-    t.add_argument("--scenario", required=True)
+    t = sub.add_parser("train", help="PPO on a scenario's VectorInterceptEnv", formatter_class=HelpFormatter,
+                       description="PPO fine-tuning on a scenario's VectorInterceptEnv; writes DIR/curve.csv, "
+                                   "DIR/actor.pt and DIR/policy.json.")
+    t.add_argument("--scenario", required=True, help="scenario YAML file")
     t.add_argument("--init", required=True, choices=["lyapunov", "random"],
                    help="lyapunov: the policy file's weights; random: same architecture, PyTorch init")
-    t.add_argument("--steps", required=True, type=int, help="environment steps")
-    t.add_argument("--seed", required=True, type=int)
-    t.add_argument("--out", required=True, help="output directory (created)")
+    t.add_argument("--steps", required=True, type=int,
+                   help="environment steps (all environments together), rounded up to whole rollouts "
+                        "of --num-envs x --rollout-steps steps")
+    t.add_argument("--seed", required=True, type=int,
+                   help=f"torch seed; environment i's reset seed: seed * {SEED_STRIDE} + i")
+    t.add_argument("--out", required=True, metavar="DIR",
+                   help="output directory: must not exist or be empty (unless --force); appears when the run is "
+                        "complete (written as DIR.partial-PID, then renamed)")
+    t.add_argument("--force", action="store_true",
+                   help="replace an existing DIR: its old contents are removed when the new run is complete")
     t.add_argument("--policy-file", default=str(DEFAULT_POLICY),
                    help="initial weights (lyapunov), architecture and export template")
     t.add_argument("--eval-every", type=int, default=0, help="evaluate every M env steps (0: start and end only)")
-    t.add_argument("--eval-episodes", type=int, default=100)
-    t.add_argument("--eval-seed", type=int, default=None, help="held-out campaign seed (evaluate.EVAL_SEED)")
+    t.add_argument("--eval-episodes", type=int, default=100, help="episodes of each held-out evaluation")
+    t.add_argument("--eval-seed", type=int, default=EVAL_SEED, help="held-out campaign seed (evaluate.EVAL_SEED)")
     t.add_argument("--no-progress", action="store_true", help="no status line on stderr")
     _config_options(t)
-    e = sub.add_parser("eval", help="deterministic evaluation of a policy.json or actor.pt")
-    e.add_argument("--scenario", required=True)
+    e = sub.add_parser("eval", help="deterministic evaluation of a policy.json or actor.pt",
+                       formatter_class=HelpFormatter,
+                       description="Deterministic evaluation (the actor's mean action) on a held-out campaign; "
+                                   "prints a JSON object.")
+    e.add_argument("--scenario", required=True, help="scenario YAML file")
     e.add_argument("--policy", required=True, help="a policy JSON file or a train run's actor.pt")
-    e.add_argument("--episodes", type=int, default=100)
-    e.add_argument("--eval-seed", type=int, default=None)
+    e.add_argument("--episodes", type=int, default=100, help="episodes of the held-out campaign")
+    e.add_argument("--eval-seed", type=int, default=EVAL_SEED, help="held-out campaign seed (evaluate.EVAL_SEED)")
     return p
 
 
@@ -113,82 +172,148 @@ def _fmt(v):
     return str(v)
 
 
+def config_from_args(args):
+    """The PPOConfig of parsed train arguments (not validated)."""
+    from .ppo import PPOConfig
+    config = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
+              if f.name not in CONFIG_OPTIONS_SKIPPED}
+    return PPOConfig(total_steps=args.steps, seed=args.seed, progress=not args.no_progress, **config)
+
+
+def _inside(path, directory):
+    """Whether `path` is `directory` or inside it (real paths)."""
+    path, directory = os.path.realpath(path), os.path.realpath(directory)
+    return os.path.commonpath([path, directory]) == directory
+
+
+def _check_out(args):
+    """The real path of --out, refusing (UsageError) an existing non-empty one unless --force,
+    and with --force one that holds the run's own inputs or the working directory."""
+    out = pathlib.Path(os.path.realpath(args.out))
+    if not out.exists():
+        return out
+    if not out.is_dir():
+        raise UsageError(f"--out {args.out} exists and is not a directory")
+    if _inside(os.getcwd(), out):
+        raise UsageError(f"--out {args.out} is the working directory or holds it; give another --out")
+    if any(out.iterdir()):
+        if not args.force:
+            raise UsageError(f"--out {args.out} exists and is not empty (a previous run?): give another --out, "
+                             f"or --force to replace it (its contents are removed when the new run is complete)")
+        for what, path in (("--scenario", args.scenario), ("--policy-file", args.policy_file)):
+            if _inside(path, out):
+                raise UsageError(f"--force would remove {what} {path}: it is inside --out {args.out}")
+    return out
+
+
+def _publish(partial, out, args):
+    """Renames the complete run `partial` to `out`: onto a missing or empty `out`, or with
+    --force in place of a non-empty one (renamed aside, then removed)."""
+    if out.is_dir() and any(out.iterdir()):
+        if not args.force:  # it appeared during the run
+            raise UsageError(f"--out {args.out} was filled by something else during the run; this run is in "
+                             f"{partial}")
+        old = out.with_name(f"{out.name}.old-{os.getpid()}")
+        os.rename(out, old)
+        os.rename(partial, out)
+        shutil.rmtree(old)
+    else:
+        os.rename(partial, out)  # replaces an empty directory
+
+
 def cmd_train(args):
     import torch
     from . import actor as actor_mod
-    from .evaluate import EVAL_SEED, Evaluator
-    from .ppo import PPOConfig, train
+    from .evaluate import Evaluator
+    from .ppo import train
 
     _existing_file(args.scenario, "scenario")
     _existing_file(args.policy_file, "policy file")
     if args.steps < 1 or args.seed < 0 or args.eval_every < 0 or args.eval_episodes < 1:
         raise UsageError("--steps and --eval-episodes must be >= 1, --seed and --eval-every >= 0")
-    overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
-                 if f.name not in ("total_steps", "seed", "progress") and getattr(args, f.name, None) is not None}
-    cfg = PPOConfig(total_steps=args.steps, seed=args.seed, progress=not args.no_progress, **overrides)
+    cfg = config_from_args(args)
     try:
         cfg.validate()
     except ValueError as e:
         raise UsageError(str(e))
+    out = _check_out(args)
     vz, cz = _clamps(args.scenario)
     lyap = actor_mod.from_policy_json(args.policy_file, math.log(cfg.init_std), vz, cz)
     actor = lyap if args.init == "lyapunov" else actor_mod.random_init(lyap, args.seed)
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    evaluator = Evaluator(args.scenario, args.eval_episodes, EVAL_SEED if args.eval_seed is None else args.eval_seed,
-                          threads=cfg.env_threads)
-    state = {"next_eval": args.eval_every, "last": None}
-    curve = open(out / "curve.csv", "w", newline="")
-    writer = csv.DictWriter(curve, fieldnames=CURVE_COLUMNS)
-    writer.writeheader()
+    total = cfg.steps_taken()
+    if total != args.steps:
+        print(f"isim_rl: --steps {args.steps} rounded up to {total}: a whole number of rollouts of "
+              f"{cfg.num_envs * cfg.rollout_steps} steps (--num-envs {cfg.num_envs} x --rollout-steps "
+              f"{cfg.rollout_steps})", file=sys.stderr)
+        cfg.total_steps = total  # what the outputs record: the steps taken
 
-    def row(stats, ev):
-        r = {k: stats.get(k) for k in CURVE_COLUMNS}
-        if ev is not None:
-            for k in ("success_rate", "ci95_lo", "ci95_hi", "cep_m", "miss_mean_m", "return_mean"):
-                r["eval_" + k] = ev[k]
-            state["last"] = ev
-        writer.writerow({k: _fmt(v) for k, v in r.items()})
-        curve.flush()
-
-    total = math.ceil(cfg.total_steps / (cfg.num_envs * cfg.rollout_steps)) * cfg.num_envs * cfg.rollout_steps
-
-    def on_update(stats):
-        ev = None
-        if stats["env_steps"] >= total or (args.eval_every and stats["env_steps"] >= state["next_eval"]):
-            ev = evaluator(actor)
-            while args.eval_every and state["next_eval"] <= stats["env_steps"]:
-                state["next_eval"] += args.eval_every
-        row(stats, ev)
-
+    partial = out.with_name(f"{out.name}.partial-{os.getpid()}")
     try:
-        row({"env_steps": 0, "update": 0, "wall_s": 0.0, "episodes": 0}, evaluator(actor))
-        actor_out, critic, history = train(args.scenario, actor, cfg, on_update=on_update)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        partial.mkdir()
+    except OSError as e:
+        raise UsageError(f"--out {args.out}: cannot create {partial}: {e.strerror}")
+    keep = False  # the partial folder: removed unless renamed to out, or kept when out was taken meanwhile
+    try:
+        state = {"next_eval": args.eval_every, "last": None}
+        evaluator = Evaluator(args.scenario, args.eval_episodes, args.eval_seed, threads=cfg.env_threads)
+        curve = open(partial / "curve.csv", "w", newline="")
+        writer = csv.DictWriter(curve, fieldnames=CURVE_COLUMNS)
+        writer.writeheader()
+
+        def row(stats, ev):
+            r = {k: stats.get(k) for k in CURVE_COLUMNS}
+            if ev is not None:
+                for k in ("success_rate", "ci95_lo", "ci95_hi", "cep_m", "miss_mean_m", "return_mean"):
+                    r["eval_" + k] = ev[k]
+                state["last"] = ev
+            writer.writerow({k: _fmt(v) for k, v in r.items()})
+            curve.flush()
+
+        def on_update(stats):
+            ev = None
+            if stats["env_steps"] >= total or (args.eval_every and stats["env_steps"] >= state["next_eval"]):
+                ev = evaluator(actor)
+                while args.eval_every and state["next_eval"] <= stats["env_steps"]:
+                    state["next_eval"] += args.eval_every
+            row(stats, ev)
+
+        try:
+            row({"env_steps": 0, "update": 0, "wall_s": 0.0, "episodes": 0}, evaluator(actor))
+            actor_out, critic, history = train(args.scenario, actor, cfg, on_update=on_update)
+        finally:
+            curve.close()
+            evaluator.close()
+        note = {"init": args.init, "initial_policy_file": os.path.abspath(args.policy_file),
+                "scenario": os.path.abspath(args.scenario), "env_steps": history[-1]["env_steps"],
+                "steps_requested": args.steps, "seed": args.seed, "ppo_config": dataclasses.asdict(cfg),
+                "log_std": actor_out.log_std.detach().tolist(), "final_eval": state["last"]}
+        torch.save({"actor": actor_out.state_dict(), "critic": critic.state_dict(), "policy_file":
+                    os.path.abspath(args.policy_file), "config": dataclasses.asdict(cfg), "init": args.init,
+                    "steps_requested": args.steps, "final_eval": state["last"]}, partial / "actor.pt")
+        actor_mod.to_policy_json(actor_out, args.policy_file, partial / "policy.json", training=note)
+        try:
+            _publish(partial, out, args)
+        except UsageError:
+            keep = True  # the finished run stays where it is (the message names it)
+            raise
+        keep = True
     finally:
-        curve.close()
-        evaluator.close()
-    note = {"init": args.init, "initial_policy_file": os.path.abspath(args.policy_file),
-            "scenario": os.path.abspath(args.scenario), "env_steps": history[-1]["env_steps"],
-            "seed": args.seed, "ppo_config": dataclasses.asdict(cfg),
-            "log_std": actor_out.log_std.detach().tolist(), "final_eval": state["last"]}
-    torch.save({"actor": actor_out.state_dict(), "critic": critic.state_dict(), "policy_file":
-                os.path.abspath(args.policy_file), "config": dataclasses.asdict(cfg), "init": args.init,
-                "final_eval": state["last"]}, out / "actor.pt")
-    actor_mod.to_policy_json(actor_out, args.policy_file, out / "policy.json", training=note)
-    print(json.dumps({"out": str(out), "final_eval": state["last"], "env_steps": history[-1]["env_steps"],
-                      "steps_per_s": history[-1]["steps_per_s"]}))
+        if not keep:
+            shutil.rmtree(partial, ignore_errors=True)
+    print(json.dumps({"out": str(pathlib.Path(args.out)), "final_eval": state["last"],
+                      "env_steps": history[-1]["env_steps"], "steps_per_s": history[-1]["steps_per_s"]}))
     return 0
 
 
 def cmd_eval(args):
-    from .evaluate import EVAL_SEED, evaluate
+    from .evaluate import evaluate
     _existing_file(args.scenario, "scenario")
     _existing_file(args.policy, "policy")
     if args.episodes < 1:
         raise UsageError("--episodes must be >= 1")
     actor = _load_actor(args.policy, args.scenario)
-    print(json.dumps(evaluate(actor, args.scenario, args.episodes,
-                              EVAL_SEED if args.eval_seed is None else args.eval_seed)))
+    print(json.dumps(evaluate(actor, args.scenario, args.episodes, args.eval_seed)))
     return 0
 
 

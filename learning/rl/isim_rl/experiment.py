@@ -9,7 +9,9 @@ Each training is `python3 -m isim_rl train` (its own process, two at a time), ev
 same held-out campaign every --eval-every steps; then `interceptsim verify` runs on the initial
 network and on every fine-tuned one. With --lyapunov-penalty P a third arm trains from the
 Lyapunov start with the Lyapunov reward term (rl.reward.lyapunov_penalty = P). Writes OUT/runs/<init>_<seed>/ (curve.csv, actor.pt,
-policy.json, verify/), OUT/curves.png, OUT/table.md and OUT/summary.json.
+policy.json, verify/), OUT/curves.png, OUT/table.md and OUT/summary.json. Run again on the same
+OUT, it keeps every training whose policy.json exists and starts the others over (train --force).
+--steps is rounded up to whole rollouts as train rounds it (summary.json: steps, steps_taken).
 """
 import argparse
 import concurrent.futures
@@ -21,6 +23,7 @@ import pathlib
 import subprocess
 import sys
 
+from .__main__ import HelpFormatter
 from .evaluate import wilson_interval
 
 import interceptsim
@@ -36,7 +39,7 @@ def _train(args, init, seed, out, scenario):
            "--init", "random" if init == "random" else "lyapunov",
            "--steps", str(args.steps), "--seed", str(seed), "--out", str(out), "--eval-every",
            str(args.eval_every), "--eval-episodes", str(args.eval_episodes), "--no-progress",
-           "--env-threads", "1"]
+           "--env-threads", "1", "--force"]  # out has no policy.json: an unfinished run, started over
     with open(out.parent / f"{out.name}.log", "w") as log:
         subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT,
                        env=dict(os.environ, OMP_NUM_THREADS="1"))
@@ -92,19 +95,27 @@ def _plot(curves, initial, out):
     fig.savefig(out, dpi=110)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python3 -m isim_rl.experiment", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--scenario", required=True, type=pathlib.Path)
-    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    ap.add_argument("--steps", type=int, default=150000, help="environment steps per training (default 150000)")
-    ap.add_argument("--eval-every", type=int, default=10000)
-    ap.add_argument("--eval-episodes", type=int, default=200)
-    ap.add_argument("--jobs", type=int, default=2, help="trainings at a time (default 2)")
+def _parser():
+    ap = argparse.ArgumentParser(prog="python3 -m isim_rl.experiment", description=__doc__.split("\n\n")[0],
+                                 formatter_class=HelpFormatter)
+    ap.add_argument("--scenario", required=True, type=pathlib.Path, help="scenario YAML file")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="training seeds of every arm")
+    ap.add_argument("--steps", type=int, default=150000,
+                    help="environment steps per training (isim_rl train --steps: rounded up to whole rollouts)")
+    ap.add_argument("--eval-every", type=int, default=10000, help="held-out evaluation every M environment steps")
+    ap.add_argument("--eval-episodes", type=int, default=200, help="episodes of each held-out evaluation")
+    ap.add_argument("--jobs", type=int, default=2, help="trainings at a time")
     ap.add_argument("--lyapunov-penalty", type=float, default=0.0,
                     help="> 0: a third arm, the Lyapunov start trained with rl.reward.lyapunov_penalty set to "
                          "this (per tick where D + eta W > 0), to compare what fine-tuning keeps of the property")
     ap.add_argument("--cli", default=str(SOURCE / "build" / "bin" / "interceptsim"), help="interceptsim binary")
-    ap.add_argument("--out", required=True, type=pathlib.Path)
+    ap.add_argument("--out", required=True, type=pathlib.Path,
+                    help="output directory; trainings whose OUT/runs/<init>_<seed>/policy.json exists are kept")
+    return ap
+
+
+def main(argv=None):
+    ap = _parser()
     args = ap.parse_args(argv)
     if not args.scenario.is_file():
         ap.error(f"no scenario file {args.scenario}")
@@ -114,6 +125,13 @@ def main(argv=None):
         ap.error("--seeds, --steps, --eval-every and --eval-episodes must be positive")
     if args.lyapunov_penalty < 0 or not math.isfinite(args.lyapunov_penalty):
         ap.error("--lyapunov-penalty must be a finite number >= 0")
+    from .ppo import PPOConfig
+    cfg = PPOConfig(total_steps=args.steps)  # the trainings' configuration (only --env-threads differs)
+    taken = cfg.steps_taken()
+    if taken != args.steps:
+        print(f"isim_rl.experiment: --steps {args.steps} rounded up to {taken}: a whole number of rollouts of "
+              f"{cfg.num_envs * cfg.rollout_steps} steps (num_envs {cfg.num_envs} x rollout_steps "
+              f"{cfg.rollout_steps})", file=sys.stderr)
     runs = args.out / "runs"
     runs.mkdir(parents=True, exist_ok=True)
     arms = INITS + ((PENALISED,) if args.lyapunov_penalty > 0 else ())
@@ -151,11 +169,12 @@ def main(argv=None):
                          "steps_to_random_final_level": _first_reaching(c, random_final),
                          "steps_to_0_95": _first_reaching(c, 0.95),
                          "final_success": final["success"], "ci95": [lo, hi], "final_cep_m": final["cep"],
-                         "best_success": max(r["success"] for r in c),
+                         "best_success": max(r["success"] for r in c), "steps_taken": final["steps"],
                          "violation_x": v["x"], "violation_y": v["y"]})
     _plot(curves, initial, args.out / "curves.png")
     fmt = lambda s: "not reached" if s is None else f"{s:,}"
-    lines = [f"Scenario `{args.scenario.name}`, {args.steps:,} environment steps per training, held-out "
+    rounded = "" if taken == args.steps else f" (--steps {args.steps:,} rounded up to whole rollouts)"
+    lines = [f"Scenario `{args.scenario.name}`, {taken:,} environment steps per training{rounded}, held-out "
              f"campaign of {args.eval_episodes} episodes evaluated every {args.eval_every:,} steps. "
              f"Initial (paper) policy: success {initial:.3f}; random initialisation's final mean "
              f"{random_final:.3f}. Verification of the initial network: violation fraction "
@@ -170,7 +189,8 @@ def main(argv=None):
                      f"{r['violation_x']:.4f} / {r['violation_y']:.4f} |")
     (args.out / "table.md").write_text("\n".join(lines) + "\n")
     (args.out / "summary.json").write_text(json.dumps(
-        {"scenario": str(args.scenario), "lyapunov_penalty": args.lyapunov_penalty, "steps": args.steps, "seeds": args.seeds, "eval_every": args.eval_every,
+        {"scenario": str(args.scenario), "lyapunov_penalty": args.lyapunov_penalty, "steps": args.steps,
+         "steps_taken": taken, "seeds": args.seeds, "eval_every": args.eval_every,
          "eval_episodes": args.eval_episodes, "initial_success": initial, "random_final_success": random_final,
          "verification": verification, "rows": rows}, indent=1) + "\n")
     print("\n".join(lines))

@@ -52,7 +52,8 @@ class PPOConfig:
     """PPO settings. Defaults are the usual continuous-control ones (CleanRL / SB3), with a
     small actor learning rate and initial std so that a good initial controller is refined
     rather than thrown away in the first updates."""
-    total_steps: int = 200_000        # environment steps (all environments together)
+    total_steps: int = 200_000        # environment steps (all environments together), rounded up
+                                      # to whole updates (steps_taken)
     num_envs: int = 8                 # environments stepped together
     rollout_steps: int = 128          # steps per environment per update (batch = num_envs x this)
     gamma: float = 0.99               # discount per policy tick (30 Hz)
@@ -72,6 +73,12 @@ class PPOConfig:
     seed: int = 1                     # torch seed; environment reset seed = seed * SEED_STRIDE
     env_threads: Optional[int] = None  # C++ worker threads (None: min(num_envs, CPUs))
     progress: bool = True             # one updating status line on stderr
+
+    def steps_taken(self):
+        """total_steps rounded up to a whole number of updates (rollouts of num_envs x
+        rollout_steps steps): the environment steps train() takes."""
+        batch = self.num_envs * self.rollout_steps
+        return math.ceil(self.total_steps / batch) * batch
 
     def validate(self):
         positive = ("total_steps", "num_envs", "rollout_steps", "update_epochs", "minibatches")
@@ -224,7 +231,7 @@ def train(scenario, actor, config, critic=None, on_update=None):
     N, T = cfg.num_envs, cfg.rollout_steps
     batch = N * T
     mb_size = batch // cfg.minibatches
-    updates = math.ceil(cfg.total_steps / batch)
+    updates = cfg.steps_taken() // batch
 
     obs_np, _ = env.reset(seed=cfg.seed * SEED_STRIDE)
     obs = torch.from_numpy(obs_np)
