@@ -31,9 +31,12 @@ isim::cli::Registrar reg{
       app->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress on stderr");
       return [o]() -> int {
         const isim::perception::DatasetSummary s = isim::perception::WriteDataset(*o);
-        std::cout << o->out_dir << ": " << s.frames << " frames (" << s.train << " train, " << s.val << " val), "
-                  << s.labelled << " with a labelled balloon, " << s.occluded << " hidden or too little visible, in "
-                  << s.seconds << " s\n";
+        // The words and counts `interceptsim detection --split S` prints for the same frames.
+        std::cout << o->out_dir << ": " << s.frames << " frames (" << s.train << " train, " << s.val << " val) in "
+                  << s.seconds << " s\n"
+                  << "  " << isim::perception::DescribeFrames("all", s.all) << "\n"
+                  << "  " << isim::perception::DescribeFrames("train", s.train_frames) << "\n"
+                  << "  " << isim::perception::DescribeFrames("val", s.val_frames) << "\n";
         return 0;
       };
     }};

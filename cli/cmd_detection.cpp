@@ -25,7 +25,9 @@ isim::cli::Registrar reg{
     [](CLI::App* app) {
       auto o = std::make_shared<DetectionOptions>();
       app->add_option("dataset", o->eval.dataset_dir, "Folder written by `interceptsim dataset`")->required();
-      app->add_option("scenario", o->eval.scenario_path, "Scenario YAML whose sensor.detector is evaluated")->required();
+      app->add_option("scenario", o->eval.scenario_path,
+                      "Scenario YAML whose sensor.detector is evaluated (its sensor.source must be render)")
+          ->required();
       app->add_option("--split", o->eval.split, "Frames to evaluate")
           ->capture_default_str()
           ->check(CLI::IsMember({"val", "train", "all"}));
@@ -44,8 +46,8 @@ isim::cli::Registrar reg{
           std::printf("%-12s %8d %8d %9.3f %7.3f %7.3f %10.2f\n", band, b.labelled, b.detections, b.precision,
                       b.recall, b.ap50, b.centre_error_px);
         }
-        std::printf("frames with no balloon in view: %d, false detections on them: %d; left out (balloon below "
-                    "the label threshold): %d\n", q.empty_frames, q.empty_false_positives, q.ignored_frames);
+        std::printf("%s; false detections on the frames with no balloon visible: %d\n",
+                    isim::perception::DescribeFrames(o->eval.split, q.counts).c_str(), q.empty_false_positives);
         if (!o->out.empty()) isim::WriteFileAtomic(o->out, isim::perception::ToJson(q).dump(2) + "\n");
         return 0;
       };

@@ -8,11 +8,17 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <utility>
 
 namespace isim {
 
-ProgressLine::ProgressLine(bool on, int total, std::size_t todo)
-    : on_(on), total_(total), todo_(todo), tty_(isatty(STDERR_FILENO)) {}
+ProgressLine::ProgressLine(bool on, std::string what, std::string unit, int total, std::size_t todo)
+    : on_(on),
+      what_(std::move(what)),
+      unit_(std::move(unit)),
+      total_(total),
+      todo_(todo),
+      tty_(isatty(STDERR_FILENO)) {}
 
 void ProgressLine::Done(std::size_t k) {
   if (!on_ || !(tty_ || (k + 1) % std::max<std::size_t>(1, todo_ / 10) == 0 || k + 1 == todo_)) return;
@@ -20,8 +26,9 @@ void ProgressLine::Done(std::size_t k) {
   const double rate = (k + 1) / std::max(el, 1e-9);
   const double eta = (todo_ - k - 1) / rate;
   const int done = total_ - static_cast<int>(todo_ - k - 1);
-  char line[200];
-  std::snprintf(line, sizeof line, "batch: %d/%d runs, %.1f runs/s, ETA %.0f s", done, total_, rate, eta);
+  char line[300];
+  std::snprintf(line, sizeof line, "%s: %d/%d %s, %.1f %s/s, ETA %.0f s", what_.c_str(), done, total_, unit_.c_str(),
+                rate, unit_.c_str(), eta);
   if (!tty_) {
     std::cerr << line << "\n" << std::flush;
     return;

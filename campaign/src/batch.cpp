@@ -46,7 +46,7 @@ void WriteRunsInOrder(const BatchOptions& o, const BatchInputs& in, const Previo
   const auto& crashed = prev.crashed;
   const int size = comm.size();
   const std::size_t todo = pending.size() + crashed.size();
-  ProgressLine progress(o.progress, in.c.total_runs(), todo);
+  ProgressLine progress(o.progress, "batch", "runs", in.c.total_runs(), todo);
   std::size_t k = 0, c = 0;  // the next of pending, of crashed
   for (std::size_t n = 0; n < todo; ++n) {
     int run;

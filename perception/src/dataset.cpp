@@ -20,6 +20,7 @@
 #include "isim/base/errors.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 #include "isim/base/progress_line.hpp"
+#include "isim/perception/contact_sheet.hpp"
 
 namespace isim::perception {
 
@@ -79,23 +80,7 @@ FrameResult MakeFrame(const scenarios::ScenarioFile& file, const render::RenderC
   r.file = std::string("images/") + (f.val ? "val/" : "train/") + FrameName(index) + ".png";
   if (!isim::render::WriteImageFile((tmp / r.file).string(), image))
     throw std::runtime_error((tmp / r.file).string() + ": cannot write PNG");
-  if (index < thumbs) {
-    // Thumbnail with the label's box (green) or, for a balloon hidden or cut below the
-    // threshold, its whole ellipse's box (orange).
-    cv::Mat t = image.clone();
-    const render::TargetLabel& l = r.label;
-    const Eigen::Vector4d b = l.labelled ? l.bbox_px : l.ellipse_bbox_px;
-    if (l.in_front && (l.labelled || l.in_image_fraction > 0.0)) {
-      const cv::Scalar colour = l.labelled ? cv::Scalar(40, 230, 40) : cv::Scalar(0, 140, 255);
-      const int pad = std::max(2, t.cols / 160);
-      cv::rectangle(t, cv::Point(int(b(0) + 0.5) - pad, int(b(1) + 0.5) - pad),
-                    cv::Point(int(b(2) + 0.5) + pad, int(b(3) + 0.5) + pad), colour, std::max(1, t.cols / 320));
-    }
-    cv::resize(t, r.thumb, cv::Size(320, 320 * t.rows / t.cols), 0, 0, cv::INTER_AREA);
-    char text[64];
-    std::snprintf(text, sizeof text, "#%d %.1f m%s", index, l.distance_m, l.labelled ? "" : " (no label)");
-    cv::putText(r.thumb, text, cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-  }
+  if (index < thumbs) r.thumb = Thumbnail(image, r.label, index);
   return r;
 }
 
@@ -146,18 +131,11 @@ std::string FramesCsv(const std::vector<FrameResult>& results) {
   return o.str();
 }
 
-cv::Mat ContactSheet(const std::vector<FrameResult>& results, int count) {
+cv::Mat ContactSheetOf(const std::vector<FrameResult>& results, int count) {
   std::vector<cv::Mat> thumbs;
   for (const FrameResult& r : results)
     if (!r.thumb.empty() && static_cast<int>(thumbs.size()) < count) thumbs.push_back(r.thumb);
-  if (thumbs.empty()) return {};
-  const int cols = std::min<int>(6, thumbs.size());
-  const int rows = (static_cast<int>(thumbs.size()) + cols - 1) / cols;
-  const int tw = thumbs[0].cols, th = thumbs[0].rows;
-  cv::Mat sheet(rows * (th + 4) + 4, cols * (tw + 4) + 4, CV_8UC3, cv::Scalar(30, 30, 30));
-  for (std::size_t i = 0; i < thumbs.size(); ++i)
-    thumbs[i].copyTo(sheet(cv::Rect(4 + (i % cols) * (tw + 4), 4 + (i / cols) * (th + 4), tw, th)));
-  return sheet;
+  return ContactSheet(thumbs);
 }
 
 }  // namespace
@@ -191,7 +169,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
     std::atomic<int> next{0}, done{0};
     std::mutex failure_mutex;
     std::string failure;
-    ProgressLine progress(o.progress, o.frames, static_cast<std::size_t>(o.frames));
+    ProgressLine progress(o.progress, "dataset", "frames", o.frames, static_cast<std::size_t>(o.frames));
     std::mutex progress_mutex;
     auto work = [&]() {
       for (int i; (i = next++) < o.frames;) {
@@ -220,8 +198,10 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
                       r.label.labelled ? YoloLine(r.label, W, H) : std::string());
       ++(r.spec.val ? summary.val : summary.train);
       summary.labelled += r.label.labelled;
-      summary.occluded += r.label.in_front && r.label.in_image_fraction > 0.0 && !r.label.labelled &&
-                          r.label.unoccluded_fraction < 1.0;
+      const BalloonView view = ClassifyBalloonView(r.label.labelled, r.label.visible_fraction,
+                                                   r.label.in_image_fraction, r.label.unoccluded_fraction);
+      summary.all.Add(view);
+      (r.spec.val ? summary.val_frames : summary.train_frames).Add(view);
     }
     WriteFileAtomic((tmp / "annotations_train.json").string(), Coco(results, false, W, H).dump(1) + "\n");
     WriteFileAtomic((tmp / "annotations_val.json").string(), Coco(results, true, W, H).dump(1) + "\n");
@@ -231,7 +211,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
                         std::to_string(o.frames) + " --seed " + std::to_string(o.seed) +
                         ")\npath: .\ntrain: images/train\nval: images/val\nnc: 1\nnames: [balloon]\n");
     WriteFileAtomic((tmp / "scenario.resolved.yaml").string(), scenarios::ResolvedScenarioYaml(s));
-    const cv::Mat sheet = ContactSheet(results, s.dataset.contact_sheet_frames);
+    const cv::Mat sheet = ContactSheetOf(results, s.dataset.contact_sheet_frames);
     if (!sheet.empty() && !isim::render::WriteImageFile((tmp / "contact_sheet.png").string(), sheet))
       throw std::runtime_error((tmp / "contact_sheet.png").string() + ": cannot write PNG");
     fs::rename(tmp, out);

@@ -13,6 +13,7 @@
 #include "isim/render/image_files.hpp"
 
 #include "isim/base/errors.hpp"
+#include "isim/perception/frame_counts.hpp"
 #include "isim/render/target_detector.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 
@@ -25,7 +26,7 @@ namespace {
 struct LabelledFrame {
   std::string split, file;
   bool labelled = false;
-  double visible_fraction = 0.0;
+  double visible_fraction = 0.0, in_image_fraction = 0.0, unoccluded_fraction = 0.0;
   double distance_m = 0.0;
   Eigen::Vector4d box = Eigen::Vector4d::Zero();
 };
@@ -45,7 +46,8 @@ std::vector<LabelledFrame> ReadFramesCsv(const std::string& path) {
   const std::vector<std::string> header = SplitCsv(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* need : {"split", "file", "labelled", "visible_fraction", "distance_m", "u_min_px", "v_min_px", "u_max_px", "v_max_px"})
+  for (const char* need : {"split", "file", "labelled", "visible_fraction", "in_image_fraction", "unoccluded_fraction",
+                           "distance_m", "u_min_px", "v_min_px", "u_max_px", "v_max_px"})
     if (!col.count(need)) throw InputError(path + ": no column '" + need + "'");
   std::vector<LabelledFrame> frames;
   for (int row = 2; std::getline(in, line); ++row) {
@@ -59,6 +61,8 @@ std::vector<LabelledFrame> ReadFramesCsv(const std::string& path) {
       f.file = c[col["file"]];
       f.labelled = std::stoi(c[col["labelled"]]) != 0;
       f.visible_fraction = std::stod(c[col["visible_fraction"]]);
+      f.in_image_fraction = std::stod(c[col["in_image_fraction"]]);
+      f.unoccluded_fraction = std::stod(c[col["unoccluded_fraction"]]);
       f.distance_m = std::stod(c[col["distance_m"]]);
       f.box << std::stod(c[col["u_min_px"]]), std::stod(c[col["v_min_px"]]), std::stod(c[col["u_max_px"]]),
           std::stod(c[col["v_max_px"]]);
@@ -140,6 +144,10 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
   for (std::size_t i = 1; i < o.bands_m.size(); ++i)
     if (!(o.bands_m[i] > o.bands_m[i - 1])) throw InputError("--bands: edges must increase");
   const scenarios::Scenario s = scenarios::LoadScenario(o.scenario_path);
+  if (s.sensor.source != "render")
+    throw InputError(o.scenario_path + ": key 'sensor.source': is '" + s.sensor.source +
+                     "' (the default), which runs no detector; give a scenario with sensor.source: render and its "
+                     "sensor.detector (type hsv or onnx), e.g. scenarios/paper_balloon_15ms_hsv.yaml");
   const std::string dir = fs::path(o.scenario_path).parent_path().string();
   std::unique_ptr<render::TargetDetector> detector = render::CreateDetector(s.sensor.detector, dir);
   const std::vector<LabelledFrame> frames = ReadFramesCsv((fs::path(o.dataset_dir) / "frames.csv").string());
@@ -161,17 +169,15 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
       sc.tp = Iou(d.bbox_px, f.box) >= 0.5;
       sc.centre_error_px = (d.centre_px - 0.5 * (f.box.head<2>() + f.box.tail<2>())).norm();
     }
-    if (!f.labelled && f.visible_fraction > 0.0) {
-      ++q.ignored_frames;  // a sliver of balloon: neither a miss nor a false detection
-      continue;
-    }
-    if (!f.labelled) {
-      ++q.empty_frames;
-      q.empty_false_positives += d.detected;
-    }
+    const BalloonView view =
+        ClassifyBalloonView(f.labelled, f.visible_fraction, f.in_image_fraction, f.unoccluded_fraction);
+    q.counts.Add(view);
+    // Left out: a detection there is neither a miss nor a false one.
+    if (view == BalloonView::kCutByBorder || view == BalloonView::kHidden) continue;
+    if (view == BalloonView::kNone) q.empty_false_positives += d.detected;
     scored.push_back(sc);
   }
-  q.frames = static_cast<int>(scored.size()) + q.ignored_frames;
+  q.frames = q.counts.frames;
   if (scored.empty()) throw InputError(o.dataset_dir + ": no frames in split '" + o.split + "'");
   q.ms_per_frame = 1e3 * seconds / q.frames;
   for (std::size_t i = 1; i < o.bands_m.size(); ++i) q.bands.push_back(Summarise(scored, o.bands_m[i - 1], o.bands_m[i]));
@@ -193,9 +199,14 @@ nlohmann::json ToJson(const DetectionQuality& q) {
     j["centre_error_px"] = std::isfinite(b.centre_error_px) ? nlohmann::json(b.centre_error_px) : nlohmann::json(nullptr);
     bands.push_back(j);
   }
-  return {{"detector", q.detector},     {"frames", q.frames},
-          {"bands", bands},             {"empty_frames", q.empty_frames},
-          {"empty_false_positives", q.empty_false_positives}, {"ignored_frames", q.ignored_frames},
+  return {{"detector", q.detector},
+          {"frames", q.frames},
+          {"bands", bands},
+          {"empty_frames", q.counts.none},
+          {"empty_false_positives", q.empty_false_positives},
+          {"ignored_frames", q.counts.left_out()},
+          {"ignored_cut_by_border", q.counts.cut_by_border},
+          {"ignored_hidden", q.counts.hidden},
           {"ms_per_frame", q.ms_per_frame}};
 }
 

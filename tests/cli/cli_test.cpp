@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -134,6 +135,34 @@ TEST(Cli, OnnxDetectorFliesInTheLoop) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out + "/trajectory.csv"));
   EXPECT_NE(Slurp(out + "/scenario.resolved.yaml").find("type: onnx"), std::string::npos);
+}
+
+// The progress line names what it counts: "batch: N/M runs, R runs/s, ETA E s" for a batch,
+// "dataset: N/M frames, R frames/s, ETA E s" for a dataset (plain lines when stderr is not a
+// terminal, ending with the last item).
+TEST(Cli, ProgressLinesNameWhatTheyCount) {
+  const struct {
+    std::string args, line, last;
+  } cases[] = {
+      {"batch " + kShipped + "paper_balloon_15ms.yaml --runs 3 --jobs 1 --no-traces --out " +
+           FreshDir("progress_batch"),
+       R"(batch: [1-3]/3 runs, [0-9.]+ runs/s, ETA [0-9]+ s)", "batch: 3/3 runs, "},
+      {"dataset " + kShipped + "detector_dataset.yaml --frames 4 --backend null --out " + FreshDir("progress_dataset"),
+       R"(dataset: [1-4]/4 frames, [0-9.]+ frames/s, ETA [0-9]+ s)", "dataset: 4/4 frames, "},
+  };
+  for (const auto& c : cases) {
+    const Outcome r = RunCli(c.args);
+    ASSERT_EQ(r.code, 0) << c.args << ": " << r.output;
+    std::istringstream in(r.output);
+    int progress = 0;
+    for (std::string line; std::getline(in, line);)
+      if (std::regex_search(line, std::regex("^[a-z]+: [0-9]+/"))) {  // a progress line, not the summary
+        EXPECT_TRUE(std::regex_match(line, std::regex(c.line))) << line;
+        ++progress;
+      }
+    EXPECT_GE(progress, 1) << r.output;
+    EXPECT_NE(r.output.find(c.last), std::string::npos) << r.output;
+  }
 }
 
 TEST(Cli, UsageErrorsExitTwo) {

@@ -1,6 +1,7 @@
 // interceptsim dataset (perception/dataset.hpp): the labels against the rendered balloon itself
 // (the pixels that change when the balloon is drawn: GL's depth test is the independent judge of
 // occlusion), the folder's files against each other, reproducibility, bad input.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "../support/cli_runner.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/perception/contact_sheet.hpp"
 #include "isim/perception/dataset.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/scenarios/scenario_file.hpp"
@@ -97,6 +99,42 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
   EXPECT_GE(sized, 8);
   EXPECT_GE(hidden, 2);
   EXPECT_GE(partly, 1);
+}
+
+// Relative luminance of an 8-bit sRGB grey level.
+double Luminance(int v) {
+  const double c = v / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+// The contact sheet's captions read on any sky: over a white, a pale blue and a black frame, the
+// caption (the pixels it changes on the sheet) shows its text against its box at a contrast of at
+// least 4.5:1 (WCAG AA). White text straight on a white sky changes nothing: no caption at all.
+TEST(Dataset, ContactSheetCaptionsReadOnAnySky) {
+  render::TargetLabel none;  // no balloon in view: "#7 12.3 m (no label)", no box
+  none.distance_m = 12.3;
+  for (const cv::Scalar& sky : {cv::Scalar(255, 255, 255), cv::Scalar(250, 235, 215), cv::Scalar(0, 0, 0)}) {
+    SCOPED_TRACE(::testing::PrintToString(std::vector<double>{sky[0], sky[1], sky[2]}));
+    const cv::Mat sheet = ContactSheet({Thumbnail(cv::Mat(360, 640, CV_8UC3, sky), none, 7)});
+    const cv::Mat bare = ContactSheet({cv::Mat(180, 320, CV_8UC3, sky)});
+    ASSERT_EQ(sheet.size(), bare.size());
+    cv::Mat d, changed;
+    cv::absdiff(sheet, bare, d);
+    cv::cvtColor(d, changed, cv::COLOR_BGR2GRAY);
+    const cv::Rect caption = cv::boundingRect(changed > 0);
+    ASSERT_GT(caption.area(), 0) << "the caption does not show";
+    EXPECT_GE(caption.width, 80);                    // the whole text
+    EXPECT_LE(caption.y + caption.height, 4 + 24);   // in the thumbnail's top corner
+    // The text (the caption's brightest pixels) against its box (the caption's median).
+    cv::Mat grey;
+    cv::cvtColor(sheet(caption), grey, cv::COLOR_BGR2GRAY);
+    std::vector<uchar> v(grey.begin<uchar>(), grey.end<uchar>());
+    std::sort(v.begin(), v.end());
+    const int text = v[v.size() * 97 / 100], box = v[v.size() / 2];
+    const double lt = Luminance(text), lb = Luminance(box);
+    const double contrast = (std::max(lt, lb) + 0.05) / (std::min(lt, lb) + 0.05);
+    EXPECT_GE(contrast, 4.5) << "text grey " << text << ", box grey " << box;
+  }
 }
 
 DatasetOptions Small(const std::string& out, std::uint64_t seed) {

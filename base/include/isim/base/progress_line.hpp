@@ -3,18 +3,22 @@
 
 #include <chrono>
 #include <cstddef>
+#include <string>
 
 namespace isim {
 
 // A bar with the rate and ETA rewritten in place on a terminal, about ten plain lines otherwise
-// (logs, CI).
+// (logs, CI): "<what>: N/M <unit>, R <unit>/s, ETA E s" (e.g. "batch: 3/8 runs, ...",
+// "dataset: 16/20 frames, ...").
 class ProgressLine {
  public:
-  ProgressLine(bool on, int total, std::size_t todo);
-  void Done(std::size_t k);  // the k-th (0-based) of the runs to do is written
+  // `total` items, of which `todo` are done by this command (a resumed batch does fewer).
+  ProgressLine(bool on, std::string what, std::string unit, int total, std::size_t todo);
+  void Done(std::size_t k);  // the k-th (0-based) of the items to do is done
 
  private:
   bool on_;
+  std::string what_, unit_;
   int total_;
   std::size_t todo_;
   bool tty_;

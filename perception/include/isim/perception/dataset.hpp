@@ -16,7 +16,9 @@
 //     with occluder_probability, a pole across the line of sight;
 //   - sensor noise with a random exposure gain and read noise (dataset.noise), on top of the
 //     scenario's own sensor.effects.
-// Labels come from the exact projection with occlusion (render/labels.hpp).
+// Labels come from the exact projection with occlusion (render/labels.hpp). The summary counts
+// the frames as `interceptsim detection` does (frame_counts.hpp): labelled, left out (balloon
+// showing below the label threshold: cut by the border or hidden), no balloon visible.
 //
 // Output folder:
 //   images/{train,val}/NNNNNN.png   8-bit colour frames, the scenario camera's size
@@ -27,7 +29,8 @@
 //                                   category 1 "balloon")
 //   frames.csv                      one row per frame: split, distance, fractions, box, scene
 //   dataset.yaml                    YOLO-style index (path, train, val, nc, names)
-//   contact_sheet.png               the first frames with their boxes
+//   contact_sheet.png               the first frames with their boxes and captions
+//                                   (contact_sheet.hpp)
 //   scenario.resolved.yaml          the scenario the frames came from
 // The folder is written as DIR.partial-PID and renamed to DIR when complete: DIR either does
 // not exist or holds a whole dataset.
@@ -36,6 +39,7 @@
 #include <cstdint>
 #include <string>
 
+#include "isim/perception/frame_counts.hpp"
 #include "isim/render/camera_effects.hpp"
 #include "isim/render/labels.hpp"
 #include "isim/render/sensor.hpp"
@@ -77,8 +81,10 @@ struct DatasetOptions {
 
 struct DatasetSummary {
   int frames = 0, train = 0, val = 0;
-  int labelled = 0;          // frames with a labelled balloon
-  int occluded = 0;          // balloons in view hidden below min_visible_fraction
+  int labelled = 0;          // frames with a labelled balloon (= all.labelled)
+  // What the frames show of their balloon (frame_counts.hpp), all of them and split by split:
+  // the counts `interceptsim detection --split all|train|val` reports on the folder.
+  FrameCounts all, train_frames, val_frames;
   double seconds = 0.0;      // wall time
 };
 

@@ -5,9 +5,11 @@
 // positive when its box overlaps the labelled box with IoU >= 0.5; any other detection is a
 // false positive (on a frame with a labelled balloon it is also a miss). A frame belongs to the
 // distance band of its balloon (camera to balloon centre, frames.csv's distance_m); frames with
-// no balloon in view are counted apart (false positives on them), and frames whose balloon shows
-// too little to be labelled (frames.csv visible_fraction > 0, labelled 0) are left out: a
-// detection there is neither right nor wrong. Per band:
+// no balloon visible are counted apart (false positives on them), and frames whose balloon shows
+// too little to be labelled (cut by the border or hidden below the label threshold) are left
+// out: a detection there is neither right nor wrong. The three kinds are frame_counts.hpp's, the
+// same `interceptsim dataset` reports. The scenario must render its frames (sensor.source:
+// render): an oracle sensor runs no detector. Per band:
 //   precision = TP / detections, recall = TP / labelled balloons,
 //   centre error = mean |detection centre - label centre| over the TPs, pixels,
 //   AP@0.5 = the area under the precision-recall curve of the band's detections ranked by
@@ -19,6 +21,8 @@
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
+
+#include "isim/perception/frame_counts.hpp"
 
 namespace isim::perception {
 
@@ -40,15 +44,17 @@ struct DetectionQuality {
   std::string detector;                      // "hsv" or "onnx:<model>"
   int frames = 0;
   std::vector<BandQuality> bands;            // the bands, then one over all labelled frames
-  int empty_frames = 0, empty_false_positives = 0;   // frames with no balloon in view
-  int ignored_frames = 0;                    // a sliver of balloon, below the label threshold
+  FrameCounts counts;                        // the split's frames by what they show of the balloon
+  int empty_false_positives = 0;             // detections on the frames with no balloon visible
   double ms_per_frame = 0.0;
 };
 
-// Throws InputError for a missing or malformed dataset (naming the file) or scenario, bands not
-// increasing, an unknown split.
+// Throws InputError for a missing or malformed dataset (naming the file) or scenario, a scenario
+// whose sensor.source is not render, bands not increasing, an unknown split.
 DetectionQuality EvaluateDetector(const DetectionEvalOptions& options);
 
+// The figures as JSON; the frame counts as empty_frames (no balloon visible), ignored_frames
+// (left out) and its parts ignored_cut_by_border and ignored_hidden.
 nlohmann::json ToJson(const DetectionQuality& q);
 
 // Area under the precision-recall curve of detections (confidence, is_true_positive) against
