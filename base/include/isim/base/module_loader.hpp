@@ -2,8 +2,10 @@
 // them, and only then, so that every other command starts without loading what they link
 // (LibTorch, Open MPI, OpenCV's DNN module):
 //   isim_torch  TorchScript policies and the method's network training (policy/torch_module.hpp)
-//   isim_mpi    the MPI transport of batch campaigns, loaded only under an MPI launcher
 //   isim_onnx   the learned target detector through OpenCV's DNN module (render/target_detector.hpp)
+//   isim_gl     the OpenGL renderers, OSMesa and EGL: Mesa and LLVM (render/renderer.hpp)
+//   isim_media  image files and H.264 streams: OpenCV's imgcodecs and videoio (render/image_files.hpp)
+//   isim_mpi    the MPI transport of batch campaigns, loaded only under an MPI launcher
 //
 // A module NAME is the file libNAME.so, searched in this order:
 //   1. $ISIM_MODULE_DIR, when set (and then only there);
