@@ -69,7 +69,7 @@ set(ISIM_INSTALL_FULL_MODULEDIR ${CMAKE_INSTALL_FULL_LIBDIR}/interceptsim)
 set(ISIM_INSTALL_PYTHONDIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the Python packages (relative to the prefix)")
 
-# The floors, bottom up (arrows point down only; README "Architecture"):
+# The floors, bottom up (arrows point down only; docs/architecture.md):
 add_subdirectory(base)       # errors, archives, seeds and random numbers, atomic files, units
 add_subdirectory(sim)        # plant, integrators, PX4-like controller, collision, runner
 add_subdirectory(render)     # camera model, image kinematics, renderers, detector, sensors

@@ -1,5 +1,5 @@
 # `cmake --install BUILD [--prefix P]`: the CLI, the libraries and their public headers, the
-# shipped data, and the CMake package InterceptSim (README "Using InterceptSim as a dependency").
+# shipped data, and the CMake package InterceptSim (docs/library.md).
 # Included at the end of the top-level CMakeLists.txt, when every target exists.
 #
 #   bin/interceptsim

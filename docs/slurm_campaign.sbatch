@@ -1,6 +1,6 @@
 #!/bin/bash
-# A Monte-Carlo campaign on a Slurm cluster with the MPI build of interceptsim (README,
-# "Scale-out on MPI"). Every rank flies its share of the runs on its own threads; rank 0 alone
+# A Monte-Carlo campaign on a Slurm cluster with the MPI build of interceptsim
+# (docs/scenarios.md, "Scale-out on MPI"). Every rank flies its share of the runs on its own threads; rank 0 alone
 # writes OUT/runs.csv, OUT/traces/, OUT/summary.json, OUT/scenario.resolved.yaml — the same
 # bytes as one process would write.
 #

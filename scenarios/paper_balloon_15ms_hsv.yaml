@@ -1,6 +1,6 @@
 # paper_balloon_15ms (the same flight, policy and campaign) with perception in the loop:
 # the paper flight seen by the rendered camera, HSV colour detector.
-# README "Learned detection" compares the oracle, HSV and learned detectors on it.
+# docs/detection.md compares the oracle, HSV and learned detectors on it.
 name: paper_balloon_15ms_hsv
 description: the paper flight seen by the rendered camera, HSV colour detector
 vehicle: vehicles/paper_quad.yaml

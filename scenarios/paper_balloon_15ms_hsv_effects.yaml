@@ -1,6 +1,6 @@
 # paper_balloon_15ms (the same flight, policy and campaign) with perception in the loop:
 # the paper flight, rendered camera with motion blur, lens distortion and sensor noise, HSV detector.
-# README "Learned detection" compares the oracle, HSV and learned detectors on it.
+# docs/detection.md compares the oracle, HSV and learned detectors on it.
 name: paper_balloon_15ms_hsv_effects
 description: the paper flight, rendered camera with motion blur, lens distortion and sensor noise, HSV detector
 vehicle: vehicles/paper_quad.yaml

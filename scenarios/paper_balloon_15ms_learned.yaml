@@ -1,6 +1,6 @@
 # paper_balloon_15ms (the same flight, policy and campaign) with perception in the loop:
 # the paper flight seen by the rendered camera, the learned detector (render/models/balloon_detector.onnx).
-# README "Learned detection" compares the oracle, HSV and learned detectors on it.
+# docs/detection.md compares the oracle, HSV and learned detectors on it.
 name: paper_balloon_15ms_learned
 description: the paper flight seen by the rendered camera, the learned detector (render/models/balloon_detector.onnx)
 vehicle: vehicles/paper_quad.yaml

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-# InterceptSim as a dependency (README "Using InterceptSim as a dependency"): install the build
+# InterceptSim as a dependency (docs/library.md): install the build
 # tree into a fresh prefix, then, from outside the source and build trees,
 #   1. build policy/examples/example_plugin.c (the installed copy) as an outside project that
 #      finds the package with COMPONENTS plugin_abi and links InterceptSim::plugin_abi;

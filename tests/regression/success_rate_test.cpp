@@ -67,8 +67,7 @@ Figures Campaign(const std::string& scenario, int runs, const std::function<void
 }
 
 // Reduced offset sweep: measured 26/27 hits, median miss 0.085 m, slowest hit 14.73 m/s (with
-// the portable distributions of base/random.hpp; the miss is the hardest cell, README
-// Performance); the floor lets 1 more of the 27 cells change outcome. Rendered camera: measured
+// the portable distributions of base/random.hpp; the miss is the hardest cell, docs/performance.md); the floor lets 1 more of the 27 cells change outcome. Rendered camera: measured
 // 10/10 hits, median 0.106 m, slowest 15.17 m/s; the floor lets 1 run change (llvmpipe and
 // OpenCV versions shift detections by fractions of a pixel).
 constexpr double kOffsetSweepMinSuccess = 25.0 / 27.0, kOffsetSweepMaxMedianMiss = 0.16;
@@ -119,7 +118,7 @@ TEST(SuccessRate, RenderedSensorPaperNn) {
 
 // Learned detection in the loop: the shipped ONNX detector (render/models/balloon_detector.onnx)
 // on the rendered view, then with motion blur, lens distortion and sensor noise on. Measured
-// (100 runs each, README "Learned detection"): 100/100 hits, median miss 0.090 m clean and
+// (100 runs each, docs/detection.md): 100/100 hits, median miss 0.090 m clean and
 // 0.088 m with the effects (the 10 runs here: 10/10, 0.108 and 0.105 m); the floors are the
 // rendered camera's.
 TEST(SuccessRate, LearnedDetectorPaperNn) {

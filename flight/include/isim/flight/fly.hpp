@@ -87,7 +87,7 @@ struct FlyRecord {
 };
 sim::RunResult FlyScenario(const Scenario& s, std::uint64_t seed, const FlyRecord& record);
 
-// The columns of trajectory.csv (documented in README), and one sample's row of them.
+// The columns of trajectory.csv (documented in docs/cli.md), and one sample's row of them.
 const std::vector<std::string>& TrajectoryColumns();
 void TrajectoryRow(const sim::TrajectorySample& sample, double* row);
 
