@@ -82,6 +82,7 @@ add_subdirectory(cli)        # the interceptsim command (thin)
 add_subdirectory(reports)    # Python: figures and the HTML report from result files
 if(ISIM_PYTHON)
   add_subdirectory(python)   # the interceptsim Python package (pybind11): runs, campaigns, RL envs
+  add_subdirectory(learning) # isim_rl's native PPO kernels (the Python packages: cmake/Venv.cmake)
 endif()
 # <build>/venv: the Python packages installed from their pyproject.toml; the tests run its python.
 include(cmake/Venv.cmake)

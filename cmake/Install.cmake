@@ -77,7 +77,11 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/policy/networks ${PROJECT_SOURCE_DIR}/po
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/render/models DESTINATION ${ISIM_INSTALL_DATADIR}/render)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/reports/isim_reports DESTINATION ${ISIM_INSTALL_DATADIR}/reports
   PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
-# The pure-Python packages, beside interceptsim in ISIM_INSTALL_PYTHONDIR (top-level CMakeLists.txt).
+# The pure-Python packages, beside interceptsim in ISIM_INSTALL_PYTHONDIR (top-level CMakeLists.txt),
+# and isim_rl's native kernels (learning/CMakeLists.txt).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/learning/rl/isim_rl ${PROJECT_SOURCE_DIR}/learning/detect/isim_detect
                   ${PROJECT_SOURCE_DIR}/reports/isim_reports
   DESTINATION ${ISIM_INSTALL_PYTHONDIR} PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
+if(TARGET isim_rl_native)
+  install(TARGETS isim_rl_native LIBRARY DESTINATION ${ISIM_INSTALL_PYTHONDIR}/isim_rl)
+endif()

@@ -23,20 +23,25 @@ if(NOT _missing STREQUAL "")
                       "apt-get install python3-pip python3-setuptools python3-wheel")
 endif()
 
-# isim_venv_project(DIR PACKAGE SOURCE SRC [COPY]): a project to install, DIR holding
-# pyproject.toml and the package folder PACKAGE, whose sources are in SRC (its pyproject.toml
-# must carry PROJECT_VERSION). COPY: DIR is made at build time as a copy of SRC/pyproject.toml and
-# SRC/PACKAGE (without __pycache__), so that pip's in-tree build (DIR/build, DIR/*.egg-info)
-# writes nothing into the source tree.
+# isim_venv_project(DIR PACKAGE SOURCE SRC [COPY] [EXTRA file...]): a project to install, DIR
+# holding pyproject.toml and the package folder PACKAGE, whose sources are in SRC (its
+# pyproject.toml must carry PROJECT_VERSION). COPY: DIR is made at build time as a copy of
+# SRC/pyproject.toml and SRC/PACKAGE (without __pycache__), so that pip's in-tree build
+# (DIR/build, DIR/*.egg-info) writes nothing into the source tree; EXTRA files (built ones, e.g.
+# a native module) are copied into DIR/PACKAGE after it.
 set(ISIM_VENV_PROJECTS "")
 set(ISIM_VENV_DEPENDS "")
 function(isim_venv_project dir package)
-  cmake_parse_arguments(PARSE_ARGV 2 arg "COPY" "SOURCE" "")
+  cmake_parse_arguments(PARSE_ARGV 2 arg "COPY" "SOURCE" "EXTRA")
   file(STRINGS ${arg_SOURCE}/pyproject.toml version REGEX "^version = ")
   if(NOT version MATCHES "^version = \"${PROJECT_VERSION}\"")
     message(FATAL_ERROR "${arg_SOURCE}/pyproject.toml: '${version}', expected version = \"${PROJECT_VERSION}\"")
   endif()
   if(arg_COPY)
+    set(copy_extra "")
+    if(arg_EXTRA)
+      set(copy_extra COMMAND ${CMAKE_COMMAND} -E copy_if_different ${arg_EXTRA} ${dir}/${package})
+    endif()
     file(GLOB_RECURSE files CONFIGURE_DEPENDS ${arg_SOURCE}/${package}/*)
     list(FILTER files EXCLUDE REGEX "/__pycache__/")
     # The file list, rewritten only when it changes: a removed file makes the copy again too.
@@ -47,7 +52,8 @@ function(isim_venv_project dir package)
       COMMAND ${CMAKE_COMMAND} -E copy_directory ${arg_SOURCE}/${package} ${dir}/${package}
       COMMAND ${CMAKE_COMMAND} -E rm -rf ${dir}/${package}/__pycache__
       COMMAND ${CMAKE_COMMAND} -E copy ${arg_SOURCE}/pyproject.toml ${dir}/pyproject.toml
-      DEPENDS ${arg_SOURCE}/pyproject.toml ${files} ${dir}.files
+      ${copy_extra}
+      DEPENDS ${arg_SOURCE}/pyproject.toml ${files} ${dir}.files ${arg_EXTRA}
       COMMENT "Copying the Python project ${package} into ${dir}")
     set(ISIM_VENV_DEPENDS ${ISIM_VENV_DEPENDS} ${dir}/pyproject.toml PARENT_SCOPE)
   endif()
@@ -63,8 +69,12 @@ foreach(p learning/rl:isim_rl learning/detect:isim_detect reports:isim_reports)
   string(REPLACE ":" ";" p ${p})
   list(GET p 0 src)
   list(GET p 1 package)
+  set(extra "")
+  if(package STREQUAL "isim_rl" AND TARGET isim_rl_native)
+    set(extra EXTRA $<TARGET_FILE:isim_rl_native>)  # learning/CMakeLists.txt
+  endif()
   isim_venv_project(${CMAKE_BINARY_DIR}/python-projects/${package} ${package}
-                    SOURCE ${PROJECT_SOURCE_DIR}/${src} COPY)
+                    SOURCE ${PROJECT_SOURCE_DIR}/${src} COPY ${extra})
 endforeach()
 
 # A fresh venv each time (no package left from before), then one pip run for every project (no

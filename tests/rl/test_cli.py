@@ -219,6 +219,8 @@ def check_defaults(entries, defaults, required):
             assert shown.group(1) == ",".join(map(str, value)), text
         elif opt == "--env-threads":
             assert value is None and shown.group(1) == "min(their number of environments, CPUs)", text
+        elif opt == "--update-threads":
+            assert value is None and shown.group(1) == "2 with 2 CPUs or more", text
         else:
             assert shown.group(1) == str(value), (opt, text)
 

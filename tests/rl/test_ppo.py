@@ -9,7 +9,7 @@ from isim_rl import ppo
 
 from conftest import PAPER_POLICY, write_scenario
 
-TIMING = ("steps_per_s", "wall_s")
+TIMING = ("steps_per_s", "wall_s", "rollout_s")  # clocks, not results
 
 
 def test_gae_hand_computed():

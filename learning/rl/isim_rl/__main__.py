@@ -100,6 +100,14 @@ def _config_options(parser):
             parser.add_argument(opt, type=int, default=f.default,
                                 help="C++ worker threads of the training and evaluation environments "
                                      "(default: min(their number of environments, CPUs))")
+        elif f.name == "backend":
+            parser.add_argument(opt, choices=("auto", "native", "torch"), default=f.default,
+                                help="the networks' arithmetic: native (C++ kernels), torch, or auto (native "
+                                     "where built); the same algorithm and random numbers")
+        elif f.name == "update_threads":
+            parser.add_argument(opt, type=int, choices=(1, 2), default=f.default,
+                                help="native backend: threads of the learning update, the same numbers on 1 or 2 "
+                                     "(default: 2 with 2 CPUs or more)")
         else:
             kind = int if f.type in (int, "int") else float
             parser.add_argument(opt, type=kind, default=f.default, help=f"PPOConfig.{f.name}")

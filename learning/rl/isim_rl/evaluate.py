@@ -1,6 +1,7 @@
 """Deterministic evaluation of an actor on a fixed, held-out campaign.
 
-The actor's mean action (no sampling), clipped to the action space, flies `episodes` episodes of
+The actor's mean action (no sampling; computed by the native kernels where built, isim_rl.native),
+clipped to the action space, flies `episodes` episodes of
 the scenario's VectorInterceptEnv reset with `seed` (EVAL_SEED by default, never a training
 reset seed: training uses seed * ppo.SEED_STRIDE + i < EVAL_SEED for training seeds below 10^8).
 With E = min(episodes, max_envs) environments, environment i flies its first
@@ -14,10 +15,11 @@ the mean miss, the mean return and the count of each termination.
 import collections
 
 import numpy as np
-import torch
 from scipy.stats import binomtest
 
 import interceptsim
+
+from . import native
 
 EVAL_SEED = 10**12  # environment i of the evaluation campaign: reset seed EVAL_SEED + i
 
@@ -49,9 +51,9 @@ class Evaluator:
         done_count = np.zeros(n, dtype=int)
         ep_return = np.zeros(n)
         returns, hits, misses, terminations = [], [], [], collections.Counter()
+        mean = native.mean_function(actor)
         while np.any(done_count < self.quota):
-            with torch.no_grad():
-                action = np.clip(actor(torch.from_numpy(obs)).numpy(), low, high)
+            action = np.clip(mean(obs), low, high)
             obs, reward, terminated, truncated, infos = env.step(action)
             ep_return += reward
             if "_final_info" in infos:

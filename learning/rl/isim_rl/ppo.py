@@ -44,6 +44,8 @@ from torch import nn
 
 import interceptsim
 
+from . import native
+
 SEED_STRIDE = 10_000  # environment reset seed = seed * SEED_STRIDE (+ environment index)
 
 
@@ -73,6 +75,13 @@ class PPOConfig:
     seed: int = 1                     # torch seed; environment reset seed = seed * SEED_STRIDE
     env_threads: Optional[int] = None  # C++ worker threads (None: min(num_envs, CPUs))
     progress: bool = True             # one updating status line on stderr
+    backend: str = "auto"             # the networks' arithmetic: "native" (isim_rl._native, C++),
+                                      # "torch", or "auto" (native where built); the same
+                                      # algorithm and random numbers either way
+    torch_threads: int = 1            # PyTorch's intra-op threads while training (the
+                                      # environments' worker threads use the cores)
+    update_threads: Optional[int] = None  # native backend: threads of the update (1 or 2, the
+                                      # same numbers either way; None: 2 with 2 CPUs or more)
 
     def steps_taken(self):
         """total_steps rounded up to a whole number of updates (rollouts of num_envs x
@@ -96,6 +105,17 @@ class PPOConfig:
             raise ValueError("minibatches exceeds the batch size num_envs * rollout_steps")
         if self.seed < 0:
             raise ValueError("seed must be >= 0")
+        if self.backend not in ("auto", "native", "torch"):
+            raise ValueError(f"backend must be auto, native or torch, got {self.backend!r}")
+        if self.backend == "native" and not native.AVAILABLE:
+            raise ValueError("backend native: isim_rl._native was not built (use backend torch or auto)")
+        if self.torch_threads < 1:
+            raise ValueError(f"torch_threads must be >= 1, got {self.torch_threads}")
+        if self.update_threads is not None and self.update_threads not in (1, 2):
+            raise ValueError(f"update_threads must be 1, 2 or None, got {self.update_threads}")
+
+    def uses_native(self):
+        return self.backend == "native" or (self.backend == "auto" and native.AVAILABLE)
 
 
 def observation_scales(obs_dim, rl_observation=None):
@@ -159,17 +179,17 @@ def gae(rewards, values, dones, last_values, gamma, lam):
     return adv, adv + values
 
 
-def bootstrap_truncated(reward, terminated, truncated, infos, critic, gamma):
+def bootstrap_truncated(reward, terminated, truncated, infos, values, gamma):
     """The rewards of one vector step with gamma * V(final observation) added for every
-    environment whose episode was truncated (and not terminated) at this step; a copy."""
+    environment whose episode was truncated (and not terminated) at this step; a copy. values:
+    observations (rows, numpy) -> V (rows)."""
     reward = np.array(reward, dtype=np.float64)
     if "_final_observation" not in infos:
         return reward
     boot = np.nonzero(infos["_final_observation"] & np.asarray(truncated) & ~np.asarray(terminated))[0]
     if len(boot):
-        final = torch.from_numpy(np.stack([infos["final_observation"][i] for i in boot]).astype(np.float64))
-        with torch.no_grad():
-            reward[boot] += gamma * critic(final).numpy()
+        final = np.stack([infos["final_observation"][i] for i in boot]).astype(np.float64)
+        reward[boot] += gamma * np.asarray(values(final))
     return reward
 
 
@@ -205,16 +225,72 @@ class _Progress:
             sys.stderr.flush()
 
 
+class _Rollout:
+    """The rollout buffers of one update, allocated once (T steps x N environments)."""
+
+    def __init__(self, T, N, obs_dim):
+        self.obs = np.zeros((T, N, obs_dim))
+        self.act = np.zeros((T, N, 2))
+        self.logp = np.zeros((T, N))
+        self.val = np.zeros((T, N))
+        self.rew = np.zeros((T, N))
+        self.done = np.zeros((T, N), dtype=bool)
+
+
+def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_ret, perms, train_actor):
+    """The PPO epochs with PyTorch's autograd and Adam (backend "torch"); the sums of the stats."""
+    batch = f_obs.shape[0]
+    mb_size = batch // cfg.minibatches
+    sums = collections.defaultdict(float)
+    count = 0
+    for perm in perms:
+        for k in range(cfg.minibatches):
+            idx = perm[k * mb_size:(k + 1) * mb_size]
+            dist = actor.distribution(f_obs[idx])
+            logp = dist.log_prob(f_act[idx]).sum(-1)
+            log_ratio = logp - f_logp[idx]
+            ratio = log_ratio.exp()
+            a = f_adv[idx]
+            if cfg.normalize_advantages and len(idx) > 1:
+                a = (a - a.mean()) / (a.std() + 1e-8)
+            policy_loss = torch.max(-a * ratio, -a * ratio.clamp(1 - cfg.clip_coef, 1 + cfg.clip_coef)).mean()
+            value_loss = 0.5 * ((critic(f_obs[idx]) - f_ret[idx]) ** 2).mean()
+            entropy = dist.entropy().sum(-1).mean()
+            loss = cfg.value_coef * value_loss
+            if train_actor:
+                loss = loss + policy_loss - cfg.entropy_coef * entropy
+            optimizer.zero_grad()
+            loss.backward()
+            nn.utils.clip_grad_norm_(list(actor.parameters()) + list(critic.parameters()), cfg.max_grad_norm)
+            optimizer.step()
+            with torch.no_grad():
+                sums["policy_loss"] += policy_loss.item()
+                sums["value_loss"] += value_loss.item()
+                sums["entropy"] += entropy.item()
+                sums["approx_kl"] += ((ratio - 1) - log_ratio).mean().item()
+                sums["clip_fraction"] += ((ratio - 1).abs() > cfg.clip_coef).double().mean().item()
+            count += 1
+    return {k: v / count for k, v in sums.items()}
+
+
 def train(scenario, actor, config, critic=None, on_update=None):
     """Trains `actor` (in place) with PPO on the scenario's VectorInterceptEnv. on_update(stats)
     is called after every update with a dict: update, env_steps, episodes (ended in this
     rollout), train_return_mean, train_success_rate (None when no episode ended), policy_loss,
-    value_loss, entropy, approx_kl, clip_fraction, std_mean, steps_per_s and wall_s (training time: rollouts and updates, without
-    the time spent in on_update). Returns
-    (actor, critic, list of those dicts)."""
+    value_loss, entropy, approx_kl, clip_fraction, std_mean, steps_per_s and wall_s (training
+    time: rollouts and updates, without the time spent in on_update), rollout_s (the rollouts'
+    part of wall_s: environment steps and the policy's actions); the actor and critic hold
+    the update's weights then. Returns (actor, critic, list of those dicts).
+
+    Backends (config.backend): the same rollout, random numbers (torch's generator: sampling,
+    minibatch permutations, the critic's initialisation) and algorithm; "native" computes the
+    networks, the loss, its gradients and Adam in C++ (isim_rl._native), "torch" with PyTorch's
+    modules, autograd and torch.optim.Adam. Their results agree to rounding."""
     cfg = config
     cfg.validate()
     torch.manual_seed(cfg.seed)
+    threads_before = torch.get_num_threads()
+    torch.set_num_threads(cfg.torch_threads)
     env = interceptsim.VectorInterceptEnv(scenario, cfg.num_envs, threads=cfg.env_threads)
     if env.single_action_space.shape != (2,):
         raise ValueError(f"{scenario}: the paper actor needs rl.action.mode lateral (2 actions), "
@@ -224,17 +300,25 @@ def train(scenario, actor, config, critic=None, on_update=None):
         _, rl_obs = scenario_settings(scenario)
         off, sc = observation_scales(obs_dim, rl_obs)
         critic = Critic(obs_dim, cfg.critic_hidden, off, sc)
-    optimizer = torch.optim.Adam([{"params": actor.parameters(), "lr": cfg.actor_lr},
-                                  {"params": critic.parameters(), "lr": cfg.critic_lr}], eps=1e-5)
-    low = torch.as_tensor(env.single_action_space.low, dtype=torch.float64)
-    high = torch.as_tensor(env.single_action_space.high, dtype=torch.float64)
+    use_native = cfg.uses_native()
+    if use_native:
+        learner = native.learner(actor, critic, cfg)
+    else:
+        optimizer = torch.optim.Adam([{"params": actor.parameters(), "lr": cfg.actor_lr},
+                                      {"params": critic.parameters(), "lr": cfg.critic_lr}], eps=1e-5)
+    low, high = env.single_action_space.low, env.single_action_space.high
     N, T = cfg.num_envs, cfg.rollout_steps
     batch = N * T
-    mb_size = batch // cfg.minibatches
     updates = cfg.steps_taken() // batch
+    buf = _Rollout(T, N, obs_dim)
 
-    obs_np, _ = env.reset(seed=cfg.seed * SEED_STRIDE)
-    obs = torch.from_numpy(obs_np)
+    def values(o):
+        if use_native:
+            return learner.values(o)
+        with torch.no_grad():
+            return critic(torch.from_numpy(o)).numpy()
+
+    obs, _ = env.reset(seed=cfg.seed * SEED_STRIDE)
     ep_return = np.zeros(N)
     recent = collections.deque(maxlen=100)  # (return, hit) of the last episodes, for the display
     progress = _Progress(cfg.progress, updates * batch)
@@ -242,80 +326,64 @@ def train(scenario, actor, config, critic=None, on_update=None):
     start = time.perf_counter()
     steps = 0
     outside = 0.0  # time spent in on_update (e.g. evaluations), not counted as training time
+    rollout_s = 0.0  # of the training time, the rollouts' (the rest: GAE and the updates)
     try:
         for update in range(1, updates + 1):
-            b_obs = torch.zeros((T, N, obs_dim), dtype=torch.float64)
-            b_act = torch.zeros((T, N, 2), dtype=torch.float64)
-            b_logp = torch.zeros((T, N), dtype=torch.float64)
-            b_val = np.zeros((T, N))
-            b_rew = np.zeros((T, N))
-            b_done = np.zeros((T, N), dtype=bool)
             ended = []
+            t_rollout = time.perf_counter()
             for t in range(T):
-                with torch.no_grad():
-                    dist = actor.distribution(obs)
-                    action = dist.sample()
-                    b_logp[t] = dist.log_prob(action).sum(-1)
-                    b_val[t] = critic(obs).numpy()
-                b_obs[t], b_act[t] = obs, action
-                next_obs, reward, terminated, truncated, infos = env.step(
-                    torch.clamp(action, low, high).numpy())
+                if use_native:
+                    # The same draw as torch.distributions.Normal(mean, std).sample().
+                    mean = learner.actor_mean(obs)
+                    log_std = learner.log_std
+                    action = torch.normal(torch.from_numpy(mean), torch.from_numpy(np.exp(log_std)).expand(N, 2)).numpy()
+                    buf.logp[t] = native.gaussian_log_prob(mean, log_std, action)
+                    buf.val[t] = learner.values(obs)
+                else:
+                    with torch.no_grad():
+                        o = torch.from_numpy(obs)
+                        dist = actor.distribution(o)
+                        action_t = dist.sample()
+                        buf.logp[t] = dist.log_prob(action_t).sum(-1).numpy()
+                        buf.val[t] = critic(o).numpy()
+                    action = action_t.numpy()
+                buf.obs[t], buf.act[t] = obs, action
+                next_obs, reward, terminated, truncated, infos = env.step(np.clip(action, low, high))
                 ep_return += reward
                 done = np.logical_or(terminated, truncated)
-                reward = bootstrap_truncated(reward, terminated, truncated, infos, critic, cfg.gamma)
+                reward = bootstrap_truncated(reward, terminated, truncated, infos, values, cfg.gamma)
                 if "_final_observation" in infos:
                     for i in np.nonzero(infos["_final_observation"])[0]:
                         hit = bool(infos["final_info"][i].get("hit", False))
                         ended.append((ep_return[i], hit))
                         recent.append((ep_return[i], hit))
                         ep_return[i] = 0.0
-                b_rew[t], b_done[t] = reward, done
-                obs = torch.from_numpy(next_obs)
+                buf.rew[t], buf.done[t] = reward, done
+                obs = next_obs
                 steps += N
-            with torch.no_grad():
-                last_val = critic(obs).numpy()
-            adv, ret = gae(b_rew, b_val, b_done, last_val, cfg.gamma, cfg.gae_lambda)
+            rollout_s += time.perf_counter() - t_rollout
+            adv, ret = gae(buf.rew, buf.val, buf.done, values(obs), cfg.gamma, cfg.gae_lambda)
 
-            f_obs, f_act, f_logp = b_obs.reshape(batch, obs_dim), b_act.reshape(batch, 2), b_logp.reshape(batch)
-            f_adv, f_ret = torch.from_numpy(adv.reshape(batch)), torch.from_numpy(ret.reshape(batch))
             train_actor = update > cfg.critic_warmup_updates
-            sums = collections.defaultdict(float)
-            count = 0
-            for _ in range(cfg.update_epochs):
-                perm = torch.randperm(batch)
-                for k in range(cfg.minibatches):
-                    idx = perm[k * mb_size:(k + 1) * mb_size]
-                    dist = actor.distribution(f_obs[idx])
-                    logp = dist.log_prob(f_act[idx]).sum(-1)
-                    log_ratio = logp - f_logp[idx]
-                    ratio = log_ratio.exp()
-                    a = f_adv[idx]
-                    if cfg.normalize_advantages and len(idx) > 1:
-                        a = (a - a.mean()) / (a.std() + 1e-8)
-                    policy_loss = torch.max(-a * ratio, -a * ratio.clamp(1 - cfg.clip_coef, 1 + cfg.clip_coef)).mean()
-                    value_loss = 0.5 * ((critic(f_obs[idx]) - f_ret[idx]) ** 2).mean()
-                    entropy = dist.entropy().sum(-1).mean()
-                    loss = cfg.value_coef * value_loss
-                    if train_actor:
-                        loss = loss + policy_loss - cfg.entropy_coef * entropy
-                    optimizer.zero_grad()
-                    loss.backward()
-                    nn.utils.clip_grad_norm_(list(actor.parameters()) + list(critic.parameters()), cfg.max_grad_norm)
-                    optimizer.step()
-                    with torch.no_grad():
-                        sums["policy_loss"] += policy_loss.item()
-                        sums["value_loss"] += value_loss.item()
-                        sums["entropy"] += entropy.item()
-                        sums["approx_kl"] += ((ratio - 1) - log_ratio).mean().item()
-                        sums["clip_fraction"] += ((ratio - 1).abs() > cfg.clip_coef).double().mean().item()
-                    count += 1
+            perms = [torch.randperm(batch) for _ in range(cfg.update_epochs)]
+            f_obs, f_act = buf.obs.reshape(batch, obs_dim), buf.act.reshape(batch, 2)
+            f_logp, f_adv, f_ret = buf.logp.reshape(batch), adv.reshape(batch), ret.reshape(batch)
+            if use_native:
+                means = learner.update(f_obs, f_act, f_logp, f_adv, f_ret, torch.stack(perms).numpy(),
+                                       cfg.minibatches, train_actor)
+                means.pop("count")
+                native.load_actor(actor, learner.actor())
+                native.load_critic(critic, learner.critic())
+            else:
+                means = _torch_update(actor, critic, optimizer, cfg, torch.from_numpy(f_obs), torch.from_numpy(f_act),
+                                      torch.from_numpy(f_logp), torch.from_numpy(f_adv), torch.from_numpy(f_ret),
+                                      perms, train_actor)
             wall = time.perf_counter() - start - outside
             stats = {"update": update, "env_steps": steps, "episodes": len(ended),
                      "train_return_mean": float(np.mean([e[0] for e in ended])) if ended else None,
                      "train_success_rate": float(np.mean([e[1] for e in ended])) if ended else None,
-                     **{k: v / count for k, v in sums.items()},
-                     "std_mean": float(actor.log_std.detach().exp().mean()),
-                     "steps_per_s": steps / wall, "wall_s": wall}
+                     **means, "std_mean": float(actor.log_std.detach().exp().mean()),
+                     "steps_per_s": steps / wall, "wall_s": wall, "rollout_s": rollout_s}
             history.append(stats)
             progress.show(steps, float(np.mean([e[0] for e in recent])) if recent else None,
                           float(np.mean([e[1] for e in recent])) if recent else None, steps / wall)
@@ -326,4 +394,5 @@ def train(scenario, actor, config, critic=None, on_update=None):
     finally:
         progress.close()
         env.close()
+        torch.set_num_threads(threads_before)
     return actor, critic, history

@@ -1,0 +1,93 @@
+// The PPO update of isim_rl.ppo in C++ (float64, Eigen): the paper actor (two tanh axis networks
+// with their input and output normalisation and the v_z, c_z clamps, a Gaussian with a learned
+// log-std), the critic (normalised, clipped observations into a tanh MLP), the clipped
+// surrogate, value and entropy loss, global gradient-norm clipping and Adam, each as PyTorch
+// 1.13 computes them (torch.distributions.Normal, torch.maximum's and torch.clamp's gradients,
+// nn.utils.clip_grad_norm_, torch.optim.Adam with per-parameter step counts). The Python trainer
+// keeps the rollout, the random numbers (sampling, minibatch permutations) and the GAE; this is
+// the arithmetic of its inner loops, which PyTorch spends most of its time dispatching.
+// Observations and batches are columns (entries x rows).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mlp.hpp"
+
+namespace isim::rl {
+
+// One of the paper's networks: 3 physical inputs -> 1 physical output.
+struct AxisNet {
+  Mlp mlp;
+  Eigen::Vector3d input_offset = Eigen::Vector3d::Zero(), input_scale = Eigen::Vector3d::Ones();
+  double output_offset = 0.0, output_scale = 1.0;
+};
+
+struct PaperActor {
+  AxisNet x, y;                                  // v_x from (p̄_x, v_z, c_z), v_y from (p̄_y, v_z, c_z)
+  Eigen::Vector2d log_std = Eigen::Vector2d::Zero();
+  double v_z_lo = 0.1, v_z_hi = 15.0, c_z_lo = 0.5, c_z_hi = 50.0;  // input clamps
+};
+
+struct Critic {
+  Mlp mlp;
+  Eigen::VectorXd obs_offset, obs_scale;  // z = clamp((obs - offset) / scale, -10, 10)
+};
+
+// The actor's mean action (2 x rows), m/s.
+Eigen::MatrixXd ActorMean(const PaperActor& actor, const Eigen::MatrixXd& obs);
+// The critic's values (rows).
+Eigen::VectorXd CriticValues(const Critic& critic, const Eigen::MatrixXd& obs);
+// Sum over the two components of the Gaussian log-density of `act` (2 x rows) about `mean`.
+Eigen::VectorXd GaussianLogProb(const Eigen::MatrixXd& mean, const Eigen::Vector2d& log_std,
+                                const Eigen::MatrixXd& act);
+
+struct PpoSettings {
+  double clip_coef = 0.2, value_coef = 0.5, entropy_coef = 0.0, max_grad_norm = 0.5;
+  bool normalize_advantages = true;
+  double actor_lr = 1e-4, critic_lr = 1e-3;
+  double adam_beta1 = 0.9, adam_beta2 = 0.999, adam_eps = 1e-5;
+  int threads = 1;  // 1 or 2: each minibatch's two halves on two threads (the same numbers)
+};
+
+struct PpoStats {  // sums over the minibatch steps of one update
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  int count = 0;
+};
+
+class PpoLearner {
+ public:
+  PpoLearner(PaperActor actor, Critic critic, PpoSettings settings);
+  PpoLearner(const PpoLearner&) = delete;  // its Adam slots point into its own networks
+  PpoLearner& operator=(const PpoLearner&) = delete;
+
+  // One PPO update: for each epoch's permutation of the batch's columns, `minibatches` minibatch
+  // steps of (batch / minibatches) columns (the rest left out, as the Python trainer does).
+  // train_actor false: only the value loss (the actor, its Adam state and step counts untouched).
+  PpoStats Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& act, const Eigen::VectorXd& logp_old,
+                  const Eigen::VectorXd& adv, const Eigen::VectorXd& ret,
+                  const std::vector<std::vector<std::int64_t>>& permutations, int minibatches, bool train_actor);
+
+  const PaperActor& actor() const { return actor_; }
+  const Critic& critic() const { return critic_; }
+
+ private:
+  struct AdamSlot {  // one parameter tensor (a weight, a bias, log_std)
+    double* param;
+    Eigen::Index size;
+    bool actor;
+    std::vector<double> m, v;
+    long step = 0;
+  };
+  void BuildSlots();
+
+  PaperActor actor_;
+  Critic critic_;
+  PpoSettings s_;
+  int threads_ = 1;
+  std::vector<AdamSlot> slots_;
+};
+
+}  // namespace isim::rl
