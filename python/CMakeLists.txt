@@ -21,7 +21,7 @@ set_target_properties(isim_python_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${ISIM_PYTHON_PACKAGE_DIR})
 
 # The pure-Python part, copied beside the module at build time (edits take effect on rebuild).
-set(ISIM_PYTHON_SOURCES __init__.py spaces.py env.py bench.py)
+set(ISIM_PYTHON_SOURCES __init__.py spaces.py gym_compat.py env.py bench.py)
 foreach(f ${ISIM_PYTHON_SOURCES})
   add_custom_command(OUTPUT ${ISIM_PYTHON_PACKAGE_DIR}/${f}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/interceptsim/${f}

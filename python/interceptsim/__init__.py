@@ -20,10 +20,11 @@ from ._core import InputError, PolicyFile
 # share/interceptsim): isim::DataDir() of the C++ side.
 DATA_DIR = _core.data_dir
 from .env import InterceptEnv, VectorInterceptEnv
+from .gym_compat import AutoresetMode
 from .spaces import Box, HAVE_GYMNASIUM
 
-__all__ = ["DATA_DIR", "InputError", "PolicyFile", "InterceptEnv", "VectorInterceptEnv", "Box", "load_scenario",
-           "validate_scenario", "resolve", "fly", "batch", "HAVE_GYMNASIUM"]
+__all__ = ["DATA_DIR", "InputError", "PolicyFile", "InterceptEnv", "VectorInterceptEnv", "Box", "AutoresetMode",
+           "load_scenario", "validate_scenario", "resolve", "fly", "batch", "HAVE_GYMNASIUM"]
 
 
 def load_scenario(path):

@@ -19,40 +19,67 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-EnvCore::EnvCore(const std::string& scenario_path) : EnvCore(scenarios::LoadScenarioFile(scenario_path)) {}
+EnvCore::EnvCore(const std::string& scenario_path, std::optional<bool> action_normalized)
+    : EnvCore(scenarios::LoadScenarioFile(scenario_path), action_normalized) {}
 
-EnvCore::EnvCore(const scenarios::ScenarioFile& file) : file_(file), seed_(file.campaign.seed) {
+EnvCore::EnvCore(const scenarios::ScenarioFile& file, std::optional<bool> action_normalized)
+    : file_(file), seed_(file.campaign.seed) {
   const auto& s = file_.scenario;
   if (!s.policy.present())
     throw InputError(s.source_path + ": key 'policy.type': the RL environment needs a policy scenario "
                      "(its policy section sets the start, the forward speed and the distance estimate)");
   if (!s.target.present)
     throw InputError(s.source_path + ": key 'target.present': the RL environment needs a target");
+  if (action_normalized) file_.scenario.rl.action.normalized = *action_normalized;
 }
 
+// The observation's bounds (rl_config.hpp has the derivations): finite where the loop bounds
+// the value, infinite where nothing does.
 std::vector<double> EnvCore::observation_low() const {
   const auto& o = rl().observation;
-  std::vector<double> v{-kInf, -kInf, 0.0, 0.0};
+  const auto& d = file_.scenario.policy.distance;
+  const double cz_low = d.source == "fixed" ? d.fixed_m : d.source == "true" ? -kInf : 0.0;
+  std::vector<double> v{-kInf, -kInf, 0.0, cz_low};
   if (o.box_size) v.insert(v.end(), {0.0, 0.0});
   if (o.detection_age) v.push_back(0.0);
   if (o.body_rates) v.insert(v.end(), {-kInf, -kInf, -kInf});
   return v;
 }
 
+double EnvCore::c_z_high() const {
+  const auto& s = file_.scenario;
+  const auto& d = s.policy.distance;
+  if (d.source == "fixed") return d.fixed_m;
+  if (d.source == "true") return kInf;
+  // box_size: c_z = f·2r/max(w, h). The oracle reports a target only when its image's minor
+  // diameter is >= min_diameter_px, and a box's width is >= that diameter (its pixel noise
+  // moves both corners alike), so max(w, h) >= min_diameter_px; 1e-9 covers the rounding of
+  // the box's corner differences. A rendered image's detector gives no such minimum.
+  if (s.sensor.source == "oracle" && s.sensor.oracle.min_diameter_px > 0)
+    return s.camera.focal_px * 2.0 * d.target_radius_m / s.sensor.oracle.min_diameter_px * (1.0 + 1e-9);
+  return kInf;
+}
+
 std::vector<double> EnvCore::observation_high() const {
   const auto& o = rl().observation;
   const auto& s = file_.scenario;
-  std::vector<double> v{kInf, kInf, s.policy.forward_speed_mps, kInf};
+  std::vector<double> v{kInf, kInf, s.policy.forward_speed_mps, c_z_high()};
   if (o.box_size) v.insert(v.end(), {static_cast<double>(s.camera.width_px), static_cast<double>(s.camera.height_px)});
-  if (o.detection_age) v.push_back(kInf);
+  if (o.detection_age) v.push_back(s.duration_s);
   if (o.body_rates) v.insert(v.end(), {kInf, kInf, kInf});
   return v;
 }
 
-std::vector<double> EnvCore::action_high() const {
+std::vector<double> EnvCore::action_scale() const {
   const auto& a = rl().action;
   std::vector<double> v{a.max_lateral_mps, a.max_lateral_mps};
   if (a.mode == "lateral_yaw") v.push_back(a.max_yaw_rate_degps * kDegToRad);
+  return v;
+}
+
+std::vector<double> EnvCore::action_high() const {
+  std::vector<double> v = action_scale();
+  if (rl().action.normalized) std::fill(v.begin(), v.end(), 1.0);
   return v;
 }
 
@@ -70,8 +97,17 @@ policy::Action EnvCore::MapAction(const double* action) const {
       throw std::invalid_argument("action[" + std::to_string(i) + "] is " + std::to_string(action[i]) +
                                   ": actions must be finite");
   const policy::Observation& o = run_->observation();
-  const double vx = std::clamp(action[0], -ra.max_lateral_mps, ra.max_lateral_mps);
-  const double vy = std::clamp(action[1], -ra.max_lateral_mps, ra.max_lateral_mps);
+  const double wmax = ra.max_yaw_rate_degps * kDegToRad;
+  // The one place an agent action becomes the physical command: clipped to the action space,
+  // then (normalised) scaled linearly to the physical half-ranges.
+  double vx, vy;
+  if (ra.normalized) {
+    vx = std::clamp(action[0], -1.0, 1.0) * ra.max_lateral_mps;
+    vy = std::clamp(action[1], -1.0, 1.0) * ra.max_lateral_mps;
+  } else {
+    vx = std::clamp(action[0], -ra.max_lateral_mps, ra.max_lateral_mps);
+    vy = std::clamp(action[1], -ra.max_lateral_mps, ra.max_lateral_mps);
+  }
   policy::Action a;
   a.v_G_mps = Eigen::Vector3d(vx, vy, o.forward_speed_cmd_mps);
   // Within the scenario's speed limit (policy.max_speed_mps): the lateral part is scaled down.
@@ -82,9 +118,10 @@ policy::Action EnvCore::MapAction(const double* action) const {
     a.v_G_mps.x() *= k;
     a.v_G_mps.y() *= k;
   }
-  const double wmax = ra.max_yaw_rate_degps * kDegToRad;
-  a.yaw_rate_radps = ra.mode == "lateral_yaw" ? std::clamp(action[2], -wmax, wmax)
-                                              : policy::YawLaw(ra.yaw_gain_radps_per_px, o);
+  if (ra.mode == "lateral_yaw")
+    a.yaw_rate_radps = ra.normalized ? std::clamp(action[2], -1.0, 1.0) * wmax : std::clamp(action[2], -wmax, wmax);
+  else
+    a.yaw_rate_radps = policy::YawLaw(ra.yaw_gain_radps_per_px, o);
   return a;
 }
 
@@ -97,27 +134,47 @@ std::vector<double> EnvCore::ScenarioPolicyAction() {
   const policy::Action a = scenario_policy_->Act(run_->observation());
   std::vector<double> v{a.v_G_mps.x(), a.v_G_mps.y()};
   if (rl().action.mode == "lateral_yaw") v.push_back(a.yaw_rate_radps);
+  if (rl().action.normalized) {
+    const std::vector<double> scale = action_scale();
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] /= scale[k];
+  }
   return v;
+}
+
+void EnvCore::ScenarioPolicyActionOrZeros(double* out) {
+  const int A = action_size();
+  if (!run_ || done_ || run_->ended()) {
+    std::fill(out, out + A, 0.0);
+    return;
+  }
+  const std::vector<double> a = ScenarioPolicyAction();
+  std::copy(a.begin(), a.end(), out);
 }
 
 void EnvCore::Observe(double* obs) const {
   const auto& ro = rl().observation;
   const int n = observation_size();
-  if (!run_) {
-    std::fill(obs, obs + n, 0.0);
+  if (!run_) {  // the run could not start: zeros, moved into the bounds (c_z fixed: its value)
+    const std::vector<double> lo = observation_low(), hi = observation_high();
+    for (int k = 0; k < n; ++k) obs[k] = std::clamp(0.0, lo[k], hi[k]);
     return;
   }
   const policy::Observation& o = run_->observation();
+  const auto& cam = file_.scenario.camera;
   int i = 0;
   obs[i++] = o.p_bar.x();
   obs[i++] = o.p_bar.y();
   obs[i++] = o.forward_speed_cmd_mps;
-  obs[i++] = o.c_z_m;
-  if (ro.box_size) {
-    obs[i++] = o.box_size_px.x();
-    obs[i++] = o.box_size_px.y();
+  // box_size without a detection (only in an episode's last observation, after the target was
+  // lost) has no estimate: 0, as the detection age of no frame is.
+  obs[i++] = std::isnan(o.c_z_m) ? 0.0 : o.c_z_m;
+  if (ro.box_size) {  // as much of the box as an image shows: the oracle's can be larger up close
+    obs[i++] = std::clamp(o.box_size_px.x(), 0.0, static_cast<double>(cam.width_px));
+    obs[i++] = std::clamp(o.box_size_px.y(), 0.0, static_cast<double>(cam.height_px));
   }
-  if (ro.detection_age) obs[i++] = std::isfinite(o.target_age_s) ? o.target_age_s : 0.0;
+  // No frame yet: 0. A frame captured at this tick: the tick's clock (k·dt) and the camera's
+  // (capture + 1/rate, summed) differ by rounding, by ~1e-16 s either way: not below 0.
+  if (ro.detection_age) obs[i++] = std::isfinite(o.target_age_s) ? std::max(0.0, o.target_age_s) : 0.0;
   if (ro.body_rates)
     for (int k = 0; k < 3; ++k) obs[i++] = o.w_B_radps[k];
 }
@@ -141,7 +198,7 @@ StepInfo EnvCore::Reset(std::optional<std::uint64_t> seed, double* obs) {
   scenario_policy_.reset();
   done_ = false;
   StepInfo info;
-  info.episode = episode_;
+  info.episode_index = episode_;
   info.run_index = run_index_;
   info.run_seed = run_seed_;
   info.cell = cell_;
@@ -157,6 +214,8 @@ StepInfo EnvCore::Reset(std::optional<std::uint64_t> seed, double* obs) {
   Observe(obs);
   if (run_) {
     info.t_s = run_->observation().t_s;
+    const double so_far = run_->closest_approach_m();  // the hover before the first agent tick
+    if (std::isfinite(so_far)) info.miss_distance_m = so_far;
     if (run_->ended()) FillEnd(&info);
   }
   return info;
@@ -184,7 +243,7 @@ void EnvCore::FillEnd(StepInfo* info) const {
 StepInfo EnvCore::Step(const double* action, double* obs) {
   if (done_ || episode_ < 0) throw std::logic_error("step() on an episode that has ended: call reset() first");
   StepInfo info;
-  info.episode = episode_;
+  info.episode_index = episode_;
   info.run_index = run_index_;
   info.run_seed = run_seed_;
   info.cell = cell_;

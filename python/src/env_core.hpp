@@ -26,7 +26,8 @@ struct StepInfo {
   std::string message;
   double miss_distance_m = 0.0;  // closest approach so far
   bool hit = false;
-  int episode = 0;               // episode index since the last seeded reset
+  int episode_index = 0;         // episode index since the last seeded reset (the info key
+                                 // "episode" is Gymnasium's RecordEpisodeStatistics')
   int run_index = 0;             // the campaign run the episode flies (PlanRun index)
   std::uint64_t run_seed = 0;
   int cell = 0;
@@ -36,7 +37,7 @@ struct StepInfo {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("t_s", &t_s);
-    a->Visit("episode", &episode);
+    a->Visit("episode_index", &episode_index);
     a->Visit("run_index", &run_index);
     a->Visit("run_seed", &run_seed);
     a->Visit("cell", &cell);
@@ -57,8 +58,9 @@ struct StepInfo {
 // with a fresh seed per pass (DeriveSeed(seed, pass)), so samples never repeat.
 class EnvCore {
  public:
-  explicit EnvCore(const std::string& scenario_path);
-  EnvCore(const scenarios::ScenarioFile& file);
+  // action_normalized, when set, replaces the scenario's rl.action.normalized.
+  explicit EnvCore(const std::string& scenario_path, std::optional<bool> action_normalized = std::nullopt);
+  EnvCore(const scenarios::ScenarioFile& file, std::optional<bool> action_normalized = std::nullopt);
 
   int observation_size() const { return rl().observation.size(); }
   int action_size() const { return rl().action.size(); }
@@ -66,6 +68,11 @@ class EnvCore {
   std::vector<double> observation_high() const;
   std::vector<double> action_low() const;
   std::vector<double> action_high() const;
+  // The physical half-range of each action component (v_x, v_y: max_lateral_mps; ω_y:
+  // max_yaw_rate_degps in rad/s): the physical action space is [-scale, scale]; with
+  // rl.action.normalized the action space is [-1, 1] and an action a flies a·scale.
+  std::vector<double> action_scale() const;
+  bool action_normalized() const { return rl().action.normalized; }
 
   // Starts an episode: with a seed, the episode stream restarts at episode 0 of that seed;
   // without, the next episode. Writes the first observation.
@@ -81,12 +88,19 @@ class EnvCore {
   flight::AgentRun* run() { return run_.get(); }
   const scenarios::RlConfig& rl() const { return file_.scenario.rl; }
   // The action the scenario's own policy (policy.type) takes at the current agent tick, in the
-  // action space's terms; called at every agent tick, it flies the episode as `fly` does.
+  // action space's terms (divided by action_scale() when normalised, unclipped); called at every
+  // agent tick, it flies the episode as `fly` does (to the bit with the physical action space;
+  // to the rounding of the division and the mapping's product when normalised).
   std::vector<double> ScenarioPolicyAction();
-  // The action the scenario's built-in mapping makes of an agent action (clipped), as flown.
+  // The scenario policy's action at the current agent tick, or zeros when the episode is not
+  // running (over, or its run could not start); writes action_size() values.
+  void ScenarioPolicyActionOrZeros(double* out);
+  // The action the scenario's built-in mapping makes of an agent action (clipped to the action
+  // space, then scaled when normalised), as flown.
   policy::Action MapAction(const double* action) const;
 
  private:
+  double c_z_high() const;
   void Observe(double* obs) const;
   void FillEnd(StepInfo* info) const;
 

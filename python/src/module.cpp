@@ -22,6 +22,7 @@
 #include "vector_core.hpp"
 
 namespace py = pybind11;
+using namespace pybind11::literals;
 using namespace isim;
 
 namespace {
@@ -175,13 +176,16 @@ PYBIND11_MODULE(_core, m) {
 
   // --- RL environments --------------------------------------------------------------------------
   py::class_<python::EnvCore>(m, "EnvCore")
-      .def(py::init<const std::string&>(), py::arg("path"))
+      .def(py::init<const std::string&, std::optional<bool>>(), py::arg("path"),
+           py::arg("action_normalized") = py::none())
       .def_property_readonly("observation_size", &python::EnvCore::observation_size)
       .def_property_readonly("action_size", &python::EnvCore::action_size)
       .def_property_readonly("observation_low", [](const python::EnvCore& e) { return Vector(e.observation_low()); })
       .def_property_readonly("observation_high", [](const python::EnvCore& e) { return Vector(e.observation_high()); })
       .def_property_readonly("action_low", [](const python::EnvCore& e) { return Vector(e.action_low()); })
       .def_property_readonly("action_high", [](const python::EnvCore& e) { return Vector(e.action_high()); })
+      .def_property_readonly("action_scale", [](const python::EnvCore& e) { return Vector(e.action_scale()); })
+      .def_property_readonly("action_normalized", &python::EnvCore::action_normalized)
       .def_property_readonly("action_mode", [](const python::EnvCore& e) { return e.rl().action.mode; })
       .def_property_readonly("episode_over", &python::EnvCore::episode_over)
       .def_property_readonly("episode_seed", &python::EnvCore::episode_seed)
@@ -232,8 +236,14 @@ PYBIND11_MODULE(_core, m) {
         return std::move(rgb);
       });
 
+  // The vector core returns Gymnasium 1.x's vector layout (python/interceptsim/env.py has the
+  // contract): infos a dict of arrays with "_key" masks (BatchInfoWriter); at a step that ends
+  // episodes, same-step autoreset's "final_obs" (an object array of the ended episodes' last
+  // observations) and "final_info" (a dict of arrays with masks of their last infos), each with
+  // its mask.
   py::class_<python::VectorCore>(m, "VectorCore")
-      .def(py::init<const std::string&, int, int>(), py::arg("path"), py::arg("num_envs"), py::arg("threads"))
+      .def(py::init<const std::string&, int, int, std::optional<bool>>(), py::arg("path"), py::arg("num_envs"),
+           py::arg("threads"), py::arg("action_normalized") = py::none())
       .def_property_readonly("num_envs", &python::VectorCore::num_envs)
       .def_property_readonly("threads", &python::VectorCore::threads)
       .def("reset",
@@ -241,28 +251,22 @@ PYBIND11_MODULE(_core, m) {
              const int n = v.num_envs(), O = v.env(0).observation_size();
              py::array_t<double> obs({n, O});
              std::vector<python::StepInfo> infos;
+             python::BatchInfoWriter batch(n);
              {
                py::gil_scoped_release release;
                v.Reset(seed, obs.mutable_data(), &infos);
+               for (int i = 0; i < n; ++i) batch.Add(i, infos[i]);
              }
-             py::list li;
-             for (const auto& i : infos) li.append(ToPythonDict(i));
-             return py::make_tuple(obs, li);
+             return py::make_tuple(obs, batch.Finish());
            },
            py::arg("seed") = py::none())
       .def("policy_actions",
            [](python::VectorCore& v) {
              const int n = v.num_envs(), A = v.env(0).action_size();
              py::array_t<double> out({n, A});
-             double* o = out.mutable_data();
              {
                py::gil_scoped_release release;
-               for (int i = 0; i < n; ++i) {
-                 python::EnvCore& e = v.env(i);
-                 const bool running = e.run() && !e.episode_over() && !e.run()->ended();
-                 const std::vector<double> a = running ? e.ScenarioPolicyAction() : std::vector<double>(A, 0.0);
-                 std::copy(a.begin(), a.end(), o + static_cast<std::size_t>(i) * A);
-               }
+               v.PolicyActions(out.mutable_data());
              }
              return out;
            })
@@ -270,23 +274,43 @@ PYBIND11_MODULE(_core, m) {
         const int n = v.num_envs(), O = v.env(0).observation_size(), A = v.env(0).action_size();
         if (actions.ndim() != 2 || actions.shape(0) != n || actions.shape(1) != A)
           throw InputError("actions must have shape (" + std::to_string(n) + ", " + std::to_string(A) + ")");
-        py::array_t<double> obs({n, O}), final_obs({n, O}), rewards(n);
+        py::array_t<double> obs({n, O}), rewards(n);
         py::array_t<bool> terminated(n), truncated(n);
-        std::fill(final_obs.mutable_data(), final_obs.mutable_data() + n * O, 0.0);
-        std::vector<python::StepInfo> infos;
+        std::vector<double> final_obs(static_cast<std::size_t>(n) * O, 0.0);
+        std::vector<python::StepInfo> infos, final_infos;
+        python::BatchInfoWriter batch(n), final_batch(n);
+        std::vector<int> ended;
         {
           py::gil_scoped_release release;
           v.Step(actions.data(), obs.mutable_data(), rewards.mutable_data(), terminated.mutable_data(),
-                 truncated.mutable_data(), final_obs.mutable_data(), &infos);
+                 truncated.mutable_data(), final_obs.data(), &infos, &final_infos);
+          const bool* term = terminated.data();
+          const bool* trunc = truncated.data();
+          for (int i = 0; i < n; ++i) {
+            batch.Add(i, infos[i]);
+            if (term[i] || trunc[i]) {
+              final_batch.Add(i, final_infos[i]);
+              ended.push_back(i);
+            }
+          }
         }
-        // Per-step figures as arrays; a dict only for the environments whose episode ended.
-        py::array_t<double> t(n), miss(n);
-        py::list ended;
-        for (int i = 0; i < n; ++i) {
-          t.mutable_data()[i] = infos[i].t_s;
-          miss.mutable_data()[i] = infos[i].miss_distance_m;
-          if (infos[i].termination) ended.append(py::make_tuple(i, ToPythonDict(infos[i])));
+        py::dict d = batch.Finish();
+        if (!ended.empty()) {
+          py::object fo = py::module_::import("numpy").attr("full")(n, py::none(), "dtype"_a = "O");
+          py::array_t<bool> mask(n);
+          std::fill(mask.mutable_data(), mask.mutable_data() + n, false);
+          for (int i : ended) {
+            py::array_t<double> row(O);
+            std::copy(final_obs.begin() + static_cast<std::ptrdiff_t>(i) * O,
+                      final_obs.begin() + static_cast<std::ptrdiff_t>(i + 1) * O, row.mutable_data());
+            fo[py::int_(i)] = row;
+            mask.mutable_data()[i] = true;
+          }
+          d["final_obs"] = fo;
+          d["_final_obs"] = mask;
+          d["final_info"] = final_batch.Finish();
+          d["_final_info"] = mask.attr("copy")();
         }
-        return py::make_tuple(obs, rewards, terminated, truncated, final_obs, t, miss, ended);
+        return py::make_tuple(obs, rewards, terminated, truncated, d);
       });
 }

@@ -64,12 +64,13 @@ void ForkJoin::Run(const std::function<void(int)>& job) {
   if (err) std::rethrow_exception(err);
 }
 
-VectorCore::VectorCore(const std::string& scenario_path, int num_envs, int threads)
+VectorCore::VectorCore(const std::string& scenario_path, int num_envs, int threads,
+                       std::optional<bool> action_normalized)
     : pool_(std::max(1, std::min(threads, num_envs))) {
   if (num_envs < 1) throw std::invalid_argument("num_envs must be >= 1, got " + std::to_string(num_envs));
   if (threads < 1) throw std::invalid_argument("threads must be >= 1, got " + std::to_string(threads));
   const scenarios::ScenarioFile file = scenarios::LoadScenarioFile(scenario_path);
-  for (int i = 0; i < num_envs; ++i) envs_.push_back(std::make_unique<EnvCore>(file));
+  for (int i = 0; i < num_envs; ++i) envs_.push_back(std::make_unique<EnvCore>(file, action_normalized));
 }
 
 void VectorCore::Reset(std::optional<std::uint64_t> seed, double* obs, std::vector<StepInfo>* infos) {
@@ -85,7 +86,7 @@ void VectorCore::Reset(std::optional<std::uint64_t> seed, double* obs, std::vect
 }
 
 void VectorCore::Step(const double* actions, double* obs, double* rewards, bool* terminated, bool* truncated,
-                      double* final_obs, std::vector<StepInfo>* infos) {
+                      double* final_obs, std::vector<StepInfo>* infos, std::vector<StepInfo>* final_infos) {
   const int n = num_envs(), T = threads(), O = envs_[0]->observation_size(), A = envs_[0]->action_size();
   // Every action checked before any environment moves, so that a bad one changes nothing.
   for (int i = 0; i < n * A; ++i)
@@ -93,6 +94,7 @@ void VectorCore::Step(const double* actions, double* obs, double* rewards, bool*
       throw std::invalid_argument("actions[" + std::to_string(i / A) + ", " + std::to_string(i % A) +
                                   "] is not finite: actions must be finite");
   infos->assign(n, StepInfo{});
+  final_infos->assign(n, StepInfo{});
   pool_.Run([&](int w) {
     for (int i = w; i < n; i += T) {
       double* o = obs + static_cast<std::size_t>(i) * O;
@@ -102,10 +104,19 @@ void VectorCore::Step(const double* actions, double* obs, double* rewards, bool*
       truncated[i] = info.truncated;
       if (info.terminated || info.truncated) {
         std::copy(o, o + O, final_obs + static_cast<std::size_t>(i) * O);
-        envs_[i]->Reset(std::nullopt, o);
+        (*final_infos)[i] = std::move(info);
+        (*infos)[i] = envs_[i]->Reset(std::nullopt, o);
+      } else {
+        (*infos)[i] = std::move(info);
       }
-      (*infos)[i] = std::move(info);
     }
+  });
+}
+
+void VectorCore::PolicyActions(double* out) {
+  const int n = num_envs(), T = threads(), A = envs_[0]->action_size();
+  pool_.Run([&](int w) {
+    for (int i = w; i < n; i += T) envs_[i]->ScenarioPolicyActionOrZeros(out + static_cast<std::size_t>(i) * A);
   });
 }
 

@@ -1,7 +1,7 @@
 // N EnvCores stepped together on worker threads (interceptsim.VectorInterceptEnv): one call
 // steps every environment, each on a fixed thread (environment i on thread i mod T), and
-// resets an environment whose episode ended at once (its final observation and info are kept
-// beside). The environments are independent, so the results do not depend on the thread count:
+// resets an environment whose episode ended at once (Gymnasium's same-step autoreset: its final
+// observation and info are kept beside, its row and info are the next episode's first). The environments are independent, so the results do not depend on the thread count:
 // environment i equals an InterceptEnv reset with seed + i and given the same actions.
 #pragma once
 
@@ -42,7 +42,9 @@ class ForkJoin {
 
 class VectorCore {
  public:
-  VectorCore(const std::string& scenario_path, int num_envs, int threads);
+  // action_normalized, when set, replaces the scenario's rl.action.normalized.
+  VectorCore(const std::string& scenario_path, int num_envs, int threads,
+             std::optional<bool> action_normalized = std::nullopt);
   int num_envs() const { return static_cast<int>(envs_.size()); }
   int threads() const { return pool_.threads(); }
   EnvCore& env(int i) { return *envs_[i]; }
@@ -50,10 +52,15 @@ class VectorCore {
   // Resets every environment (environment i with seed + i when seeded); obs: num_envs × O.
   void Reset(std::optional<std::uint64_t> seed, double* obs, std::vector<StepInfo>* infos);
   // Steps every environment with its row of `actions` (num_envs × A). An environment whose
-  // episode ended is reset: its row of `obs` is then the new episode's first observation, its
-  // last one is in `final_obs` and done[i] is true; infos[i] describes the step that ended it.
+  // episode ended (terminated[i] || truncated[i]) is reset within the step: its row of `obs` is
+  // the new episode's first observation and infos[i] that reset's info; the ended episode's
+  // last observation is its row of `final_obs` and final_infos[i] the info of the step that
+  // ended it. Other environments: infos[i] is their step's info (final_infos[i] untouched).
   void Step(const double* actions, double* obs, double* rewards, bool* terminated, bool* truncated,
-            double* final_obs, std::vector<StepInfo>* infos);
+            double* final_obs, std::vector<StepInfo>* infos, std::vector<StepInfo>* final_infos);
+  // The scenario policy's action in every environment (num_envs × A; zeros for one whose episode
+  // is not running), each computed on its environment's worker thread.
+  void PolicyActions(double* out);
 
  private:
   std::vector<std::unique_ptr<EnvCore>> envs_;

@@ -4,6 +4,7 @@
 if(NOT ISIM_PYTHON)
   return()
 endif()
-isim_add_pytests(python NAMES api_contract env_equals_fly vector_env bad_input runs_and_campaigns
+isim_add_pytests(python NAMES api_contract env_equals_fly vector_env gym_conventions spaces bad_input
+                 runs_and_campaigns
                  LABELS "python;integration"
                  ENVIRONMENT "ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "ISIM_CLI=$<TARGET_FILE:interceptsim>" "ISIM_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/work_@NAME@")

@@ -12,8 +12,10 @@ def test_spaces_have_shape_dtype_and_bounds():
     o, a = env.observation_space, env.action_space
     assert o.shape == (4,) and o.dtype == np.float64
     assert a.shape == (2,) and a.dtype == np.float64
-    # p̄ unbounded, v_z in [0, forward speed], c_z >= 0; lateral speeds within rl.action.max_lateral_mps.
-    assert np.all(np.isinf(o.low[:2])) and o.low[2] == 0 and o.high[2] == 15 and o.low[3] == 0
+    # p̄ unbounded, v_z in [0, forward speed], c_z >= 0 (here policy.distance fixed at 10 m: exactly
+    # 10, test_spaces.py has the other sources); lateral speeds within rl.action.max_lateral_mps.
+    assert np.all(np.isinf(o.low[:2])) and o.low[2] == 0 and o.high[2] == 15 and o.low[3] >= 0
+    assert o.low[3] == o.high[3] == 10
     np.testing.assert_array_equal(a.low, [-10, -10])
     np.testing.assert_array_equal(a.high, [10, 10])
 
@@ -37,7 +39,7 @@ def test_reset_and_step_return_gymnasium_types():
     env = isim.InterceptEnv(PAPER)
     obs, info = env.reset(seed=1)
     assert isinstance(obs, np.ndarray) and obs.shape == env.observation_space.shape
-    assert isinstance(info, dict) and info["episode"] == 0
+    assert isinstance(info, dict) and info["episode_index"] == 0
     assert obs in env.observation_space
     # The first agent tick is at policy.start_s (1 s) or later, with a detection.
     assert info["t_s"] == pytest.approx(1.0, abs=1e-12) and obs[2] == 0.0 and obs[3] == 10.0
@@ -73,7 +75,7 @@ def test_unseeded_reset_goes_on_to_the_next_episode():
     _, i0 = env.reset(seed=2)
     _, i1 = env.reset()
     _, i2 = env.reset(seed=2)
-    assert (i0["episode"], i1["episode"], i2["episode"]) == (0, 1, 0)
+    assert (i0["episode_index"], i1["episode_index"], i2["episode_index"]) == (0, 1, 0)
     assert i0["run_seed"] == i2["run_seed"] != i1["run_seed"]
 
 

@@ -19,8 +19,8 @@ def _roll_vector(n, threads, steps, seed):
         log.append(np.column_stack([obs, r, term, trunc]))
         if "final_info" in infos:
             for i in np.flatnonzero(infos["_final_info"]):
-                ends.append((k, i, infos["final_info"][i]["termination"], infos["final_info"][i]["miss_distance_m"],
-                             tuple(infos["final_observation"][i])))
+                ends.append((k, i, infos["final_info"]["termination"][i], infos["final_info"]["miss_distance_m"][i],
+                             tuple(infos["final_obs"][i])))
     return log, ends
 
 
@@ -60,7 +60,7 @@ def test_batched_spaces_and_infos():
     assert venv.single_observation_space.shape == (4,)
     obs, infos = venv.reset(seed=0)
     assert obs.shape == (4, 4) and obs.dtype == np.float64
-    np.testing.assert_array_equal(infos["episode"], [0, 0, 0, 0])
+    np.testing.assert_array_equal(infos["episode_index"], [0, 0, 0, 0])
     obs, r, term, trunc, infos = venv.step(np.zeros((4, 2)))
     assert r.shape == (4,) and term.dtype == bool and trunc.dtype == bool
     assert infos["t_s"].shape == (4,)

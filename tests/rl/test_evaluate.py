@@ -35,8 +35,8 @@ def test_evaluation_is_the_paper_policy_flown_by_the_env(scenario):
         obs, r, term, trunc, infos = env.step(env.policy_actions())
         for i in np.nonzero(infos.get("_final_info", np.zeros(4, bool)))[0]:
             if count[i] < quota[i]:
-                misses.append(infos["final_info"][i]["miss_distance_m"])
-                hits += infos["final_info"][i]["hit"]
+                misses.append(infos["final_info"]["miss_distance_m"][i])
+                hits += infos["final_info"]["hit"][i]
                 count[i] += 1
     assert res["episodes"] == 10 and res["hits"] == hits and res["success_rate"] == hits / 10
     assert math.isclose(res["cep_m"], float(np.median(misses)), rel_tol=1e-6)

@@ -35,7 +35,7 @@ def test_truncated_episodes_are_bootstrapped_terminated_not():
     final = np.array([None, None, None, None], dtype=object)
     final[0], final[1], final[2] = np.array([1.0, 2.0]), np.array([10.0, 0.0]), np.array([5.0, 5.0])
     mask = np.array([True, True, True, False])
-    infos = {"final_observation": final, "_final_observation": mask}
+    infos = {"final_obs": final, "_final_obs": mask}
     terminated = np.array([False, True, True, False])
     truncated = np.array([True, False, True, False])
     critic = lambda x: x.sum(-1)  # V(s) = sum of the entries

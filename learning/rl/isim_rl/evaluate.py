@@ -59,7 +59,7 @@ class Evaluator:
             if "_final_info" in infos:
                 for i in np.nonzero(infos["_final_info"])[0]:
                     if done_count[i] < self.quota[i]:
-                        info = infos["final_info"][i]
+                        info = {k: v[i] for k, v in infos["final_info"].items() if not k.startswith("_")}
                         returns.append(ep_return[i])
                         hits.append(bool(info.get("hit", False)))
                         misses.append(info["miss_distance_m"])

@@ -21,7 +21,7 @@ observations box size / 100 px, detection age / 1 s, body rates / 1 rad/s; the r
 to [-10, 10].
 
 Episode ends follow the vector environment's same-step auto-reset: the step that ends an episode
-returns the next episode's first observation, and infos["final_observation"][i] the last one. A
+returns the next episode's first observation, and infos["final_obs"][i] the last one. A
 terminated episode (hit, passed, lost, crash) is not bootstrapped; a truncated one (duration
 reached, run error) is bootstrapped by adding gamma * V(final observation) to its last reward;
 either way the GAE recursion stops at the end (`gae`).
@@ -184,11 +184,11 @@ def bootstrap_truncated(reward, terminated, truncated, infos, values, gamma):
     environment whose episode was truncated (and not terminated) at this step; a copy. values:
     observations (rows, numpy) -> V (rows)."""
     reward = np.array(reward, dtype=np.float64)
-    if "_final_observation" not in infos:
+    if "_final_obs" not in infos:
         return reward
-    boot = np.nonzero(infos["_final_observation"] & np.asarray(truncated) & ~np.asarray(terminated))[0]
+    boot = np.nonzero(infos["_final_obs"] & np.asarray(truncated) & ~np.asarray(terminated))[0]
     if len(boot):
-        final = np.stack([infos["final_observation"][i] for i in boot]).astype(np.float64)
+        final = np.stack([infos["final_obs"][i] for i in boot]).astype(np.float64)
         reward[boot] += gamma * np.asarray(values(final))
     return reward
 
@@ -352,9 +352,9 @@ def train(scenario, actor, config, critic=None, on_update=None):
                 ep_return += reward
                 done = np.logical_or(terminated, truncated)
                 reward = bootstrap_truncated(reward, terminated, truncated, infos, values, cfg.gamma)
-                if "_final_observation" in infos:
-                    for i in np.nonzero(infos["_final_observation"])[0]:
-                        hit = bool(infos["final_info"][i].get("hit", False))
+                if "_final_obs" in infos:
+                    for i in np.nonzero(infos["_final_obs"])[0]:
+                        hit = bool(infos["final_info"]["hit"][i])
                         ended.append((ep_return[i], hit))
                         recent.append((ep_return[i], hit))
                         ep_return[i] = 0.0
