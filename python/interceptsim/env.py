@@ -201,7 +201,8 @@ class VectorInterceptEnv(VectorEnvBase):
     def policy_actions(self):
         """The scenario policy's action in every environment (rows), in the action space's terms,
         e.g. to fly the paper's network through the vector environment (zeros for an episode that
-        ended at its reset); computed on the environments' worker threads."""
+        ended at its reset); computed on the environments' worker threads from 32 environments on
+        (below, waking them costs more than the work)."""
         self._require_open()
         return self._core.policy_actions()
 

@@ -115,9 +115,16 @@ void VectorCore::Step(const double* actions, double* obs, double* rewards, bool*
 
 void VectorCore::PolicyActions(double* out) {
   const int n = num_envs(), T = threads(), A = envs_[0]->action_size();
-  pool_.Run([&](int w) {
-    for (int i = w; i < n; i += T) envs_[i]->ScenarioPolicyActionOrZeros(out + static_cast<std::size_t>(i) * A);
-  });
+  // A policy's action costs ~1 µs and waking the workers ~15-20 µs: below kPoolMinEnvs the
+  // calling thread does them all (measured in docs/performance.md). Same numbers either way.
+  const int stride = n >= kPoolMinEnvs ? T : 1;
+  const auto job = [&](int w) {
+    for (int i = w; i < n; i += stride) envs_[i]->ScenarioPolicyActionOrZeros(out + static_cast<std::size_t>(i) * A);
+  };
+  if (stride == 1)
+    job(0);
+  else
+    pool_.Run(job);
 }
 
 }  // namespace isim::python

@@ -59,8 +59,10 @@ class VectorCore {
   void Step(const double* actions, double* obs, double* rewards, bool* terminated, bool* truncated,
             double* final_obs, std::vector<StepInfo>* infos, std::vector<StepInfo>* final_infos);
   // The scenario policy's action in every environment (num_envs × A; zeros for one whose episode
-  // is not running), each computed on its environment's worker thread.
+  // is not running), each computed on its environment's worker thread when there are at least
+  // kPoolMinEnvs environments, else all on the calling thread (the same numbers).
   void PolicyActions(double* out);
+  static constexpr int kPoolMinEnvs = 32;
 
  private:
   std::vector<std::unique_ptr<EnvCore>> envs_;

@@ -186,8 +186,8 @@ def test_the_constructors_override_the_scenarios_setting(work):
 
 # --- policy_actions on the worker pool -------------------------------------------------------------
 
-def test_policy_actions_on_the_pool_equal_the_serial_ones():
-    n = 5
+@pytest.mark.parametrize("n", [5, 33])  # below and above VectorCore::kPoolMinEnvs (32): serial and pooled
+def test_policy_actions_on_the_pool_equal_the_serial_ones(n):
     venvs = [isim.VectorInterceptEnv(PAPER, num_envs=n, threads=t) for t in (1, 3)]
     singles = [isim.InterceptEnv(PAPER) for _ in range(n)]
     for v in venvs:
