@@ -252,4 +252,5 @@ def test_help_shows_every_default(capsys):
     entries = help_of(lambda: experiment.main(["--help"]), capsys)
     defaults = {k: v for k, v in vars(args).items() if k not in ("scenario", "out")}
     check_defaults(entries, defaults, ["--scenario", "--out"])
-    assert entries["--steps"].endswith("(default: 150000)") and entries["--seeds"].endswith("(default: [1, 2, 3])")
+    assert entries["--steps"].endswith("(default: 150000)") and entries["--seeds"].endswith("(default: [1, 2, 3, 4, 5])")
+    assert entries["--ablation-seeds"].endswith("(default: [1, 2, 3])")

@@ -112,7 +112,8 @@ def test_both_backends_train_alike_from_the_same_seed(tmp_path):
     histories = {}
     for backend in ("native", "torch"):
         cfg = ppo.PPOConfig(total_steps=1024, num_envs=4, rollout_steps=128, update_epochs=2, minibatches=4,
-                            seed=3, env_threads=1, progress=False, backend=backend)
+                            seed=3, env_threads=1, progress=False, backend=backend,
+                            critic_warmup_updates=0, guard_every=0)
         _, _, histories[backend] = ppo.train(scenario, paper_actor(), cfg)
     n, t = histories["native"], histories["torch"]
     assert len(n) == len(t) == 2

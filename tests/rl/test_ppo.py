@@ -1,6 +1,7 @@
 """PPO: GAE against hand-computed values, the truncation bootstrap, and seeded smoke runs."""
 import math
 
+import pytest
 import numpy as np
 import torch
 
@@ -47,7 +48,7 @@ def test_truncated_episodes_are_bootstrapped_terminated_not():
 
 def small(seed, **kw):
     cfg = dict(total_steps=2048, num_envs=4, rollout_steps=128, update_epochs=3, minibatches=4,
-               seed=seed, env_threads=1, progress=False)
+               seed=seed, env_threads=1, progress=False, critic_warmup_updates=0, guard_every=0)
     cfg.update(kw)
     return ppo.PPOConfig(**cfg)
 
@@ -85,7 +86,37 @@ def test_truncated_scenario_and_random_init(tmp_path):
 
 
 def test_critic_warmup_keeps_the_actor(scenario):
-    actor, _, h = run(scenario, small(4, total_steps=1024, critic_warmup_updates=2))
-    lyap = A.from_policy_json(PAPER_POLICY, log_std_init=math.log(0.5))
+    cfg = small(4, total_steps=1024, critic_warmup_updates=2)
+    actor, _, h = run(scenario, cfg)
+    lyap = A.from_policy_json(PAPER_POLICY, log_std_init=math.log(cfg.init_std))
     assert len(h) == 2
     assert all(torch.equal(actor.state_dict()[k], lyap.state_dict()[k]) for k in lyap.state_dict())
+
+
+def test_the_normalized_action_space_learns_as_the_physical_one(tmp_path):
+    """The trainer's default (normalised) action space is an affine change of variables of the
+    physical one: the same first rollout and update, to the rounding of a / scale * scale."""
+    scenario = write_scenario(tmp_path, duration=6)
+    results = {}
+    for space in ("normalized", "physical"):
+        cfg = ppo.PPOConfig(total_steps=512, num_envs=4, rollout_steps=128, update_epochs=2, minibatches=4,
+                            seed=5, env_threads=1, progress=False, action_space=space, critic_warmup_updates=0,
+                            guard_every=0)
+        actor = A.from_policy_json(PAPER_POLICY, math.log(0.5))
+        _, _, history = ppo.train(scenario, actor, cfg)
+        results[space] = (history[0], [p.detach().clone() for p in actor.parameters()])
+    (hn, pn), (hp, pp) = results["normalized"], results["physical"]
+    for k in ("policy_loss", "value_loss", "approx_kl"):
+        assert hn[k] == pytest.approx(hp[k], rel=1e-6, abs=1e-9), k
+    for a, b in zip(pn, pp):
+        np.testing.assert_allclose(a.numpy(), b.numpy(), rtol=0, atol=1e-8)
+
+
+def test_env_action_maps_into_the_environments_space():
+    class Env:
+        action_scale = np.array([10.0, 10.0])
+        action_normalized = True
+    a = np.array([[5.0, -25.0], [0.0, 10.0]])
+    np.testing.assert_array_equal(ppo.env_action(Env())(a), [[0.5, -1.0], [0.0, 1.0]])
+    Env.action_normalized = False
+    np.testing.assert_array_equal(ppo.env_action(Env())(a), [[5.0, -10.0], [0.0, 10.0]])

@@ -104,6 +104,10 @@ def _config_options(parser):
             parser.add_argument(opt, choices=("auto", "native", "torch"), default=f.default,
                                 help="the networks' arithmetic: native (C++ kernels), torch, or auto (native "
                                      "where built); the same algorithm and random numbers")
+        elif f.name == "action_space":
+            parser.add_argument(opt, choices=("normalized", "physical"), default=f.default,
+                                help="the environments' action space: normalized ([-1, 1] mapped to the "
+                                     "physical limits) or physical (m/s); the same learning either way")
         elif f.name == "update_threads":
             parser.add_argument(opt, type=int, choices=(1, 2), default=f.default,
                                 help="native backend: threads of the learning update, the same numbers on 1 or 2 "
@@ -295,7 +299,9 @@ def cmd_train(args):
         note = {"init": args.init, "initial_policy_file": os.path.abspath(args.policy_file),
                 "scenario": os.path.abspath(args.scenario), "env_steps": history[-1]["env_steps"],
                 "steps_requested": args.steps, "seed": args.seed, "ppo_config": dataclasses.asdict(cfg),
-                "log_std": actor_out.log_std.detach().tolist(), "final_eval": state["last"]}
+                "log_std": actor_out.log_std.detach().tolist(), "final_eval": state["last"],
+                "guard_env_steps": history[-1].get("guard_env_steps", 0),
+                "guard_rejections": history[-1].get("guard_rejections", 0)}
         torch.save({"actor": actor_out.state_dict(), "critic": critic.state_dict(), "policy_file":
                     os.path.abspath(args.policy_file), "config": dataclasses.asdict(cfg), "init": args.init,
                     "steps_requested": args.steps, "final_eval": state["last"]}, partial / "actor.pt")

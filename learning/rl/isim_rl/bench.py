@@ -4,7 +4,8 @@
               actions, computed in C++), the ceiling of any trainer on it;
   rollout     steps per second of PPO's rollouts (the actor's sampled actions, the critic's values,
               the environments), from the trainer's own clock;
-  end_to_end  steps per second of PPO training, learning updates included.
+  end_to_end  steps per second of PPO training, learning updates included (every update trains
+              the actor; the guard is off: its episodes are evaluation, at env_only's rate).
 
     build/venv/bin/python -m isim_rl.bench --scenario scenarios/moving_target.yaml --repeats 3
 
@@ -41,8 +42,10 @@ def env_only(scenario, num_envs, threads, steps, seed=1):
 
 def train_once(scenario, policy_file, steps, backend, num_envs, threads, seed=1):
     actor = actor_mod.from_policy_json(policy_file, math.log(ppo.PPOConfig.init_std))
+    # The PPO loop itself: every update trains the actor, no guard episodes (their cost is the
+    # evaluator's, measured by env_only's rate; docs/performance.md).
     cfg = ppo.PPOConfig(total_steps=steps, num_envs=num_envs, env_threads=threads, backend=backend, seed=seed,
-                        progress=False)
+                        progress=False, critic_warmup_updates=0, guard_every=0)
     _, _, history = ppo.train(scenario, actor, cfg)
     last = history[-1]
     return last["env_steps"] / last["rollout_s"], last["env_steps"] / last["wall_s"]

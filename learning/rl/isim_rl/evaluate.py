@@ -22,6 +22,7 @@ import interceptsim
 from . import native
 
 EVAL_SEED = 10**12  # environment i of the evaluation campaign: reset seed EVAL_SEED + i
+GUARD_SEED = 2 * 10**12  # the trainer's guard campaign (ppo.PPOConfig.guard_every): other episodes
 
 
 def wilson_interval(hits, n):
@@ -52,9 +53,11 @@ class Evaluator:
         ep_return = np.zeros(n)
         returns, hits, misses, terminations = [], [], [], collections.Counter()
         mean = native.mean_function(actor)
+        steps = 0
         while np.any(done_count < self.quota):
             action = np.clip(mean(obs), low, high)
             obs, reward, terminated, truncated, infos = env.step(action)
+            steps += n
             ep_return += reward
             if "_final_info" in infos:
                 for i in np.nonzero(infos["_final_info"])[0]:
@@ -70,7 +73,7 @@ class Evaluator:
         lo, hi = wilson_interval(k, total)
         return {"episodes": total, "hits": k, "success_rate": k / total, "ci95_lo": lo, "ci95_hi": hi,
                 "cep_m": float(np.median(misses)), "miss_mean_m": float(np.mean(misses)),
-                "return_mean": float(np.mean(returns)), "terminations": dict(terminations)}
+                "return_mean": float(np.mean(returns)), "terminations": dict(terminations), "env_steps": steps}
 
     def close(self):
         self.env.close()
@@ -78,7 +81,8 @@ class Evaluator:
 
 def evaluate(actor, scenario, episodes=100, seed=EVAL_SEED, max_envs=16, threads=None):
     """One evaluation (see the module's doc); a dict with episodes, hits, success_rate,
-    ci95_lo, ci95_hi, cep_m, miss_mean_m, return_mean, terminations."""
+    ci95_lo, ci95_hi, cep_m, miss_mean_m, return_mean, terminations, env_steps (the steps the
+    vector environment took, all its environments together)."""
     ev = Evaluator(scenario, episodes, seed, max_envs, threads)
     try:
         return ev(actor)

@@ -95,3 +95,8 @@ def learner(actor, critic, config):
         threads = 2 if len(os.sched_getaffinity(0)) >= 2 else 1
     settings["threads"] = threads
     return _native.Learner(actor_dict(actor), critic_dict(critic), settings)
+
+
+def gaussian_kl(mean, log_std, mean0, log_std0):
+    """KL(N(mean, exp(log_std)) || N(mean0, exp(log_std0))) summed over the components, per row."""
+    return _native.gaussian_kl(mean, log_std, mean0, log_std0)

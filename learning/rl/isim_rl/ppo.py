@@ -13,7 +13,12 @@ max_grad_norm. Everything is float64, as the environment's observations are.
 
 The actor is isim_rl.actor.PaperActor (the paper's architecture, Gaussian with a learned
 log-std); actions are sampled unclipped (their log-probabilities are those of the samples) and
-clipped to the action space for the environment. The critic is a fresh tanh MLP (critic_hidden)
+clipped to the physical limits for the environment. The actor, its std and the log-probabilities
+are in m/s (the exported policy.json flies as the paper's network does); the environments' action
+space is normalised by default (action_space "normalized": rl.action.normalized true, the clipped
+action divided by env.action_scale, which the environment multiplies back). That is an affine
+change of variables: PPO's ratios, advantages and gradients are the same as with the physical
+space, and so is the learning, to the rounding of a / scale * scale. The critic is a fresh tanh MLP (critic_hidden)
 on observations normalised with fixed, known scales (`observation_scales`): p̄ / 0.5 (|p̄_x| <= 1
 and |p̄_y| <= 0.56 on the 1280x720, f = 640 px camera), (v_z - 7.5) / 7.5 (v_z in [0, 15] m/s
 on the paper's ramp), (c_z - 25) / 25 (the policy's c_z range [0.5, 50] m), and for the optional
@@ -26,12 +31,21 @@ terminated episode (hit, passed, lost, crash) is not bootstrapped; a truncated o
 reached, run error) is bootstrapped by adding gamma * V(final observation) to its last reward;
 either way the GAE recursion stops at the end (`gae`).
 
+Keeping the initial policy (docs/rl.md, measured in docs/rl_experiment): by default the guard
+(guard_every, guard_episodes, guard_tolerance: _Guard) rolls back any update after which the
+mean policy's success on the guard's own campaign falls more than guard_tolerance below the best
+accepted; off by default, the options the experiment ablates: a critic warm-up
+(critic_warmup_updates), a KL penalty to the initial policy annealed to zero (kl_init_coef,
+kl_init_anneal_steps), the initial std (init_std), early stopping at a target KL (target_kl) and
+a learning-rate warm-up (lr_warmup_steps).
+
 Seeding: torch.manual_seed(seed) (sampling, minibatch shuffles, the critic's init) and the
 environments' reset seed seed * SEED_STRIDE (environment i gets seed * SEED_STRIDE + i), so that
 training seeds never share an episode stream and stay clear of evaluate.EVAL_SEED. A run is a
 function of (scenario, actor, config) and reproducible to the bit on one machine.
 """
 import collections
+import copy
 import dataclasses
 import math
 import sys
@@ -82,6 +96,25 @@ class PPOConfig:
                                       # environments' worker threads use the cores)
     update_threads: Optional[int] = None  # native backend: threads of the update (1 or 2, the
                                       # same numbers either way; None: 2 with 2 CPUs or more)
+    kl_init_coef: float = 0.0         # weight of the penalty KL(pi || pi_init) (the initial policy,
+                                      # closed form for the Gaussians) in the actor's loss
+    kl_init_anneal_steps: int = 0     # the weight falls linearly to 0 over these environment steps
+                                      # (0: it stays)
+    target_kl: float = 0.0            # > 0: stop an update's epochs after the first whose mean
+                                      # approx_kl exceeds this (0: all epochs)
+    lr_warmup_steps: int = 0          # the actor's learning rate rises linearly from 0 to
+                                      # actor_lr over the first these environment steps of actor
+                                      # updates (0: none)
+    guard_every: int = 1              # > 0: every this many actor updates, the guard: the mean
+                                      # policy flies guard_episodes episodes of its own campaign
+                                      # (evaluate.GUARD_SEED, not the held-out one); an update
+                                      # whose success falls more than guard_tolerance below the
+                                      # best accepted is rolled back (0: off)
+    guard_episodes: int = 100         # episodes of each guard check
+    guard_tolerance: float = 0.02     # how far below the best accepted success a check may be
+    action_space: str = "normalized"  # the environments' action space: "normalized" ([-1, 1],
+                                      # rl.action.normalized true) or "physical" (m/s); the
+                                      # same learning either way (see the module's doc)
 
     def steps_taken(self):
         """total_steps rounded up to a whole number of updates (rollouts of num_envs x
@@ -113,6 +146,14 @@ class PPOConfig:
             raise ValueError(f"torch_threads must be >= 1, got {self.torch_threads}")
         if self.update_threads is not None and self.update_threads not in (1, 2):
             raise ValueError(f"update_threads must be 1, 2 or None, got {self.update_threads}")
+        if self.kl_init_coef < 0 or self.kl_init_anneal_steps < 0 or self.lr_warmup_steps < 0:
+            raise ValueError("kl_init_coef, kl_init_anneal_steps and lr_warmup_steps must be >= 0")
+        if self.guard_every < 0 or self.guard_episodes < 1 or not 0 <= self.guard_tolerance <= 1:
+            raise ValueError("guard_every must be >= 0, guard_episodes >= 1 and guard_tolerance in [0, 1]")
+        if not self.target_kl >= 0:
+            raise ValueError(f"target_kl must be >= 0 (0: off), got {self.target_kl}")
+        if self.action_space not in ("normalized", "physical"):
+            raise ValueError(f"action_space must be normalized or physical, got {self.action_space!r}")
 
     def uses_native(self):
         return self.backend == "native" or (self.backend == "auto" and native.AVAILABLE)
@@ -179,6 +220,38 @@ def gae(rewards, values, dones, last_values, gamma, lam):
     return adv, adv + values
 
 
+def kl_init_weight(cfg, steps):
+    """The weight of the KL penalty to the initial policy for an update that starts after `steps`
+    environment steps: kl_init_coef, falling linearly to 0 at kl_init_anneal_steps (when > 0)."""
+    if cfg.kl_init_anneal_steps <= 0:
+        return cfg.kl_init_coef
+    return cfg.kl_init_coef * max(0.0, 1.0 - steps / cfg.kl_init_anneal_steps)
+
+
+def actor_lr_at(cfg, actor_steps):
+    """The actor's learning rate for an update after which the actor has trained on `actor_steps`
+    environment steps (its own updates only): linear warm-up to actor_lr over lr_warmup_steps."""
+    if cfg.lr_warmup_steps <= 0:
+        return cfg.actor_lr
+    return cfg.actor_lr * min(1.0, actor_steps / cfg.lr_warmup_steps)
+
+
+def gaussian_kl(mean, log_std, mean0, log_std0):
+    """KL(N(mean, exp(log_std)) || N(mean0, exp(log_std0))) summed over the last axis (torch)."""
+    var, var0 = torch.exp(2 * log_std), torch.exp(2 * log_std0)
+    return (log_std0 - log_std + (var + (mean - mean0) ** 2) / (2 * var0) - 0.5).sum(-1)
+
+
+def env_action(env):
+    """The function from the actor's actions (m/s, unclipped) to `env`'s action space: clipped to
+    the physical limits, then divided by env.action_scale when the space is normalised."""
+    scale = np.asarray(env.action_scale, dtype=np.float64)
+    low = -scale  # np.minimum/np.maximum: np.clip's wrappers cost ~25 µs a call
+    if env.action_normalized:
+        return lambda a: np.minimum(np.maximum(a, low), scale) / scale
+    return lambda a: np.minimum(np.maximum(a, low), scale)
+
+
 def bootstrap_truncated(reward, terminated, truncated, infos, values, gamma):
     """The rewards of one vector step with gamma * V(final observation) added for every
     environment whose episode was truncated (and not terminated) at this step; a copy. values:
@@ -237,8 +310,56 @@ class _Rollout:
         self.done = np.zeros((T, N), dtype=bool)
 
 
-def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_ret, perms, train_actor):
-    """The PPO epochs with PyTorch's autograd and Adam (backend "torch"); the sums of the stats."""
+class _Guard:
+    """The guard (PPOConfig.guard_every): the mean policy's success on its own campaign
+    (evaluate.GUARD_SEED, guard_episodes episodes) before training and after every guard_every
+    actor updates; a check more than guard_tolerance below the best accepted success rejects the
+    updates since the last accepted check, and the actor goes back to that policy (weights and
+    log-std; its Adam moments start afresh). Its episodes are environment steps beyond the
+    training budget: counted in guard_env_steps."""
+
+    def __init__(self, scenario, actor, cfg):
+        from .evaluate import GUARD_SEED, Evaluator
+        self.tolerance = cfg.guard_tolerance
+        self.evaluator = Evaluator(scenario, episodes=cfg.guard_episodes, seed=GUARD_SEED, threads=cfg.env_threads)
+        self.env_steps = 0
+        self.best = self._success(actor)
+        self.last = self.best
+        self.accepted = True
+        self.rejections = 0
+        self.snapshot = copy.deepcopy(actor.state_dict())
+
+    def _success(self, actor):
+        r = self.evaluator(actor)
+        self.env_steps += r["env_steps"]
+        return r["success_rate"]
+
+    def check(self, actor):
+        self.last = self._success(actor)
+        self.accepted = self.last >= self.best - self.tolerance
+        if self.accepted:
+            self.best = max(self.best, self.last)
+            self.snapshot = copy.deepcopy(actor.state_dict())
+        else:
+            self.rejections += 1
+        return self.accepted
+
+    def restore(self, actor):
+        actor.load_state_dict(self.snapshot)
+
+    def stats(self):
+        return {"guard_success": self.last, "guard_best": self.best, "guard_accepted": self.accepted,
+                "guard_rejections": self.rejections, "guard_env_steps": self.env_steps}
+
+    def close(self):
+        self.evaluator.close()
+
+
+def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_ret, perms, train_actor,
+                  init_mean=None, init_log_std=None, kl_coef=0.0):
+    """The PPO epochs with PyTorch's autograd and Adam (backend "torch"); the means of the stats.
+    init_mean (batch, 2), init_log_std, kl_coef: the KL penalty to the initial policy."""
+    anchored = init_mean is not None and kl_coef > 0
     batch = f_obs.shape[0]
     mb_size = batch // cfg.minibatches
     sums = collections.defaultdict(float)
@@ -257,8 +378,11 @@ def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_
             value_loss = 0.5 * ((critic(f_obs[idx]) - f_ret[idx]) ** 2).mean()
             entropy = dist.entropy().sum(-1).mean()
             loss = cfg.value_coef * value_loss
+            kl_init = gaussian_kl(dist.mean, actor.log_std, init_mean[idx], init_log_std).mean() if anchored else None
             if train_actor:
                 loss = loss + policy_loss - cfg.entropy_coef * entropy
+                if anchored:
+                    loss = loss + kl_coef * kl_init
             optimizer.zero_grad()
             loss.backward()
             nn.utils.clip_grad_norm_(list(actor.parameters()) + list(critic.parameters()), cfg.max_grad_norm)
@@ -269,6 +393,7 @@ def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_
                 sums["entropy"] += entropy.item()
                 sums["approx_kl"] += ((ratio - 1) - log_ratio).mean().item()
                 sums["clip_fraction"] += ((ratio - 1).abs() > cfg.clip_coef).double().mean().item()
+                sums["kl_init"] += kl_init.item() if anchored else 0.0
             count += 1
     return {k: v / count for k, v in sums.items()}
 
@@ -279,7 +404,11 @@ def train(scenario, actor, config, critic=None, on_update=None):
     rollout), train_return_mean, train_success_rate (None when no episode ended), policy_loss,
     value_loss, entropy, approx_kl, clip_fraction, std_mean, steps_per_s and wall_s (training
     time: rollouts and updates, without the time spent in on_update), rollout_s (the rollouts'
-    part of wall_s: environment steps and the policy's actions); the actor and critic hold
+    part of wall_s: environment steps and the policy's actions), kl_init (the mean
+    KL(pi || pi_init) over the update's minibatch steps; 0 without the penalty), kl_init_coef
+    (its weight in this update), epochs (run; fewer than update_epochs when target_kl stopped
+    them), actor_lr (0 in a critic warm-up update), and after a guard check guard_success,
+    guard_best, guard_accepted, guard_rejections, guard_env_steps; the actor and critic hold
     the update's weights then. Returns (actor, critic, list of those dicts).
 
     Backends (config.backend): the same rollout, random numbers (torch's generator: sampling,
@@ -291,7 +420,8 @@ def train(scenario, actor, config, critic=None, on_update=None):
     torch.manual_seed(cfg.seed)
     threads_before = torch.get_num_threads()
     torch.set_num_threads(cfg.torch_threads)
-    env = interceptsim.VectorInterceptEnv(scenario, cfg.num_envs, threads=cfg.env_threads)
+    env = interceptsim.VectorInterceptEnv(scenario, cfg.num_envs, threads=cfg.env_threads,
+                                          action_normalized=cfg.action_space == "normalized")
     if env.single_action_space.shape != (2,):
         raise ValueError(f"{scenario}: the paper actor needs rl.action.mode lateral (2 actions), "
                          f"the environment has {env.single_action_space.shape[0]}")
@@ -306,11 +436,18 @@ def train(scenario, actor, config, critic=None, on_update=None):
     else:
         optimizer = torch.optim.Adam([{"params": actor.parameters(), "lr": cfg.actor_lr},
                                       {"params": critic.parameters(), "lr": cfg.critic_lr}], eps=1e-5)
-    low, high = env.single_action_space.low, env.single_action_space.high
+    to_env = env_action(env)
     N, T = cfg.num_envs, cfg.rollout_steps
     batch = N * T
     updates = cfg.steps_taken() // batch
     buf = _Rollout(T, N, obs_dim)
+
+    # The initial policy, frozen, for the KL penalty: its mean on a batch's observations.
+    init_log_std = actor.log_std.detach().numpy().copy()
+    init_mean_of = native.mean_function(copy.deepcopy(actor))
+    actor_updates = 0
+    lr = cfg.actor_lr
+    guard = _Guard(scenario, actor, cfg) if cfg.guard_every > 0 else None
 
     def values(o):
         if use_native:
@@ -333,10 +470,11 @@ def train(scenario, actor, config, critic=None, on_update=None):
             t_rollout = time.perf_counter()
             for t in range(T):
                 if use_native:
-                    # The same draw as torch.distributions.Normal(mean, std).sample().
+                    # The same draw, to the bit, as torch.distributions.Normal(mean, std).sample()
+                    # (torch.normal: mean + std * randn, from the same generator), at a sixth of its cost.
                     mean = learner.actor_mean(obs)
                     log_std = learner.log_std
-                    action = torch.normal(torch.from_numpy(mean), torch.from_numpy(np.exp(log_std)).expand(N, 2)).numpy()
+                    action = mean + np.exp(log_std) * torch.randn((N, 2), dtype=torch.float64).numpy()
                     buf.logp[t] = native.gaussian_log_prob(mean, log_std, action)
                     buf.val[t] = learner.values(obs)
                 else:
@@ -348,7 +486,7 @@ def train(scenario, actor, config, critic=None, on_update=None):
                         buf.val[t] = critic(o).numpy()
                     action = action_t.numpy()
                 buf.obs[t], buf.act[t] = obs, action
-                next_obs, reward, terminated, truncated, infos = env.step(np.clip(action, low, high))
+                next_obs, reward, terminated, truncated, infos = env.step(to_env(action))
                 ep_return += reward
                 done = np.logical_or(terminated, truncated)
                 reward = bootstrap_truncated(reward, terminated, truncated, infos, values, cfg.gamma)
@@ -368,16 +506,48 @@ def train(scenario, actor, config, critic=None, on_update=None):
             perms = [torch.randperm(batch) for _ in range(cfg.update_epochs)]
             f_obs, f_act = buf.obs.reshape(batch, obs_dim), buf.act.reshape(batch, 2)
             f_logp, f_adv, f_ret = buf.logp.reshape(batch), adv.reshape(batch), ret.reshape(batch)
+            kl_coef = kl_init_weight(cfg, (update - 1) * batch) if train_actor else 0.0
+            init_mean = init_mean_of(f_obs) if kl_coef > 0 else None
+            if train_actor:
+                actor_updates += 1
+                lr = actor_lr_at(cfg, actor_updates * batch)
+                if use_native:
+                    learner.set_actor_lr(lr)
+                else:
+                    optimizer.param_groups[0]["lr"] = lr
+            # All epochs in one call, or (target_kl) one at a time, stopping after the first whose
+            # mean approx_kl exceeds target_kl (the same numbers as one call until then).
+            groups = [perms] if cfg.target_kl <= 0 or not train_actor else [[p] for p in perms]
+            parts = []
+            for group in groups:
+                if use_native:
+                    m = learner.update(f_obs, f_act, f_logp, f_adv, f_ret, torch.stack(group).numpy(),
+                                       cfg.minibatches, train_actor, init_mean, init_log_std, kl_coef)
+                    m.pop("count")
+                else:
+                    m = _torch_update(actor, critic, optimizer, cfg, torch.from_numpy(f_obs), torch.from_numpy(f_act),
+                                      torch.from_numpy(f_logp), torch.from_numpy(f_adv), torch.from_numpy(f_ret),
+                                      group, train_actor,
+                                      None if init_mean is None else torch.from_numpy(init_mean),
+                                      torch.from_numpy(init_log_std), kl_coef)
+                parts.append(m)
+                if cfg.target_kl > 0 and train_actor and m["approx_kl"] > cfg.target_kl:
+                    break
+            means = {k: float(np.mean([m[k] for m in parts])) for k in parts[0]}
+            means.update(epochs=len(parts) * len(groups[0]), kl_init_coef=kl_coef,
+                         actor_lr=lr if train_actor else 0.0)
             if use_native:
-                means = learner.update(f_obs, f_act, f_logp, f_adv, f_ret, torch.stack(perms).numpy(),
-                                       cfg.minibatches, train_actor)
-                means.pop("count")
                 native.load_actor(actor, learner.actor())
                 native.load_critic(critic, learner.critic())
-            else:
-                means = _torch_update(actor, critic, optimizer, cfg, torch.from_numpy(f_obs), torch.from_numpy(f_act),
-                                      torch.from_numpy(f_logp), torch.from_numpy(f_adv), torch.from_numpy(f_ret),
-                                      perms, train_actor)
+            if guard is not None and train_actor and actor_updates % cfg.guard_every == 0:
+                if not guard.check(actor):
+                    guard.restore(actor)
+                    if use_native:
+                        learner.restore_actor(native.actor_dict(actor))
+                    else:
+                        for p in actor.parameters():
+                            optimizer.state.pop(p, None)  # the actor's Adam moments start afresh
+                means.update(guard.stats())
             wall = time.perf_counter() - start - outside
             stats = {"update": update, "env_steps": steps, "episodes": len(ended),
                      "train_return_mean": float(np.mean([e[0] for e in ended])) if ended else None,
@@ -394,5 +564,7 @@ def train(scenario, actor, config, critic=None, on_update=None):
     finally:
         progress.close()
         env.close()
+        if guard is not None:
+            guard.close()
         torch.set_num_threads(threads_before)
     return actor, critic, history

@@ -192,7 +192,7 @@ PYBIND11_MODULE(_native, m) {
       .def("update",
            [](PpoLearner& l, const Rows& obs, const Rows& act, const Rows& logp_old, const Rows& adv, const Rows& ret,
               const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& perms, int minibatches,
-              bool train_actor) {
+              bool train_actor, const py::object& init_mean, const py::object& init_log_std, double kl_coef) {
              const Eigen::MatrixXd o = Columns(obs, l.critic().obs_offset.size(), "obs");
              const Eigen::Index B = o.cols();
              const Eigen::MatrixXd a = Columns(act, 2, "act");
@@ -200,10 +200,18 @@ PYBIND11_MODULE(_native, m) {
              if (perms.ndim() != 2 || perms.shape(1) != B) throw std::invalid_argument("perms: expected (epochs, batch)");
              std::vector<std::vector<std::int64_t>> p(perms.shape(0));
              for (py::ssize_t e = 0; e < perms.shape(0); ++e) p[e].assign(perms.data(e, 0), perms.data(e, 0) + B);
+             InitAnchor anchor;
+             const bool anchored = !init_mean.is_none() && kl_coef > 0;
+             if (anchored) {
+               anchor.mean = Columns(init_mean.cast<Rows>(), 2, "init_mean");
+               if (anchor.mean.cols() != B) throw std::invalid_argument("init_mean: expected (batch, 2)");
+               anchor.log_std = Vector(init_log_std.cast<Rows>(), 2, "init_log_std");
+               anchor.coef = kl_coef;
+             }
              PpoStats s;
              {
                py::gil_scoped_release release;
-               s = l.Update(o, a, lp, A, R, p, minibatches, train_actor);
+               s = l.Update(o, a, lp, A, R, p, minibatches, train_actor, anchored ? &anchor : nullptr);
              }
              py::dict d;
              const double n = s.count;
@@ -212,9 +220,18 @@ PYBIND11_MODULE(_native, m) {
              d["entropy"] = s.entropy / n;
              d["approx_kl"] = s.approx_kl / n;
              d["clip_fraction"] = s.clip_fraction / n;
+             d["kl_init"] = s.kl_init / n;
              d["count"] = s.count;
              return d;
            },
            py::arg("obs"), py::arg("act"), py::arg("logp_old"), py::arg("adv"), py::arg("ret"), py::arg("perms"),
-           py::arg("minibatches"), py::arg("train_actor"));
+           py::arg("minibatches"), py::arg("train_actor"), py::arg("init_mean") = py::none(),
+           py::arg("init_log_std") = py::none(), py::arg("kl_coef") = 0.0)
+      .def("set_actor_lr", &PpoLearner::set_actor_lr, py::arg("lr"))
+      .def("restore_actor", [](PpoLearner& l, const py::dict& actor) { l.RestoreActor(ActorOf(actor)); },
+           py::arg("actor"));
+  m.def("gaussian_kl", [](const Rows& mean, const Rows& log_std, const Rows& mean0, const Rows& log_std0) {
+    return ArrayOf(GaussianKl(Columns(mean, 2, "mean"), Vector(log_std, 2, "log_std"), Columns(mean0, 2, "mean0"),
+                              Vector(log_std0, 2, "log_std0")));
+  });
 }

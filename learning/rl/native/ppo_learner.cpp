@@ -75,6 +75,19 @@ Eigen::VectorXd GaussianLogProb(const Eigen::MatrixXd& mean, const Eigen::Vector
   return out;
 }
 
+Eigen::VectorXd GaussianKl(const Eigen::MatrixXd& mean, const Eigen::Vector2d& log_std, const Eigen::MatrixXd& mean0,
+                           const Eigen::Vector2d& log_std0) {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(mean.cols());
+  for (int i = 0; i < 2; ++i) {
+    const double var = std::exp(2 * log_std(i)), var0 = std::exp(2 * log_std0(i));
+    for (Eigen::Index j = 0; j < mean.cols(); ++j) {
+      const double d = mean(i, j) - mean0(i, j);
+      out(j) += log_std0(i) - log_std(i) + (var + d * d) / (2 * var0) - 0.5;
+    }
+  }
+  return out;
+}
+
 PpoLearner::PpoLearner(PaperActor actor, Critic critic, PpoSettings settings)
     : actor_(std::move(actor)), critic_(std::move(critic)), s_(settings), threads_(std::clamp(settings.threads, 1, 2)) {
   BuildSlots();
@@ -98,6 +111,30 @@ void PpoLearner::BuildSlots() {
   }
 }
 
+void PpoLearner::RestoreActor(const PaperActor& actor) {
+  auto copy_net = [](const AxisNet& from, AxisNet* to) {
+    if (from.mlp.layers.size() != to->mlp.layers.size())
+      throw std::invalid_argument("PpoLearner::RestoreActor: a different architecture");
+    for (std::size_t l = 0; l < from.mlp.layers.size(); ++l) {
+      const auto& F = from.mlp.layers[l];
+      auto& T = to->mlp.layers[l];
+      if (F.weight.rows() != T.weight.rows() || F.weight.cols() != T.weight.cols() || F.bias.size() != T.bias.size())
+        throw std::invalid_argument("PpoLearner::RestoreActor: a different architecture");
+      T.weight = F.weight;  // same shapes: copied in place, the Adam slots' pointers stay valid
+      T.bias = F.bias;
+    }
+  };
+  copy_net(actor.x, &actor_.x);
+  copy_net(actor.y, &actor_.y);
+  actor_.log_std = actor.log_std;
+  for (AdamSlot& sl : slots_)
+    if (sl.actor) {
+      std::fill(sl.m.begin(), sl.m.end(), 0.0);
+      std::fill(sl.v.begin(), sl.v.end(), 0.0);
+      sl.step = 0;
+    }
+}
+
 namespace {
 
 // The gradients of one part of a minibatch (the loss's means are over the whole minibatch, n
@@ -105,12 +142,13 @@ namespace {
 struct PartGrads {
   Mlp x, y, critic;
   Eigen::Vector2d log_std = Eigen::Vector2d::Zero();
-  double policy_loss = 0, value_loss = 0, kl = 0, clipped = 0;
+  double policy_loss = 0, value_loss = 0, kl = 0, clipped = 0, kl_init = 0;
 };
 
 void PartGradients(const PaperActor& actor, const Critic& critic, const PpoSettings& s, const Eigen::MatrixXd& o,
                    const Eigen::MatrixXd& a, const Eigen::VectorXd& lp, const Eigen::VectorXd& A,
-                   const Eigen::VectorXd& R, double n, bool train_actor, PartGrads* g) {
+                   const Eigen::VectorXd& R, double n, bool train_actor, const Eigen::MatrixXd* mean0,
+                   const Eigen::Vector2d& log_std0, double kl_coef, PartGrads* g) {
   const Eigen::Index m = o.cols();
   const double eps = s.clip_coef;
   AxisPass px, py;
@@ -154,6 +192,15 @@ void PartGradients(const PaperActor& actor, const Critic& critic, const PpoSetti
       g->log_std(i) += d_logp(j) * (d * d / var - 1.0);
     }
   }
+  if (mean0 && kl_coef > 0) {
+    // coef · mean_j KL_j: d/dμ = coef (μ − μ₀)/σ₀² / n; d/dlog σ = coef (σ²/σ₀² − 1) / n per sample.
+    g->kl_init += GaussianKl(mean, actor.log_std, *mean0, log_std0).sum();
+    for (int i = 0; i < 2; ++i) {
+      const double var0 = std::exp(2 * log_std0(i)), var = std::exp(2 * actor.log_std(i));
+      for (Eigen::Index j = 0; j < m; ++j) d_mean(i, j) += kl_coef * (mean(i, j) - (*mean0)(i, j)) / var0 / n;
+      g->log_std(i) += kl_coef * (var / var0 - 1.0) * static_cast<double>(m) / n;
+    }
+  }
   Backward(actor.x.mlp, px.acts, (d_mean.row(0) * actor.x.output_scale).eval(), &g->x);
   Backward(actor.y.mlp, py.acts, (d_mean.row(1) * actor.y.output_scale).eval(), &g->y);
 }
@@ -170,7 +217,9 @@ void AddInto(Mlp* to, const Mlp& from) {
 PpoStats PpoLearner::Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& act, const Eigen::VectorXd& logp_old,
                             const Eigen::VectorXd& adv, const Eigen::VectorXd& ret,
                             const std::vector<std::vector<std::int64_t>>& permutations, int minibatches,
-                            bool train_actor) {
+                            bool train_actor, const InitAnchor* anchor) {
+  if (anchor && (anchor->mean.rows() != 2 || anchor->mean.cols() != obs.cols()))
+    throw std::invalid_argument("PpoLearner::Update: the anchor's mean is not 2 x batch");
   const Eigen::Index B = obs.cols();
   if (act.cols() != B || act.rows() != 2 || logp_old.size() != B || adv.size() != B || ret.size() != B)
     throw std::invalid_argument("PpoLearner::Update: batch arrays of different lengths");
@@ -186,11 +235,13 @@ PpoStats PpoLearner::Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& a
       // The minibatch's columns.
       Eigen::MatrixXd o(obs.rows(), mb), a(2, mb);
       Eigen::VectorXd lp(mb), A(mb), R(mb);
+      Eigen::MatrixXd m0(2, anchor ? mb : 0);
       for (Eigen::Index j = 0; j < mb; ++j) {
         const std::int64_t c = perm[static_cast<std::size_t>(k * mb + j)];
         if (c < 0 || c >= B) throw std::invalid_argument("PpoLearner::Update: permutation index out of range");
         o.col(j) = obs.col(c);
         a.col(j) = act.col(c);
+        if (anchor) m0.col(j) = anchor->mean.col(c);
         lp(j) = logp_old(c);
         A(j) = adv(c);
         R(j) = ret(c);
@@ -202,10 +253,13 @@ PpoStats PpoLearner::Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& a
         A = ((A.array() - mu) / (sd + 1e-8)).matrix();
       }
       PartGrads g0, g1;
+      const double kl_coef = anchor ? anchor->coef : 0.0;
+      const Eigen::Vector2d log_std0 = anchor ? anchor->log_std : Eigen::Vector2d::Zero();
       auto part = [&](Eigen::Index from, Eigen::Index to, PartGrads* g) {
+        const Eigen::MatrixXd part_m0 = anchor ? Eigen::MatrixXd(m0.middleCols(from, to - from)) : Eigen::MatrixXd();
         PartGradients(actor_, critic_, s_, o.middleCols(from, to - from), a.middleCols(from, to - from),
                       lp.segment(from, to - from), A.segment(from, to - from), R.segment(from, to - from), n,
-                      train_actor, g);
+                      train_actor, anchor ? &part_m0 : nullptr, log_std0, kl_coef, g);
       };
       if (threads_ > 1 && half > 0) {
         std::thread worker(part, half, mb, &g1);
@@ -268,6 +322,7 @@ PpoStats PpoLearner::Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& a
       st.entropy += entropy;
       st.approx_kl += (g0.kl + g1.kl) / n;
       st.clip_fraction += (g0.clipped + g1.clipped) / n;
+      st.kl_init += (g0.kl_init + g1.kl_init) / n;
       ++st.count;
     }
   }

@@ -53,9 +53,22 @@ struct PpoSettings {
 };
 
 struct PpoStats {  // sums over the minibatch steps of one update
-  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0, kl_init = 0;
   int count = 0;
 };
+
+// The penalty that keeps the actor near the initial policy π₀ = N(mean, exp(log_std)):
+// coef · mean over the minibatch of KL(π(·|s) ‖ π₀(·|s)), per sample and component
+// log(σ₀/σ) + (σ² + (μ − μ₀)²) / (2σ₀²) − 1/2: zero at π₀, positive away from it.
+struct InitAnchor {
+  Eigen::MatrixXd mean;     // π₀'s mean at every observation of the batch (2 x batch)
+  Eigen::Vector2d log_std;  // π₀'s log-std
+  double coef = 0.0;
+};
+
+// KL(N(mean, σ) ‖ N(mean0, σ₀)) summed over the two components, per column.
+Eigen::VectorXd GaussianKl(const Eigen::MatrixXd& mean, const Eigen::Vector2d& log_std, const Eigen::MatrixXd& mean0,
+                           const Eigen::Vector2d& log_std0);
 
 class PpoLearner {
  public:
@@ -66,9 +79,16 @@ class PpoLearner {
   // One PPO update: for each epoch's permutation of the batch's columns, `minibatches` minibatch
   // steps of (batch / minibatches) columns (the rest left out, as the Python trainer does).
   // train_actor false: only the value loss (the actor, its Adam state and step counts untouched).
+  // anchor (optional): the KL penalty to the initial policy, added to the actor's loss.
   PpoStats Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& act, const Eigen::VectorXd& logp_old,
                   const Eigen::VectorXd& adv, const Eigen::VectorXd& ret,
-                  const std::vector<std::vector<std::int64_t>>& permutations, int minibatches, bool train_actor);
+                  const std::vector<std::vector<std::int64_t>>& permutations, int minibatches, bool train_actor,
+                  const InitAnchor* anchor = nullptr);
+  // The actor's Adam learning rate from the next step on (a schedule's warm-up).
+  void set_actor_lr(double lr) { s_.actor_lr = lr; }
+  // Puts `actor`'s weights and log-std back (a rolled-back update: the same architecture) and
+  // starts the actor's Adam moments and step counts afresh; the critic is untouched.
+  void RestoreActor(const PaperActor& actor);
 
   const PaperActor& actor() const { return actor_; }
   const Critic& critic() const { return critic_; }
