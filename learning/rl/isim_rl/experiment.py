@@ -125,6 +125,8 @@ def _plot(curves, arms, initial, band, out):
         ax.legend(loc="lower right", fontsize=7, ncol=2)
     for ax in axes.flat[len(arms):]:
         ax.set_visible(False)
+    for ax in axes.flat:
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x / 1000:.0f}k"))
     for ax in axes[-1]:
         ax.set_xlabel("environment steps")
     for ax in axes[:, 0]:
