@@ -83,6 +83,22 @@ def _widths(s):
     return tuple(int(v) for v in s.split(","))
 
 
+# What the generic options mean (the rest: PPOConfig's field of the name; docs/rl.md).
+OPTION_HELP = {
+    "critic_warmup_updates": "the first K updates train only the critic, on the initial policy's rollouts",
+    "kl_init_coef": "weight of KL(pi || initial policy) in the actor's loss (0: off)",
+    "kl_init_anneal_steps": "the KL weight falls linearly to 0 over these environment steps (0: it stays)",
+    "target_kl": "stop an update's epochs after the first whose mean approximate KL exceeds this (0: off)",
+    "lr_warmup_steps": "the actor's learning rate rises linearly from 0 over its first these steps (0: none)",
+    "guard_every": "the guard: every N actor updates the mean policy flies its own campaign and an update that "
+                   "loses more than --guard-tolerance of success is rolled back (0: off)",
+    "guard_episodes": "episodes of each guard check (environment steps beyond --steps)",
+    "guard_tolerance": "how far below the best accepted success a guard check may fall",
+    "init_std": "initial action std of the actor's Gaussian, m/s",
+    "torch_threads": "PyTorch's intra-op threads while training",
+}
+
+
 def _config_options(parser):
     """An option per PPOConfig field, its default the field's."""
     from .ppo import PPOConfig
@@ -114,7 +130,7 @@ def _config_options(parser):
                                      "(default: 2 with 2 CPUs or more)")
         else:
             kind = int if f.type in (int, "int") else float
-            parser.add_argument(opt, type=kind, default=f.default, help=f"PPOConfig.{f.name}")
+            parser.add_argument(opt, type=kind, default=f.default, help=OPTION_HELP.get(f.name, f"PPOConfig.{f.name}"))
 
 
 def _parser():
