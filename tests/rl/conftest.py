@@ -2,6 +2,7 @@
 import os
 import pathlib
 
+import numpy as np
 import pytest
 import torch
 
@@ -33,3 +34,16 @@ def write_scenario(directory, name="rl_short", duration=12, policy=PAPER_POLICY,
 @pytest.fixture
 def scenario(tmp_path):
     return write_scenario(tmp_path)
+
+
+def ppo_batch(obs, seed, actor):
+    """A PPO batch on observations `obs` (rows): the actor's sampled actions, old log-probabilities
+    a little off the current policy (so that ratios leave the clip range), random advantages and
+    returns; (obs, act, logp_old, adv, ret)."""
+    rng = np.random.default_rng(seed)
+    n = len(obs)
+    with torch.no_grad():
+        dist = actor.distribution(torch.from_numpy(obs))
+        act = dist.sample().numpy()
+        logp = dist.log_prob(torch.from_numpy(act)).sum(-1).numpy()
+    return obs, act, logp + rng.normal(scale=0.3, size=n), rng.normal(size=n), rng.normal(size=n)

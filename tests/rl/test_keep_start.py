@@ -11,7 +11,7 @@ import pytest
 import torch
 
 from isim_rl import actor as actor_mod, curve_metrics as cm, experiment, native, ppo
-from conftest import PAPER_POLICY, write_scenario
+from conftest import PAPER_POLICY, ppo_batch, write_scenario
 
 
 def curve(*points):
@@ -100,13 +100,7 @@ def test_the_kl_is_zero_at_the_initial_policy_and_positive_away_from_it():
 
 
 def batch(n, seed, actor):
-    rng = np.random.default_rng(seed)
-    obs = observations(n, seed)
-    with torch.no_grad():
-        dist = actor.distribution(torch.from_numpy(obs))
-        act = dist.sample().numpy()
-        logp = dist.log_prob(torch.from_numpy(act)).sum(-1).numpy()
-    return obs, act, logp + rng.normal(scale=0.3, size=n), rng.normal(size=n), rng.normal(size=n)
+    return ppo_batch(observations(n, seed), seed, actor)
 
 
 @pytest.mark.skipif(not native.AVAILABLE, reason="isim_rl._native was not built")

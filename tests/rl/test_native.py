@@ -13,7 +13,7 @@ import torch
 
 import interceptsim
 from isim_rl import actor as actor_mod, evaluate, native, ppo
-from conftest import PAPER_POLICY, write_scenario
+from conftest import PAPER_POLICY, ppo_batch, write_scenario
 
 pytestmark = pytest.mark.skipif(not native.AVAILABLE, reason="isim_rl._native was not built")
 
@@ -49,14 +49,7 @@ def test_forward_passes_and_log_probabilities_equal_pytorchs():
 
 
 def batch(n, seed, actor):
-    rng = np.random.default_rng(seed)
-    obs = observations(n, seed)
-    with torch.no_grad():
-        dist = actor.distribution(torch.from_numpy(obs))
-        act = dist.sample().numpy()
-        logp = dist.log_prob(torch.from_numpy(act)).sum(-1).numpy()
-    # the old log-probabilities a little off the current policy, so that ratios leave the clip range
-    return obs, act, logp + rng.normal(scale=0.3, size=n), rng.normal(size=n), rng.normal(size=n)
+    return ppo_batch(observations(n, seed), seed, actor)
 
 
 @pytest.mark.parametrize("train_actor, normalize, entropy_coef", [(False, True, 0.0), (True, True, 0.01),
