@@ -4,6 +4,7 @@ add_executable(interceptsim
   main.cpp
   cmd_batch.cpp
   cmd_bench.cpp
+  cmd_certify.cpp
   cmd_dataset.cpp
   cmd_detection.cpp
   cmd_fly.cpp

@@ -52,6 +52,7 @@ CommandSpec MakeMethodCommand(MethodCommand command) {
             app->add_option("--python", o->python, "Interpreter for the plots")->capture_default_str();
             app->add_flag("--no-plots", o->no_plots, "Write CSV/JSON only");
             app->add_flag("--quiet", o->quiet, "No progress on stderr");
+            if (c->add_options) c->add_options(app);
             return [c, o]() -> int {
               namespace fs = std::filesystem;
               const m::PolicyFile file = m::LoadPolicyFile(o->policy);

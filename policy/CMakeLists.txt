@@ -4,7 +4,8 @@
 # The paper's method (src/method/, include/isim/policy/method/):
 #   isim_nn      - Eigen MLP evaluator + JSON policy-file loader. The simulator's hot path links
 #                  this one.
-#   isim_method  - problem, dataset search, verification, particle simulation, the case study
+#   isim_method  - problem, dataset search, verification, certification (sound bounds of the
+#                  network and of D, branch and bound), particle simulation, the case study
 #                  and network training. Training is LibTorch code in the isim_torch module
 #                  (below), loaded when a network is first trained: no library links LibTorch.
 add_library(isim_nn
@@ -14,12 +15,18 @@ target_include_directories(isim_nn PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
 target_link_libraries(isim_nn PUBLIC isim_base Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_library(isim_method
+  src/method/certify.cpp
+  src/method/certify_output.cpp
+  src/method/certify_regions.cpp
   src/method/dataset.cpp
+  src/method/mlp_bounds.cpp
   src/method/paper_ibvs.cpp
+  src/method/paper_ibvs_certify.cpp
   src/method/paper_ibvs_train.cpp
   src/method/particle.cpp
   src/method/problem.cpp
   src/method/solver.cpp
+  src/method/tanh_relaxation.cpp
   src/method/training.cpp
   src/method/verification.cpp)
 target_link_libraries(isim_method PUBLIC isim_nn isim_image_kinematics PRIVATE isim_policy Threads::Threads)

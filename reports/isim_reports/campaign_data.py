@@ -8,7 +8,7 @@ Everything here only reads; a file that cannot be used raises ReportInputError n
   DIR/scenario.resolved.yaml   shown verbatim (optional)
   DIR/traces/run_NNNNN.csv     per-run policy traces (optional: `batch --no-traces`)
   DIR/videos/index.json        rendered videos (optional: `batch --videos K`)
-  DIR/verify/, DIR/particle/   outputs of `interceptsim verify|particle` (optional)
+  DIR/verify/, DIR/particle/, DIR/certify/   outputs of `interceptsim verify|particle|certify` (optional)
 """
 
 import csv
@@ -211,27 +211,31 @@ def read_videos(folder):
     return out
 
 
+METHOD_KINDS = ("verify", "particle", "certify")
+
+
 def method_sources(folder, extra):
-    """[(kind, folder)] of verify/particle outputs: DIR/verify, DIR/particle and each --method
-    DIR (itself holding verify.json or particle.json, or verify/ and particle/ below it)."""
+    """[(kind, folder)] of verify/particle/certify outputs: DIR/verify, DIR/particle,
+    DIR/certify and each --method DIR (itself holding verify.json, particle.json or
+    certify.json, or verify/, particle/ and certify/ below it)."""
     found = []
 
     def probe(d, explicit):
         hit = False
-        for kind in ("verify", "particle"):
+        for kind in METHOD_KINDS:
             if os.path.isfile(os.path.join(d, kind + ".json")):
                 found.append((kind, d))
                 hit = True
-        for kind in ("verify", "particle"):
+        for kind in METHOD_KINDS:
             sub = os.path.join(d, kind)
             if os.path.isfile(os.path.join(sub, kind + ".json")):
                 found.append((kind, sub))
                 hit = True
         if explicit and not hit:
-            raise ReportInputError(d, "--method: holds neither verify.json nor particle.json "
-                                      "(nor verify/ or particle/ folders with them)")
+            raise ReportInputError(d, "--method: holds none of verify.json, particle.json, certify.json "
+                                      "(nor verify/, particle/ or certify/ folders with them)")
 
-    for kind in ("verify", "particle"):
+    for kind in METHOD_KINDS:
         sub = os.path.join(folder, kind)
         if os.path.isfile(os.path.join(sub, kind + ".json")):
             found.append((kind, sub))

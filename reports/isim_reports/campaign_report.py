@@ -3,7 +3,8 @@
   python3 -m isim_reports.campaign_report DIR [--run best|median|worst|N ...] [--method MDIR ...]
 
 Reads only the result files of `interceptsim batch` in DIR (runs.csv, summary.json,
-scenario.resolved.yaml, traces/, videos/index.json, verify/, particle/) and the --method folders.
+scenario.resolved.yaml, traces/, videos/index.json, verify/, particle/, certify/) and the --method
+folders.
 The summary numbers are recomputed from runs.csv (campaign_stats, the definitions of
 summary.json) and checked against summary.json; a difference is shown in the report. Run errors
 (run_error, integrator_failure, non_finite_state) are listed in their own section and left out
@@ -46,7 +47,7 @@ def parse_args(argv):
     p.add_argument("--run", action="append", nargs="+", default=[], metavar="RUN",
                    help="extra per-run figures: best, median, worst or a run index (repeatable)")
     p.add_argument("--method", action="append", default=[], metavar="MDIR",
-                   help="a verify/particle output folder to draw the method's maps from")
+                   help="a verify/particle/certify output folder to draw the method's maps from")
     p.add_argument("--quiet", action="store_true", help="do not print the path of report.html")
     return p.parse_args(argv)
 
@@ -157,6 +158,10 @@ def method_section(figs, sources, folder):
                 method_maps.plot_verify(src, os.path.join(figs.tmp, sub))
                 names = [("verify_maps.png", "D-sign maps at the reference slice (the paper's figure)"),
                          ("verify_all_maps.png", "every configured D map")]
+            elif kind == "certify":
+                method_maps.plot_certify(src, os.path.join(figs.tmp, sub))
+                names = [("certify_maps.png", "the certificate: proven safe, proven violating and undecided boxes "
+                                              "over the whole RoI, cut by verify's slices")]
             else:
                 method_maps.plot_particle(src, os.path.join(figs.tmp, sub))
                 names = [("particle_trajectories.png", "particle trajectories over the D maps, true and fixed c_z")]

@@ -1,4 +1,4 @@
-"""Figures of the paper's method, drawn from the files `interceptsim verify|particle` write.
+"""Figures of the paper's method, drawn from the files `interceptsim verify|particle|certify` write.
 
   python3 -m isim_reports.method_maps verify DIR    # DIR/verify.json + DIR/map_*.csv
       -> DIR/verify_maps.png (the paper's D-sign figure: pbar vs c_z at the reference slice,
@@ -6,11 +6,16 @@
   python3 -m isim_reports.method_maps particle DIR  # DIR/particle.json, traj_*.csv, map_*.csv
       -> DIR/particle_trajectories.png (trajectories over the D maps; top: policy fed the true
          c_z, bottom: fed the fixed c_z, as in the paper's simplified-simulation figure)
+  python3 -m isim_reports.method_maps certify DIR   # DIR/certify.json + DIR/certify_map_*.csv
+      -> DIR/certify_maps.png (the certificate's boxes cut by verify's slices, one row per axis)
 
 Colours: purple where D < 0 (darker: more negative), green where D >= 0 (the almost-Lyapunov
-violations, also marked with dots so thin slivers stay visible). Exit status 3 when matplotlib
-is missing, 2 for unusable input.
+violations, also marked with dots so thin slivers stay visible). The certificate's maps use the
+same two for proven safe (D < 0) and proven violating boxes, amber for undecided and grey for the
+excluded neighbourhood of the equilibrium. Exit status 3 when matplotlib is missing, 2 for
+unusable input.
 """
+import csv
 
 import os
 import sys
@@ -171,13 +176,84 @@ def plot_particle(folder, out_dir=None):
     plt.close(fig)
 
 
+CERTIFY_COLOURS = {"safe": "#8c7bc0", "undecided": "#f2b134", "violating": "#00a000", "excluded": "#c8c8c8"}
+
+
+def read_rectangles(path, pbar_name):
+    """A certify map CSV: {status: (N, 4) array of pbar_lo, pbar_hi, c_z_lo, c_z_hi}."""
+    cols = [pbar_name + "_lo", pbar_name + "_hi", "c_z_m_lo", "c_z_m_hi"]
+    out = {s: [] for s in CERTIFY_COLOURS}
+    with open(path, "r", encoding="utf-8", newline="") as f:
+        for row in csv.DictReader(f):
+            if row["status"] not in out:
+                raise ValueError("%s: unknown status %r" % (path, row["status"]))
+            out[row["status"]].append([float(row[c]) for c in cols])
+    return {s: np.array(v).reshape(-1, 4) for s, v in out.items()}
+
+
+def draw_certify_map(ax, rects, pbar_name, title, entry):
+    """The leaves of one slice as rectangles (pbar horizontal, c_z vertical)."""
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Patch
+    for status in ("safe", "excluded", "undecided", "violating"):  # the worst drawn last
+        r = rects[status]
+        if not r.size:
+            continue
+        verts = np.stack([np.column_stack([r[:, 0], r[:, 2]]), np.column_stack([r[:, 1], r[:, 2]]),
+                          np.column_stack([r[:, 1], r[:, 3]]), np.column_stack([r[:, 0], r[:, 3]])], axis=1)
+        # Edges in the face colour keep boxes thinner than a pixel visible.
+        ax.add_collection(PolyCollection(verts, facecolors=CERTIFY_COLOURS[status],
+                                         edgecolors=CERTIFY_COLOURS[status], linewidths=0.3))
+    ax.autoscale_view()
+    ax.set_xlabel(AXIS_LABEL.get(pbar_name, pbar_name))
+    ax.set_ylabel(r"$c_z$ (m)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(handles=[Patch(color=CERTIFY_COLOURS[s], label="%s %.3f %%" % (s, 100 * entry.get(s + "_area_fraction", 0.0)))
+                       for s in ("safe", "violating", "undecided")] + [Patch(color=CERTIFY_COLOURS["excluded"], label="excluded")],
+              fontsize=7, loc="upper right", framealpha=0.85)
+
+
+def plot_certify(folder, out_dir=None):
+    """Draws the certificate's maps in `folder` into out_dir (default: folder)."""
+    out_dir = out_dir or folder
+    doc = results.read_json(os.path.join(folder, "certify.json"))
+    maps = doc.get("maps", [])
+    if not maps:
+        raise ValueError("certify.json lists no maps")
+    rows = [[m for m in maps if m["axis"] == axis] for axis in ("x", "y")]
+    rows = [r for r in rows if r]
+    ncol = max(len(r) for r in rows)
+    fig, axes = plt.subplots(len(rows), ncol, figsize=(5.0 * ncol, 4.1 * len(rows)), squeeze=False)
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.9, wspace=0.3, hspace=0.4)
+    for i, row in enumerate(rows):
+        for j in range(ncol):
+            if j >= len(row):
+                axes[i][j].set_visible(False)
+                continue
+            m = row[j]
+            rects = read_rectangles(os.path.join(folder, m["csv"]), m["pbar"])
+            draw_certify_map(axes[i][j], rects, m["pbar"], slice_title(m).replace(": D at", ": boxes at"), m)
+    parts = []
+    for axis, a in sorted(doc.get("axes", {}).items()):
+        parts.append("%s safe %.3f %%, violating %.3f %%, undecided %.3f %%" % (
+            axis, 100 * a["safe_fraction"], 100 * a["violating_fraction"], 100 * a["undecided_fraction"]))
+    eps = next(iter(doc.get("axes", {}).values()), {}).get("epsilon", float("nan"))
+    fig.suptitle("Certificate over the whole RoI outside |pbar| < %g: %s\n(slices of the boxes; CSV: certify_map_<axis>_<n>.csv)"
+                 % (eps, "; ".join(parts)), fontsize=9)
+    results.save_figure(fig, os.path.join(out_dir, "certify_maps.png"))
+    plt.close(fig)
+
+
+PLOTS = {"verify": plot_verify, "particle": plot_particle, "certify": plot_certify}
+
+
 def main(argv):
-    if len(argv) != 3 or argv[1] not in ("verify", "particle"):
-        sys.stderr.write("usage: python3 -m isim_reports.method_maps verify|particle DIR\n")
+    if len(argv) != 3 or argv[1] not in PLOTS:
+        sys.stderr.write("usage: python3 -m isim_reports.method_maps verify|particle|certify DIR\n")
         return 2
     folder = argv[2]
     try:
-        (plot_verify if argv[1] == "verify" else plot_particle)(folder)
+        PLOTS[argv[1]](folder)
     except (OSError, ValueError, KeyError) as e:
         sys.stderr.write("isim_reports.method_maps: %s: %s\n" % (folder, e))
         return 2

@@ -102,6 +102,23 @@ TEST(ImageKinematics, RatesAreTheReducedJacobianAppliedAndDIsTheirLyapunovDeriva
   }
 }
 
+// The depth-scaled rates (what certification bounds) are c_z times the rates, and D rebuilt from
+// them is the case study's D, over the same sweep.
+TEST(ImageKinematics, DepthScaledRatesAreDepthTimesRates) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> pb(-1, 1), cz(0.5, 50), vel(-150, 150), vz(0.1, 15), wy(-0.2, 0.2);
+  for (int k = 0; k < 2000; ++k) {
+    const double px = pb(rng), py = pb(rng), c = cz(rng), w = wy(rng), vx = vel(rng), vy = vel(rng), v = vz(rng);
+    const double rx = ImageRateX(px, vx, v, c, w), ry = ImageRateY(px, py, vy, v, c, w);
+    const double sx = DepthScaledImageRateX(px, vx, v, c, w), sy = DepthScaledImageRateY(px, py, vy, v, c, w);
+    EXPECT_NEAR(sx, c * rx, 1e-12 * (1 + std::abs(sx)));
+    EXPECT_NEAR(sy, c * ry, 1e-12 * (1 + std::abs(sy)));
+    const double dx = LyapunovDerivativeX(px, vx, v, c, w), dy = LyapunovDerivativeY(px, py, vy, v, c, w);
+    EXPECT_NEAR(LyapunovDerivativeFromDepthScaledRate(px, sx, c), dx, 1e-12 * (1 + std::abs(dx)));
+    EXPECT_NEAR(LyapunovDerivativeFromDepthScaledRate(py, sy, c), dy, 1e-12 * (1 + std::abs(dy)));
+  }
+}
+
 // One definition of a violation: D < 0 satisfies the condition; zero, positive and NaN do not.
 TEST(ImageKinematics, ViolationIsDNotNegative) {
   EXPECT_FALSE(ViolatesLyapunov(-1e-300));

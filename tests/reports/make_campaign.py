@@ -221,7 +221,8 @@ def add_videos(out, rows, labels=("best", "worst")):
 
 
 def add_method(out):
-    """Tiny verify/ and particle/ folders in the formats of policy/src/method/paper_ibvs.cpp."""
+    """Tiny verify/, particle/ and certify/ folders in the formats of policy/src/method/paper_ibvs.cpp
+    and paper_ibvs_certify.cpp."""
     def map_csv(path, pbar):
         with open(path, "w") as f:
             f.write("%s,c_z_m,D,V,v\n" % pbar)
@@ -258,3 +259,21 @@ def add_method(out):
             runs.append({"index": i, "c_z_mode": mode, "csv": csvn})
     with open(os.path.join(p, "particle.json"), "w") as f:
         json.dump({"maps": pmaps, "runs": runs, "v_z_mps": 15.0, "fixed_c_z_m": 10.0}, f)
+    c = os.path.join(out, "certify")
+    os.makedirs(c, exist_ok=True)
+    cmaps, axes = [], {}
+    for ax in ("x", "y"):
+        name = "certify_map_%s_1" % ax
+        pb = "pbar_" + ax
+        with open(os.path.join(c, name + ".csv"), "w") as f:
+            f.write("status,%s_lo,%s_hi,c_z_m_lo,c_z_m_hi\n" % (pb, pb))
+            f.write("excluded,-0.01,0.01,0.5,50\n")
+            for lo, hi, st in ((-1, -0.2, "safe"), (-0.2, -0.01, "violating"), (0.01, 0.3, "undecided"), (0.3, 1, "safe")):
+                for cz in ((0.5, 20), (20, 50)):
+                    f.write("%s,%g,%g,%g,%g\n" % (st, lo, hi, cz[0], cz[1]))
+        cmaps.append({"axis": ax, "name": name, "csv": name + ".csv", "pbar": pb, "v_z_mps": 15.0,
+                      "omega_y_radps": 0.0, "pbar_other": 0.0, "safe_area_fraction": 0.75,
+                      "violating_area_fraction": 0.1, "undecided_area_fraction": 0.15})
+        axes[ax] = {"safe_fraction": 0.75, "violating_fraction": 0.1, "undecided_fraction": 0.15, "epsilon": 0.01}
+    with open(os.path.join(c, "certify.json"), "w") as f:
+        json.dump({"axes": axes, "maps": cmaps}, f)

@@ -291,7 +291,8 @@ def test_numbers(full):
 
 EXPECTED_FIGURES = ["miss_histogram.png", "miss_cdf.png", "impact_points.png", "success_by_cell.png",
                     "pbar_bundle.png", "time_to_closest.png", "terminations.png",
-                    "verify/verify_maps.png", "verify/verify_all_maps.png", "particle/particle_trajectories.png"]
+                    "verify/verify_maps.png", "verify/verify_all_maps.png", "particle/particle_trajectories.png",
+                    "certify/certify_maps.png"]
 
 
 def selected_runs(folder):

@@ -25,13 +25,17 @@ void TanhInPlace(Eigen::MatrixBase<Derived>& z) {
   z = (1.0 - 2.0 / ((2.0 * z.array()).exp() + 1.0)).matrix();
 }
 
-Eigen::VectorXd VecFromJson(const nlohmann::json& j, const std::string& source,
-                            const std::string& key) {
-  if (!j.is_array()) Bad(source, "'" + key + "' must be an array of numbers");
+// `file` names the policy file, `key` the array's full key ("networks.x.layers[0].bias").
+Eigen::VectorXd VecFromJson(const nlohmann::json& j, const std::string& file, const std::string& key) {
+  if (!j.is_array()) Bad(file, "key '" + key + "': must be an array of numbers");
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number()) Bad(source, "'" + key + "' must be an array of numbers");
+    const std::string at = "key '" + key + "[" + std::to_string(i) + "]': ";
+    if (j[i].is_null())
+      Bad(file, at + "null is not a number (JSON has no NaN or infinity: a non-finite value was written as null)");
+    if (!j[i].is_number()) Bad(file, at + "must be a number");
     v(static_cast<Eigen::Index>(i)) = j[i].get<double>();
+    if (!std::isfinite(v(static_cast<Eigen::Index>(i)))) Bad(file, at + "non-finite value");
   }
   return v;
 }
@@ -122,13 +126,14 @@ nlohmann::json MlpSpecToJson(const MlpSpec& s) {
   return j;
 }
 
-MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source) {
+MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source, const std::string& key) {
   if (!j.is_object()) Bad(source, "network: expected an object");
   MlpSpec s;
   const auto& name = Field(j, "name", source);
   if (!name.is_string()) Bad(source, "network: 'name' must be a string");
   s.name = name.get<std::string>();
   const std::string src = source + ": network '" + s.name + "'";
+  const std::string k = (key.empty() ? "" : key + ".");
   s.input_names = NamesFromJson(Field(j, "input_names", src), src, "input_names");
   s.output_names = NamesFromJson(Field(j, "output_names", src), src, "output_names");
   const auto& act = Field(j, "activation", src);
@@ -136,10 +141,10 @@ MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source) {
   s.activation = act.get<std::string>();
   if (j.contains("output_activation") && j["output_activation"] != "identity")
     Bad(src, "unsupported output_activation");
-  s.input_offset = VecFromJson(Field(j, "input_offset", src), src, "input_offset");
-  s.input_scale = VecFromJson(Field(j, "input_scale", src), src, "input_scale");
-  s.output_offset = VecFromJson(Field(j, "output_offset", src), src, "output_offset");
-  s.output_scale = VecFromJson(Field(j, "output_scale", src), src, "output_scale");
+  s.input_offset = VecFromJson(Field(j, "input_offset", src), source, k + "input_offset");
+  s.input_scale = VecFromJson(Field(j, "input_scale", src), source, k + "input_scale");
+  s.output_offset = VecFromJson(Field(j, "output_offset", src), source, k + "output_offset");
+  s.output_scale = VecFromJson(Field(j, "output_scale", src), source, k + "output_scale");
   const auto& layers = Field(j, "layers", src);
   if (!layers.is_array()) Bad(src, "'layers' must be an array");
   for (std::size_t l = 0; l < layers.size(); ++l) {
@@ -149,11 +154,12 @@ MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source) {
     const auto& w = Field(Lj, "weight", src);
     if (!w.is_array() || w.empty()) Bad(src, key + ".weight must be a non-empty array of rows");
     MlpLayer L;
-    L.bias = VecFromJson(Field(Lj, "bias", src), src, key + ".bias");
+    L.bias = VecFromJson(Field(Lj, "bias", src), source, k + key + ".bias");
     const Eigen::Index rows = static_cast<Eigen::Index>(w.size());
     Eigen::Index cols = -1;
     for (Eigen::Index r = 0; r < rows; ++r) {
-      Eigen::VectorXd row = VecFromJson(w[static_cast<std::size_t>(r)], src, key + ".weight");
+      Eigen::VectorXd row = VecFromJson(w[static_cast<std::size_t>(r)], source,
+                                        k + key + ".weight[" + std::to_string(r) + "]");
       if (cols < 0) {
         cols = row.size();
         L.weight.resize(rows, cols);

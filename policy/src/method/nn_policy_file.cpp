@@ -4,6 +4,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <vector>
 
 #include "isim/policy/method/policy_file.hpp"
 #include "isim/base/errors.hpp"
@@ -38,7 +39,7 @@ PolicyFile ParsePolicyFile(const nlohmann::json& doc, const std::string& source)
   if (!doc.contains("networks") || !doc["networks"].is_object() || doc["networks"].empty())
     throw InputError(source + ": policy file has no 'networks' object");
   for (auto it = doc["networks"].begin(); it != doc["networks"].end(); ++it) {
-    MlpSpec s = MlpSpecFromJson(it.value(), source);
+    MlpSpec s = MlpSpecFromJson(it.value(), source, "networks." + it.key());
     if (s.name != it.key())
       throw InputError(source + ": network '" + it.key() + "' names itself '" + s.name + "'");
     f.networks.emplace(it.key(), std::move(s));
@@ -46,12 +47,73 @@ PolicyFile ParsePolicyFile(const nlohmann::json& doc, const std::string& source)
   return f;
 }
 
+namespace {
+
+// The key at which JSON text stops parsing ("networks.x.layers[0].weight[3][1]"), "" for none:
+// a SAX pass that keeps the path to the current value.
+class ErrorKey final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::string where, token;  // the key, and what the parser read last
+
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool string(string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override { return Open(false); }
+  bool key(string_t& k) override {
+    path_.back().name = k;
+    return true;
+  }
+  bool end_object() override { return Close(); }
+  bool start_array(std::size_t) override { return Open(true); }
+  bool end_array() override { return Close(); }
+  bool parse_error(std::size_t, const std::string& last, const nlohmann::detail::exception&) override {
+    token = last;
+    for (const Frame& f : path_)
+      where += f.array ? "[" + std::to_string(f.index) + "]" : (where.empty() ? "" : ".") + f.name;
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index = 0;
+    std::string name;
+  };
+  bool Value() {
+    if (!path_.empty() && path_.back().array) ++path_.back().index;
+    return true;
+  }
+  bool Open(bool array) {
+    path_.push_back({array, 0, ""});
+    return true;
+  }
+  bool Close() {
+    path_.pop_back();
+    return Value();
+  }
+  std::vector<Frame> path_;
+};
+
+}  // namespace
+
 PolicyFile ParsePolicyJson(const std::string& text, const std::string& source) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
-    throw InputError(source + ": malformed JSON: " + e.what());
+    ErrorKey located;
+    nlohmann::json::sax_parse(text, &located);
+    const std::string at = located.where.empty() ? "" : "key '" + located.where + "': ";
+    // 1e400, or the NaN / Infinity / nan Python's json writes for a non-finite float.
+    const std::string& t = located.token;
+    const bool nonfinite = e.id == 406 || (!t.empty() && std::string("NIi").find(t.back()) != std::string::npos) ||
+                           (t.size() >= 2 && t.compare(t.size() - 2, 2, "na") == 0);
+    throw InputError(source + ": " + at + "malformed JSON: " + e.what() +
+                     (nonfinite ? " (JSON has no NaN or infinity: a non-finite number cannot be stored)" : ""));
   }
   return ParsePolicyFile(doc, source);
 }

@@ -12,6 +12,7 @@
 #include "isim/base/errors.hpp"
 #include "isim/base/stopwatch.hpp"
 #include "isim/render/image_kinematics.hpp"
+#include "isim/policy/method/paper_ibvs_certify.hpp"
 
 namespace isim::policy::method {
 
@@ -145,6 +146,7 @@ Problem MakePaperIbvsProblem(const PaperIbvsProblemConfig& cfg, Axis axis) {
   p.dDdu = [](const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::VectorXd* g) {
     (*g)(0) = -x(0) / x(2);
   };
+  p.certify = PaperIbvsDBounding(axis);
   ValidateProblem(p, "problem");
   return p;
 }
@@ -204,8 +206,9 @@ PaperIbvsConfig ConfigFromPolicy(const PolicyFile& file) {
   // find(), not value(): "problem" may be any JSON value, its "name" too (value() throws type_error).
   const auto name = file.problem.find("name");
   if (name == file.problem.end() || !name->is_string() || name->get<std::string>() != kPaperIbvsProblemName)
-    throw InputError(file.source + ": policy was not trained for the '" + std::string(kPaperIbvsProblemName) +
-                     "' problem");
+    throw InputError(file.source + ": key 'problem.name': policy was not trained for the '" +
+                     std::string(kPaperIbvsProblemName) + "' problem, the one whose model (and, for certify, bounding "
+                     "of D) the method's commands know");
   PaperIbvsConfig cfg = FromJson<PaperIbvsConfig>(file.config, file.source + " (config)");
   Validate(cfg);
   return cfg;
@@ -291,12 +294,12 @@ nlohmann::json SliceJson(const PaperIbvsSlice& s) {
   return {{"v_z_mps", s.v_z_mps}, {"omega_y_radps", s.omega_y_radps}, {"pbar_other", s.pbar_other}};
 }
 
-void CheckNetwork(const MlpSpec& net, const Problem& p) {
+}  // namespace
+
+void CheckNetworkFitsProblem(const MlpSpec& net, const Problem& p) {
   if (net.input_names != p.PolicyInputNames() || net.output_names != p.input_names)
     throw InputError("network '" + net.name + "' does not take the inputs of problem " + p.name);
 }
-
-}  // namespace
 
 MethodOutput VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cfg, const LogFn& log) {
   Validate(cfg);
@@ -316,7 +319,7 @@ MethodOutput VerifyPaperIbvs(const PolicyFile& file, const PaperIbvsConfig& cfg,
     const std::string ax = AxisName(axis);
     const Problem p = MakePaperIbvsProblem(cfg.problem, axis);
     const MlpSpec& net = file.Network(ax);
-    CheckNetwork(net, p);
+    CheckNetworkFitsProblem(net, p);
     const BatchPolicy pol = NetworkBatchPolicy(net);
     const StateGrid rg = PaperSliceGrid(cfg.problem, axis, vc.reference, vc.reference_resolution[0],
                                         vc.reference_resolution[1], "reference_" + ax);
@@ -442,7 +445,7 @@ MethodOutput RunPaperParticle(const PolicyFile& file, const PaperIbvsConfig& cfg
       const std::string ax = AxisName(axis);
       const Problem p = MakePaperIbvsProblem(cfg.problem, axis);
       const MlpSpec& net = file.Network(ax);
-      CheckNetwork(net, p);
+      CheckNetworkFitsProblem(net, p);
       PaperIbvsSlice s = slice;
       s.v_z_mps = std::min(std::max(s.v_z_mps, cfg.problem.roi.v_z_mps[0]), cfg.problem.roi.v_z_mps[1]);
       const std::string name = "map_" + mode + "_" + ax;

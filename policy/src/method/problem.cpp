@@ -66,6 +66,8 @@ void ValidateProblem(const Problem& p, const std::string& key) {
   if (!p.f || !p.V || !p.dVdx || !p.W) bad("", "f, V, dV/dx and W must all be set");
   for (int i : p.PolicyInputs())
     if (i < 0 || i >= n) bad("policy_inputs", "index " + std::to_string(i) + " is not a state");
+  for (int i : p.certify.equilibrium_states)
+    if (i < 0 || i >= n) bad("certify.equilibrium_states", "index " + std::to_string(i) + " is not a state");
 
   // Probe V, W and dV/dx: the 3^n points {lo, mid, hi} (n <= 8) plus seeded random points.
   std::vector<Eigen::VectorXd> probes;

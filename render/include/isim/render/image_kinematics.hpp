@@ -36,6 +36,29 @@ inline double ImageRateY(double p_x, double p_y, double v_y_mps, double v_z_mps,
   return -v_y_mps / c_z_m + v_z_mps * p_y / c_z_m - p_x * p_y * omega_y_radps;
 }
 
+// The same rates times the depth c_z, polynomial in every argument (no 1/c_z):
+//   c_z d p̄_x / dt = -v_x + v_z p̄_x - c_z (1 + p̄_x²) ω_y
+//   c_z d p̄_y / dt = -v_y + v_z p̄_y - c_z p̄_x p̄_y ω_y
+// With c_z > 0 they have the sign of the rates, and D_x = p̄_x (c_z ṗ̄_x) / c_z
+// (LyapunovDerivativeFromDepthScaledRate). T is double or a bound type with +, - and * (the
+// intervals and affine forms of certification, policy/method/certify.hpp, which bounds D over
+// boxes of states through these).
+template <class T>
+T DepthScaledImageRateX(const T& p_x, const T& v_x_mps, const T& v_z_mps, const T& c_z_m,
+                        const T& omega_y_radps) {
+  return v_z_mps * p_x - v_x_mps - c_z_m * ((T(1.0) + p_x * p_x) * omega_y_radps);
+}
+template <class T>
+T DepthScaledImageRateY(const T& p_x, const T& p_y, const T& v_y_mps, const T& v_z_mps, const T& c_z_m,
+                        const T& omega_y_radps) {
+  return v_z_mps * p_y - v_y_mps - c_z_m * (p_x * (p_y * omega_y_radps));
+}
+// D of one axis, p̄ ṗ̄ = p̄ (c_z ṗ̄) / c_z, from the depth-scaled rate.
+template <class T>
+T LyapunovDerivativeFromDepthScaledRate(const T& p, const T& depth_scaled_rate, const T& c_z_m) {
+  return p * depth_scaled_rate / c_z_m;
+}
+
 // The case study's D-functions (Eq. derived_Lyapunov): D_x = p̄_x ṗ̄_x (V_x = p̄_x² / 2) and
 // D_y = p̄_y ṗ̄_y, for the gimbal-frame command (v_x, v_y, v_z), yaw rate ω_y and depth c_z.
 inline double LyapunovDerivativeX(double p_x, double v_x_mps, double v_z_mps, double c_z_m,

@@ -40,9 +40,10 @@ struct MlpSpec {
 // Checks shapes, finiteness and positive scales; throws isim::InputError naming `source`.
 void ValidateMlpSpec(const MlpSpec& spec, const std::string& source);
 
-// JSON form used inside policy files (see policy_file.hpp). FromJson validates.
+// JSON form used inside policy files (see policy_file.hpp). FromJson validates; `key` is where
+// the network sits in its file ("networks.x"), for messages naming a bad entry's full key.
 nlohmann::json MlpSpecToJson(const MlpSpec& spec);
-MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source);
+MlpSpec MlpSpecFromJson(const nlohmann::json& j, const std::string& source, const std::string& key = "");
 
 // Evaluates an MlpSpec with Eigen. Holds scratch space, so one instance per thread. The
 // paper's architecture (3 inputs, three hidden layers of 16, 1 output) has a fixed-size path

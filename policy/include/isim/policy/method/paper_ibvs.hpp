@@ -178,6 +178,9 @@ StateGrid PaperSliceGrid(const PaperIbvsProblemConfig& cfg, Axis axis, const Pap
                          int n_pbar, int n_cz, const std::string& name);
 StateGrid PaperFullGrid(const PaperIbvsProblemConfig& cfg, Axis axis, const std::vector<int>& res);
 
+// Throws isim::InputError unless the network takes the problem's policy inputs and gives its inputs.
+void CheckNetworkFitsProblem(const MlpSpec& net, const Problem& p);
+
 // A BatchPolicy from one network; `fixed_c_z_m` > 0 feeds that distance instead of the state's.
 BatchPolicy NetworkBatchPolicy(const MlpSpec& net, double fixed_c_z_m = 0);
 

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "isim/policy/method/d_bounding.hpp"
+
 namespace isim::policy::method {
 
 struct Problem {
@@ -34,6 +36,9 @@ struct Problem {
   // Optional: gradient of D with respect to u (input_dim). Finite differences when unset.
   std::function<void(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd* dDdu)>
       dDdu;
+  // Optional: bounds of D over boxes of states, for certification (certify.hpp). A problem
+  // without `certify.bound` cannot be certified (Certify refuses it).
+  DBounding certify;
 
   int state_dim() const { return static_cast<int>(state_names.size()); }
   int input_dim() const { return static_cast<int>(input_names.size()); }
