@@ -4,9 +4,10 @@
 // round-to-nearest and then moves each one ulp outwards (NextDown / NextUp, the bit-level
 // std::nextafter): IEEE 754 +, -, *, / and sqrt are correctly rounded, so the exact result lies
 // within one ulp of the computed one and the enclosure holds whatever the rounding error. tanh
-// comes from libm, which is not correctly rounded: TanhDown / TanhUp widen by kLibmUlps ulps
-// (glibc documents at most 2 ulp for tanh on x86-64 and aarch64; the test
-// IntervalArithmetic.TanhEnclosesLongDoubleReference checks the bound against tanhl).
+// comes from libm, which is not correctly rounded: TanhEnclosure widens by kLibmUlps = 4 ulps
+// (glibc's manual lists 2 ulp for tanh; the test IntervalArithmetic.TanhEnclosesLongDoubleReference
+// measures std::tanh against tanhl at 10^6 points, 2.03 ulp at worst on the project's machine,
+// and requires at most 3).
 // Infinite endpoints are allowed; an operation whose result would be undefined (inf - inf,
 // 0 * inf as a limit, division by an interval holding 0) returns the whole real line, never NaN.
 #pragma once
