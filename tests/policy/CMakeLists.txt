@@ -24,7 +24,8 @@ target_compile_definitions(test_policy_training PRIVATE
   ISIM_POLICY_DIR="${PROJECT_SOURCE_DIR}/policy")
 gtest_discover_tests(test_policy_training TEST_PREFIX "policy." PROPERTIES LABELS unit)
 
-# CLI: exit codes and messages for bad configs, then train -> verify -> particle with plots.
+# CLI: exit codes and messages for bad configs and policies, then train -> verify -> particle ->
+# certify with plots.
 if(TARGET interceptsim)
   set(_expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
   set(_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -67,10 +68,45 @@ if(TARGET interceptsim)
   add_test(NAME policy.cli.OutputsComplete
            COMMAND ${ISIM_VENV_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py ${_out})
   set_tests_properties(policy.cli.OutputsComplete PROPERTIES
-                       FIXTURES_REQUIRED "policy_verify;policy_particle")
+                       FIXTURES_REQUIRED "policy_verify;policy_particle;policy_certify")
+  # certify: bad input exits 2 naming the file and the key or option, and a small run with plots.
+  set(_bad ${_out}/bad_policies)
+  add_test(NAME policy.cli.CertifyBadPolicies
+           COMMAND ${ISIM_VENV_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/make_bad_policies.py
+                   ${PROJECT_SOURCE_DIR}/policy/networks/paper_ibvs.json ${_bad})
+  set_tests_properties(policy.cli.CertifyBadPolicies PROPERTIES FIXTURES_SETUP policy_bad_policies)
+  set(_shipped ${PROJECT_SOURCE_DIR}/policy/networks/paper_ibvs.json)
+  foreach(case
+      "NonFiniteWeight|nonfinite_weight.json: key 'networks\\.x\\.layers\\[1\\]\\.weight\\[3\\]\\[2\\]'.*null|${_bad}/nonfinite_weight.json"
+      "NaNWeight|nan_weight.json: key 'networks\\.y\\.layers\\[0\\]\\.bias\\[5\\]'.*NaN or infinity|${_bad}/nan_weight.json"
+      "ProblemWithoutBounding|other_problem.json: key 'problem\\.name'.*bounding|${_bad}/other_problem.json"
+      "Scenario|paper_balloon_15ms.yaml: this is a scenario file|${PROJECT_SOURCE_DIR}/scenarios/paper_balloon_15ms.yaml")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 pattern)
+    list(GET parts 2 file)
+    add_test(NAME policy.cli.CertifyRejects${name}
+             COMMAND sh ${_expect} 2 "${pattern}" $<TARGET_FILE:interceptsim> certify ${file}
+                     --out ${_out}/certify_never_${name} --no-plots)
+    set_tests_properties(policy.cli.CertifyRejects${name} PROPERTIES FIXTURES_REQUIRED policy_bad_policies
+                         LABELS smoke)
+  endforeach()
+  add_test(NAME policy.cli.CertifyRejectsEpsilonOutsideTheRoi
+           COMMAND sh ${_expect} 2 "paper_ibvs.json: epsilon 2 is outside the RoI" $<TARGET_FILE:interceptsim> certify
+                   ${_shipped} --out ${_out}/certify_never_eps --epsilon 2 --no-plots)
+  add_test(NAME policy.cli.CertifyRejectsNegativeEpsilon
+           COMMAND sh ${_expect} 2 "--epsilon" $<TARGET_FILE:interceptsim> certify ${_shipped}
+                   --out ${_out}/certify_never_neg --epsilon -0.1 --no-plots)
+  add_test(NAME policy.cli.CertifySmokeWithPlots
+           COMMAND sh ${_expect} 0 "x: safe .*y: safe" $<TARGET_FILE:interceptsim> certify
+                   ${_out}/small.json --out ${_out}/certify --config ${_data}/small_train.yaml --max-depth 10)
+  set_tests_properties(policy.cli.CertifySmokeWithPlots PROPERTIES FIXTURES_REQUIRED policy_small
+                       FIXTURES_SETUP policy_certify)
   set_tests_properties(policy.cli.VerifyRejectsMissingPolicy policy.cli.TrainSmoke
                        policy.cli.VerifySmokeWithPlots policy.cli.ParticleSmokeWithPlots
-                       policy.cli.OutputsComplete PROPERTIES LABELS smoke)
+                       policy.cli.OutputsComplete policy.cli.CertifyBadPolicies
+                       policy.cli.CertifyRejectsEpsilonOutsideTheRoi policy.cli.CertifyRejectsNegativeEpsilon
+                       policy.cli.CertifySmokeWithPlots PROPERTIES LABELS smoke)
 endif()
 
 # reports/: the plotting module (the build venv's isim_reports) refuses bad input with exit

@@ -1,7 +1,8 @@
 """Checks the folders the CLI smoke tests wrote (reads result files only).
 
-usage: check_outputs.py OUT   (OUT holds small.json, verify/, particle/)
+usage: check_outputs.py OUT   (OUT holds small.json, verify/, particle/, certify/)
 """
+import csv
 import json
 import os
 import sys
@@ -10,6 +11,45 @@ import sys
 def fail(msg):
     print("check_outputs: " + msg)
     sys.exit(1)
+
+
+def check_certify(folder):
+    """certify.json's fractions per axis, boxes.csv's columns and rows, the maps."""
+    c = json.load(open(os.path.join(folder, "certify.json")))
+    if set(c.get("axes", {})) != {"x", "y"}:
+        fail("certify.json: axes must be x and y")
+    states = {"x": ["pbar_x", "v_z_mps", "c_z_m", "omega_y_radps"],
+              "y": ["pbar_y", "v_z_mps", "c_z_m", "omega_y_radps", "pbar_x"]}
+    for ax, a in c["axes"].items():
+        for key in ("safe_fraction", "violating_fraction", "undecided_fraction", "epsilon", "boxes", "wall_time_s",
+                    "largest_nonsafe_region"):
+            if key not in a:
+                fail("certify.json: axes.%s lacks %s" % (ax, key))
+        total = a["safe_fraction"] + a["violating_fraction"] + a["undecided_fraction"]
+        if abs(total - 1) > 1e-9 or min(a["safe_fraction"], a["violating_fraction"], a["undecided_fraction"]) < 0:
+            fail("certify.json: the fractions of %s do not add up to 1: %s" % (ax, total))
+        if a["largest_nonsafe_region"]["boxes"] and "distance_from_equilibrium" not in a["largest_nonsafe_region"]:
+            fail("certify.json: the largest region of %s has no distance from the equilibrium" % ax)
+    with open(os.path.join(folder, "boxes.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+        header = rows and list(rows[0].keys())
+    want = ["axis", "status"] + [s + e for s in states["x"] + ["pbar_y"] for e in ("_lo", "_hi")]
+    if header != want:
+        fail("boxes.csv: header %s, expected %s" % (header, want))
+    for ax in ("x", "y"):
+        mine = [r for r in rows if r["axis"] == ax]
+        if len(mine) != c["axes"][ax]["boxes"]:
+            fail("boxes.csv: %d rows of axis %s, certify.json says %d" % (len(mine), ax, c["axes"][ax]["boxes"]))
+        for r in mine:
+            if r["status"] not in ("safe", "violating", "undecided"):
+                fail("boxes.csv: status %r" % r["status"])
+            for s in states[ax]:
+                if not float(r[s + "_lo"]) <= float(r[s + "_hi"]):
+                    fail("boxes.csv: empty range of %s" % s)
+            if abs(float(r["pbar_" + ax + "_lo"])) < c["axes"][ax]["epsilon"] and abs(float(r["pbar_" + ax + "_hi"])) < c["axes"][ax]["epsilon"]:
+                fail("boxes.csv: a box inside the excluded set")
+    if "certify_maps.png" not in c.get("plots", []) or os.path.getsize(os.path.join(folder, "certify_maps.png")) < 1000:
+        fail("certify.json lists no certify_maps.png, or it is tiny")
 
 
 def main(out):
@@ -49,7 +89,8 @@ def main(out):
             fail("missing trajectory " + r["csv"])
     if not os.path.exists(os.path.join(out, "particle", "particle_trajectories.png")):
         fail("missing particle_trajectories.png")
-    for folder in ("verify", "particle"):
+    check_certify(os.path.join(out, "certify"))
+    for folder in ("verify", "particle", "certify"):
         leftovers = [f for f in os.listdir(os.path.join(out, folder)) if ".tmp" in f]
         if leftovers:
             fail("temporary files left behind: %s" % leftovers)

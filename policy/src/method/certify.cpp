@@ -115,15 +115,16 @@ void Check(const Problem& p, const CertifyOptions& opt) {
     throw InputError("epsilon must be a finite number > 0 (the equilibrium's neighbourhood |x| < epsilon is "
                      "excluded), got " + FormatDouble(opt.epsilon));
   bool leaves_some = p.certify.equilibrium_states.empty();
-  std::string names;
+  std::string set, ranges;
   for (int i : p.certify.equilibrium_states) {
+    const std::string& s = p.state_names[static_cast<std::size_t>(i)];
     leaves_some = leaves_some || p.roi_lo(i) < -opt.epsilon || p.roi_hi(i) > opt.epsilon;
-    names += (names.empty() ? "" : ", ") + p.state_names[static_cast<std::size_t>(i)] + " in [" +
-             FormatDouble(p.roi_lo(i)) + ", " + FormatDouble(p.roi_hi(i)) + "]";
+    set += (set.empty() ? "|" : ", |") + s + "|";
+    ranges += (ranges.empty() ? "" : ", ") + s + " in [" + FormatDouble(p.roi_lo(i)) + ", " + FormatDouble(p.roi_hi(i)) + "]";
   }
   if (!leaves_some)
-    throw InputError("epsilon " + FormatDouble(opt.epsilon) + " is outside the RoI: the excluded set |x| < epsilon "
-                     "covers the whole RoI (" + names + ")");
+    throw InputError("epsilon " + FormatDouble(opt.epsilon) + " is outside the RoI: the excluded set " + set + " < " +
+                     FormatDouble(opt.epsilon) + " covers the whole RoI (" + ranges + ")");
   if (opt.max_depth < 0 || opt.max_depth > 200)
     throw InputError("max_depth must be in [0, 200], got " + std::to_string(opt.max_depth));
   if (!(opt.time_limit_s > 0)) throw InputError("time_limit must be > 0 s, got " + FormatDouble(opt.time_limit_s));
