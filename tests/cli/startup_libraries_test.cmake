@@ -3,7 +3,7 @@ cmake_minimum_required(VERSION 3.20)
 # package's _core module link neither LibTorch, Open MPI, Mesa nor OpenCV's DNN, image-file or
 # video modules, and the dynamic loader's own record (LD_DEBUG=files) shows which shared objects
 # a command loaded:
-#   --help, fly of an oracle scenario, verify: none of them;
+#   --help, fly of an oracle scenario, verify, certify: none of them;
 #   fly of an HSV-rendered scenario: the isim_gl module (Mesa) only;
 #   train: the isim_torch module and LibTorch; fly of a learned-detector scenario: isim_onnx and
 #   OpenCV's DNN module; snapshot: isim_media and imgcodecs (the positive controls: the check
@@ -51,7 +51,8 @@ file(MAKE_DIRECTORY ${WORK})
 loaded(help --help)
 loaded(oracle fly ${SOURCE}/scenarios/paper_balloon_15ms.yaml --out ${WORK}/oracle)
 loaded(verify verify ${SOURCE}/policy/networks/paper_ibvs.json --out ${WORK}/verify)
-foreach(case help oracle)
+loaded(certify certify ${SOURCE}/policy/networks/paper_ibvs.json --out ${WORK}/certify --max-depth 6 --no-plots)
+foreach(case help oracle certify)
   if(${case})
     list(APPEND failures "'${case}' loaded ${${case}}")
   endif()

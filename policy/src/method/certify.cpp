@@ -136,15 +136,13 @@ class Search {
   Search(const Problem& p, const PolicyBoundFactory& policy, const CertifyOptions& opt, CertifyResult* r)
       : p_(p), policy_(policy), opt_(opt), r_(*r), n_(p.state_dim()) {}
 
-  void Run() {
-    const auto t0 = Clock::now();
+  void Run(Clock::time_point t0) {
     deadline_ = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.time_limit_s));
     std::vector<int> wave = MakeRoots();
     while (!wave.empty()) {
       r_.depth_reached = std::max(r_.depth_reached, r_.nodes[static_cast<std::size_t>(wave[0])].depth);
       wave = Step(wave);
     }
-    r_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   }
 
  private:
@@ -322,8 +320,10 @@ CertifyResult Certify(const Problem& p, const PolicyBoundFactory& policy, const 
   r.roi_hi = p.roi_hi;
   r.equilibrium_states = p.certify.equilibrium_states;
   r.epsilon = opt.epsilon;
-  Search(p, policy, opt, &r).Run();
+  const auto t0 = Clock::now();
+  Search(p, policy, opt, &r).Run(t0);
   FindNonsafeRegions(&r);
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }
 

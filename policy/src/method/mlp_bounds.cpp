@@ -178,19 +178,23 @@ void MlpBounder::Backward(int l, Eigen::MatrixXd* A, Eigen::VectorXd* K) {
     // a < 0. The sum of a beta is a dot product; B = fl(a alpha) is off by at most u|B| (+
     // underflow), charged over |y| <= ymag.
     B_.resize(R, n);
-    s_.setZero(R);
-    sa_.setZero(R);
-    pen_.setZero(R);
-    for (Eigen::Index c = 0; c < n; ++c) {  // column by column: contiguous, vectorisable
-      const double al = L.a_lo(c), bl = L.b_lo(c), ah = L.a_hi(c), bh = L.b_hi(c), ym = L.ymag(c);
-      for (Eigen::Index r = 0; r < R; ++r) {
+    s_.resize(R);
+    sa_.resize(R);
+    pen_.resize(R);
+    for (Eigen::Index r = 0; r < R; ++r) {  // sums in registers
+      double s = 0, sa = 0, pen = 0;
+      for (Eigen::Index c = 0; c < n; ++c) {
         const double a = (*A)(r, c);
-        const double b = a * (a >= 0 ? al : ah), ab = a * (a >= 0 ? bl : bh);
+        const bool pos = a >= 0;
+        const double b = a * (pos ? L.a_lo(c) : L.a_hi(c)), ab = a * (pos ? L.b_lo(c) : L.b_hi(c));
         B_(r, c) = b;
-        s_(r) += ab;
-        sa_(r) += std::abs(ab);
-        pen_(r) += b != 0 ? (2 * kUnitRoundoff * std::abs(b) + 0x1p-1074) * ym : 0.0;
+        s += ab;
+        sa += std::abs(ab);
+        pen += b != 0 ? (2 * kUnitRoundoff * std::abs(b) + 0x1p-1074) * L.ymag(c) : 0.0;
       }
+      s_(r) = s;
+      sa_(r) = sa;
+      pen_(r) = pen;
     }
     for (Eigen::Index r = 0; r < R; ++r) {
       const double k = Down((*K)(r) + Down(s_(r) - DotError(sa_(r), nn)));
@@ -202,15 +206,17 @@ void MlpBounder::Backward(int l, Eigen::MatrixXd* A, Eigen::VectorXd* K) {
     const Eigen::VectorXd& zmag = j == 1 ? z0mag_ : layers_[static_cast<std::size_t>(j - 2)].zmag;
     Babs_ = B_.cwiseAbs();
     A->noalias() = B_ * W.weight;
-    E_.noalias() = Babs_ * L.abs_weight;
     s_.noalias() = B_ * W.bias;
     sa_.noalias() = Babs_ * L.abs_bias;
-    pen_.noalias() = E_ * zmag;
+    // The error of (B W)_rk is at most DotError of sum_c |B_rc| |W_ck|; charged over |z_k| <=
+    // zmag_k that sums to (2n+2) u sum_c |B_rc| (|W| zmag)_c + kTiny sum_k zmag_k: a product with
+    // a vector, not a second matrix product.
+    wz_.noalias() = L.abs_weight * zmag;
+    pen_.noalias() = Babs_ * wz_;
     const int m = static_cast<int>(A->cols());
     const double zsum = SumUpper(zmag.sum(), m);
     for (Eigen::Index r = 0; r < R; ++r) {
-      // sum_k DotError(E_rk) zmag_k = (2n+2) u (E zmag)_r + kTiny sum_k zmag_k, bounded above.
-      const double pen = Up(Up((2.0 * nn + 2.0) * kUnitRoundoff * SumUpper(pen_(r), m)) + kTiny * zsum);
+      const double pen = Up(Up((2.0 * nn + 2.0) * kUnitRoundoff * SumUpper(pen_(r), nn + m)) + kTiny * zsum);
       double k = Down((*K)(r) + Down(s_(r) - DotError(sa_(r), nn)));
       k = Down(k - pen);
       // Overflow (huge weights): the row says nothing, which is sound.

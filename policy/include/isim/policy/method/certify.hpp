@@ -41,11 +41,15 @@ const char* BoxStatusName(BoxStatus s);  // "safe", "violating", "undecided", "e
 
 enum class SplitRule { kScore, kWidest };
 
+// Defaults: the shipped network's certificate of both axes in about 30 s on two cores, limited by
+// the depth (so the same on every machine); the time limit is a stop for slow machines
+// (docs/method.md#certify, docs/performance.md).
 struct CertifyOptions {
-  // The equilibrium's neighbourhood |x_i| < epsilon is excluded (> 0; must leave part of the RoI).
+  // The equilibrium's neighbourhood |x_i| < epsilon is excluded (> 0; must leave part of the
+  // RoI). 1/640: one pixel of the paper's camera (f_oc = 640 px) in normalised image units.
   double epsilon = 1.0 / 640;
-  int max_depth = 24;         // bisections from a root box
-  double time_limit_s = 600;  // then the remaining boxes are undecided
+  int max_depth = 23;         // bisections from a root box
+  double time_limit_s = 120;  // per certification; then the remaining boxes are undecided
   int jobs = 2;               // worker threads; the result does not depend on it
   SplitRule split = SplitRule::kScore;
 };

@@ -95,8 +95,8 @@ class MlpBounder {
   std::vector<char> linear_;
   Eigen::VectorXd z0mag_, z0mid_, z0rad_;
   // Scratch.
-  Eigen::MatrixXd A_, B_, AB_, Babs_, E_;
-  Eigen::VectorXd K_, low_, ym_, ya_, yr_, s_, sa_, pen_;
+  Eigen::MatrixXd A_, B_, Babs_;
+  Eigen::VectorXd K_, low_, ym_, ya_, yr_, s_, sa_, pen_, wz_;
   std::vector<OutputBound> out_;
 };
 
