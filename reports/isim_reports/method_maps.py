@@ -95,26 +95,39 @@ def slice_title(entry):
         (", $\\bar p_x$=%g" % entry["pbar_other"]) if entry["axis"] == "y" else "")
 
 
-def plot_verify(folder, out_dir=None):
-    """Draws the maps of the verify output in `folder` into out_dir (default: folder)."""
-    out_dir = out_dir or folder
-    doc = results.read_json(os.path.join(folder, "verify.json"))
-    maps = doc.get("maps", [])
-    if not maps:
-        raise ValueError("verify.json lists no maps")
-    tables = {m["name"]: results.read_table(os.path.join(folder, m["csv"])) for m in maps}
-    # Every map: one row per axis, one column per slice.
+def map_grid(maps, draw, bottom, top, hspace):
+    """A figure of every map: one row per axis, one column per slice; draw(fig, ax, entry) draws
+    one panel."""
     rows = [[m for m in maps if m["axis"] == axis] for axis in ("x", "y")]
     rows = [r for r in rows if r]
     ncol = max(len(r) for r in rows)
     fig, axes = plt.subplots(len(rows), ncol, figsize=(5.0 * ncol, 4.1 * len(rows)), squeeze=False)
-    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.07, top=0.93, wspace=0.3, hspace=0.35)
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=bottom, top=top, wspace=0.3, hspace=hspace)
     for i, row in enumerate(rows):
         for j in range(ncol):
             if j < len(row):
-                draw_map(axes[i][j], tables[row[j]["name"]], row[j]["pbar"], slice_title(row[j]), fig)
+                draw(fig, axes[i][j], row[j])
             else:
                 axes[i][j].set_visible(False)
+    return fig
+
+
+def read_maps(folder, kind):
+    """FOLDER/<kind>.json and the maps it lists (ValueError when it lists none)."""
+    doc = results.read_json(os.path.join(folder, kind + ".json"))
+    maps = doc.get("maps", [])
+    if not maps:
+        raise ValueError("%s.json lists no maps" % kind)
+    return doc, maps
+
+
+def plot_verify(folder, out_dir=None):
+    """Draws the maps of the verify output in `folder` into out_dir (default: folder)."""
+    out_dir = out_dir or folder
+    doc, maps = read_maps(folder, "verify")
+    tables = {m["name"]: results.read_table(os.path.join(folder, m["csv"])) for m in maps}
+    fig = map_grid(maps, lambda f, ax, m: draw_map(ax, tables[m["name"]], m["pbar"], slice_title(m), f),
+                   bottom=0.07, top=0.93, hspace=0.35)
     fig.suptitle("D maps of the trained policy (CSV: map_<axis>_<n>.csv)", fontsize=10)
     results.save_figure(fig, os.path.join(out_dir, "verify_all_maps.png"))
     plt.close(fig)
@@ -216,23 +229,13 @@ def draw_certify_map(ax, rects, pbar_name, title, entry):
 def plot_certify(folder, out_dir=None):
     """Draws the certificate's maps in `folder` into out_dir (default: folder)."""
     out_dir = out_dir or folder
-    doc = results.read_json(os.path.join(folder, "certify.json"))
-    maps = doc.get("maps", [])
-    if not maps:
-        raise ValueError("certify.json lists no maps")
-    rows = [[m for m in maps if m["axis"] == axis] for axis in ("x", "y")]
-    rows = [r for r in rows if r]
-    ncol = max(len(r) for r in rows)
-    fig, axes = plt.subplots(len(rows), ncol, figsize=(5.0 * ncol, 4.1 * len(rows)), squeeze=False)
-    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.9, wspace=0.3, hspace=0.4)
-    for i, row in enumerate(rows):
-        for j in range(ncol):
-            if j >= len(row):
-                axes[i][j].set_visible(False)
-                continue
-            m = row[j]
-            rects = read_rectangles(os.path.join(folder, m["csv"]), m["pbar"])
-            draw_certify_map(axes[i][j], rects, m["pbar"], slice_title(m).replace(": D at", ": boxes at"), m)
+    doc, maps = read_maps(folder, "certify")
+
+    def panel(fig, ax, m):
+        rects = read_rectangles(os.path.join(folder, m["csv"]), m["pbar"])
+        draw_certify_map(ax, rects, m["pbar"], slice_title(m).replace(": D at", ": boxes at"), m)
+
+    fig = map_grid(maps, panel, bottom=0.08, top=0.9, hspace=0.4)
     parts = []
     for axis, a in sorted(doc.get("axes", {}).items()):
         parts.append("%s safe %.3f %%, violating %.3f %%, undecided %.3f %%" % (

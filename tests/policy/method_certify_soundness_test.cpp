@@ -90,8 +90,7 @@ PaperCertifyOptions Depth(int depth) {
 }
 
 // Grid and adversarial counterexamples against the certificate of one axis' network.
-GridCheck CheckNetwork(const PolicyFile& file, const PaperIbvsConfig& cfg, Axis axis, const MlpSpec& net,
-                       const CertifyResult& r) {
+GridCheck CheckNetwork(const PaperIbvsConfig& cfg, Axis axis, const MlpSpec& net, const CertifyResult& r) {
   const Problem p = MakePaperIbvsProblem(cfg.problem, axis);
   const StateGrid g = PaperFullGrid(cfg.problem, axis, cfg.verify.full_roi_resolution);
   const GridCheck c = CheckGrid(r, p, net, g);
@@ -102,7 +101,6 @@ GridCheck CheckNetwork(const PolicyFile& file, const PaperIbvsConfig& cfg, Axis 
   std::cout << AxisName(axis) << " network '" << net.name << "': " << c.violations << " grid violations of "
             << c.points << ", " << adv.size() << " adversarial; certified safe " << r.SafeFraction() << ", violating "
             << r.ViolatingFraction() << ", undecided " << r.UndecidedFraction() << "\n";
-  (void)file;
   return c;
 }
 
@@ -114,7 +112,7 @@ TEST_P(ShippedNetwork, AgreesWithVerify) {
   const PaperIbvsConfig cfg = ConfigFromPolicy(file);
   const CertifyResult r = CertifyPaperAxis(file, cfg, axis, Depth(16));
   const MlpSpec& net = file.Network(AxisName(axis));
-  const GridCheck c = CheckNetwork(file, cfg, axis, net, r);
+  const GridCheck c = CheckNetwork(cfg, axis, net, r);
   EXPECT_GT(c.violations, 0);
   // Exactly: a grid point in a violating box violates, one in no safe box may.
   EXPECT_LE(c.in_violating, c.violations);
@@ -131,26 +129,34 @@ TEST_P(ShippedNetwork, AgreesWithVerify) {
 INSTANTIATE_TEST_SUITE_P(CertifySoundness, ShippedNetwork, ::testing::Values(Axis::kX, Axis::kY),
                          [](const auto& info) { return std::string(AxisName(info.param)); });
 
+// The shipped policy file with its x network replaced by a bad one, and that network's
+// certificate at depth 14.
+struct BadNetwork {
+  explicit BadNetwork(MlpSpec (*make)(const MlpSpec&))
+      : file(LoadPolicyFile(kShippedPolicy)), cfg(ConfigFromPolicy(file)), net(make(file.Network("x"))) {
+    file.networks["x"] = net;
+    r = CertifyPaperAxis(file, cfg, Axis::kX, Depth(14));
+  }
+  GridCheck Check() const { return CheckNetwork(cfg, Axis::kX, net, r); }
+  PolicyFile file;
+  PaperIbvsConfig cfg;
+  MlpSpec net;
+  CertifyResult r;
+};
+
 TEST(CertifySoundness, LargeViolatingRegionIsProvenViolating) {
-  const PolicyFile file = LoadPolicyFile(kShippedPolicy);
-  const PaperIbvsConfig cfg = ConfigFromPolicy(file);
-  const MlpSpec net = LargeRegionNetwork(file.Network("x"));
-  PolicyFile bad = file;
-  bad.networks["x"] = net;
-  const CertifyResult r = CertifyPaperAxis(bad, cfg, Axis::kX, Depth(14));
-  const GridCheck c = CheckNetwork(bad, cfg, Axis::kX, net, r);
+  const BadNetwork b(LargeRegionNetwork);
+  const GridCheck c = b.Check();
   EXPECT_GT(c.violations, c.points / 20);
-  EXPECT_GT(r.ViolatingFraction(), 0.05);
+  EXPECT_GT(b.r.ViolatingFraction(), 0.05);
 }
 
 TEST(CertifySoundness, ThinSliverMissedByVerifyIsNeverSafe) {
-  const PolicyFile file = LoadPolicyFile(kShippedPolicy);
-  const PaperIbvsConfig cfg = ConfigFromPolicy(file);
-  const MlpSpec net = SliverNetwork(file.Network("x"));
-  PolicyFile bad = file;
-  bad.networks["x"] = net;
-  const CertifyResult r = CertifyPaperAxis(bad, cfg, Axis::kX, Depth(14));
-  CheckNetwork(bad, cfg, Axis::kX, net, r);
+  const BadNetwork b(SliverNetwork);
+  b.Check();
+  const PaperIbvsConfig& cfg = b.cfg;
+  const MlpSpec& net = b.net;
+  const CertifyResult& r = b.r;
   const Problem p = MakePaperIbvsProblem(cfg.problem, Axis::kX);
   // verify's grid has no point in the sliver: its violations are the shipped network's.
   const StateGrid g = PaperFullGrid(cfg.problem, Axis::kX, cfg.verify.full_roi_resolution);
@@ -172,15 +178,9 @@ TEST(CertifySoundness, ThinSliverMissedByVerifyIsNeverSafe) {
 }
 
 TEST(CertifySoundness, HugeWeightsStaySound) {
-  const PolicyFile file = LoadPolicyFile(kShippedPolicy);
-  const PaperIbvsConfig cfg = ConfigFromPolicy(file);
-  const MlpSpec net = HugeWeightNetwork(file.Network("x"));
-  PolicyFile bad = file;
-  bad.networks["x"] = net;
-  const CertifyResult r = CertifyPaperAxis(bad, cfg, Axis::kX, Depth(14));
-  const GridCheck c = CheckNetwork(bad, cfg, Axis::kX, net, r);
-  EXPECT_GT(c.violations, 0);
-  EXPECT_NEAR(r.SafeFraction() + r.ViolatingFraction() + r.UndecidedFraction(), 1.0, 1e-12);
+  const BadNetwork b(HugeWeightNetwork);
+  EXPECT_GT(b.Check().violations, 0);
+  EXPECT_NEAR(b.r.SafeFraction() + b.r.ViolatingFraction() + b.r.UndecidedFraction(), 1.0, 1e-12);
 }
 
 }  // namespace
