@@ -23,6 +23,12 @@ const char* BoxStatusName(BoxStatus s) {
   return "?";
 }
 
+double CertifyResult::Volume(int node) const {
+  double v = 1;
+  for (int d = 0; d < dim(); ++d) v *= (hi(node)[d] - lo(node)[d]) / (roi_hi(d) - roi_lo(d));
+  return v;
+}
+
 double CertifyResult::SafeFraction() const {
   const double t = safe_volume + violating_volume + undecided_volume;
   return t > 0 ? safe_volume / t : 0.0;
@@ -181,7 +187,7 @@ class Search {
       r_.roots.push_back(node);
       if (middle) {
         r_.nodes[static_cast<std::size_t>(node)].status = BoxStatus::kExcluded;
-        r_.excluded_volume += Volume(node);
+        r_.excluded_volume += r_.Volume(node);
       } else {
         todo.push_back(node);
       }
@@ -190,12 +196,6 @@ class Search {
       if (k == cuts.size()) break;
     }
     return todo;
-  }
-
-  double Volume(int node) const {
-    double v = 1;
-    for (int d = 0; d < n_; ++d) v *= (r_.hi(node)[d] - r_.lo(node)[d]) / (p_.roi_hi(d) - p_.roi_lo(d));
-    return v;
   }
 
   // Bounds one box and decides it; *dim is the state to split.
@@ -275,7 +275,7 @@ class Search {
         nd.status = decision[i] == kSafe ? BoxStatus::kSafe
                     : decision[i] == kViolating ? BoxStatus::kViolating : BoxStatus::kUndecided;
         ++r_.leaves;
-        const double v = Volume(node);
+        const double v = r_.Volume(node);
         (nd.status == BoxStatus::kSafe ? r_.safe_volume
          : nd.status == BoxStatus::kViolating ? r_.violating_volume : r_.undecided_volume) += v;
         continue;

@@ -109,8 +109,8 @@ class Regions {
   }
 
   void Add(int node, bool viol, double total, CertifyRegion* g) const {
-    double v = 1, near = 0, far = 0;
-    for (int d = 0; d < n_; ++d) v *= (r_.hi(node)[d] - r_.lo(node)[d]) / (r_.roi_hi(d) - r_.roi_lo(d));
+    const double v = r_.Volume(node);
+    double near = 0, far = 0;
     for (int i : r_.equilibrium_states) {
       const double lo = r_.lo(node)[i], hi = r_.hi(node)[i];
       near = std::max(near, lo > 0 ? lo : hi < 0 ? -hi : 0.0);

@@ -102,8 +102,8 @@ std::string MapCsv(const Problem& p, const CertifyResult& r, const PaperIbvsSlic
        << FormatDouble(q.y_lo) << "," << FormatDouble(q.y_hi) << "\n";
     area[static_cast<int>(q.status)] += (q.x_hi - q.x_lo) * (q.y_hi - q.y_lo);
   }
-  // Boxes on the slice's plane are cut twice (once per side): the fractions count each point once
-  // only when no leaf face lies on the slice, so they are what the map shows, not the certificate.
+  // A slice on a split plane (omega_y = 0 is one) cuts the leaves on both sides, and the area
+  // fractions count both: they describe the map, the certificate's are in the axis entry.
   const double total = area[0] + area[1] + area[2];
   (*entry)["rectangles"] = rects.size();
   (*entry)["safe_area_fraction"] = total > 0 ? area[0] / total : 0.0;

@@ -98,6 +98,8 @@ struct CertifyResult {
   int dim() const { return static_cast<int>(state_names.size()); }
   const double* lo(int node) const { return &boxes[static_cast<std::size_t>(2 * dim() * node)]; }
   const double* hi(int node) const { return lo(node) + dim(); }
+  // A node's volume as a fraction of the RoI's.
+  double Volume(int node) const;
   // The fractions of the certified volume (they add up to 1).
   double SafeFraction() const;
   double ViolatingFraction() const;

@@ -55,7 +55,6 @@ struct Interval {
   double Width() const { return hi - lo; }
   // Upper bound of |x| over the interval.
   double Mag() const { return std::max(std::abs(lo), std::abs(hi)); }
-  bool Contains(double x) const { return lo <= x && x <= hi; }
 };
 
 inline Interval operator-(const Interval& a) { return {-a.hi, -a.lo}; }
@@ -82,8 +81,6 @@ inline Interval operator/(const Interval& a, const Interval& b) {
 }
 
 inline Interval& operator+=(Interval& a, const Interval& b) { return a = a + b; }
-inline Interval& operator-=(Interval& a, const Interval& b) { return a = a - b; }
-inline Interval& operator*=(Interval& a, const Interval& b) { return a = a * b; }
 
 // x^2, tighter than x * x when x holds 0.
 inline Interval Sqr(const Interval& a) {
@@ -93,15 +90,7 @@ inline Interval Sqr(const Interval& a) {
   return {0.0, Up(std::max(l, h))};
 }
 
-// |x| over the interval.
-inline Interval Abs(const Interval& a) {
-  if (a.lo >= 0) return a;
-  if (a.hi <= 0) return -a;
-  return {0.0, a.Mag()};
-}
-
-// The smallest interval holding both; the common part (empty when lo > hi: check with IsEmpty).
-inline Interval Hull(const Interval& a, const Interval& b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
+// The common part of two intervals (empty when lo > hi: check with IsEmpty).
 inline Interval Intersect(const Interval& a, const Interval& b) { return {std::max(a.lo, b.lo), std::min(a.hi, b.hi)}; }
 inline bool IsEmpty(const Interval& a) { return !(a.lo <= a.hi); }
 
