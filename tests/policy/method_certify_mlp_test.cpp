@@ -85,6 +85,11 @@ TEST(CertifyBounds, NetworkBoundsEncloseAMillionEvaluations) {
   CheckEnclosure(file.Network("x"), lo, hi, 400, 1000, 21, &wx);
   CheckEnclosure(file.Network("y"), lo, hi, 300, 1000, 22, &wy);
   CheckEnclosure(testing::HugeWeightNetwork(file.Network("x")), lo, hi, 300, 1000, 23, &wh);
+  // Boxes reaching past the clamps of v_z and c_z (paper_nn clamps to the RoI): the clamped
+  // inputs' terms are bounded by their intervals.
+  Widths wc;
+  const Eigen::Vector3d wide_lo(-1.5, -5.0, -10.0), wide_hi(1.5, 25.0, 70.0);
+  CheckEnclosure(file.Network("x"), wide_lo, wide_hi, 100, 1000, 24, &wc);
   ASSERT_FALSE(HasFatalFailure());
   for (const auto& [name, w] : {std::pair<const char*, Widths>{"x", wx}, {"y", wy}, {"huge weights", wh}}) {
     const double gain = std::exp(w.log_gain / static_cast<double>(w.boxes));
