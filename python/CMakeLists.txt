@@ -11,8 +11,9 @@ pybind11_add_module(isim_python_core MODULE NO_EXTRAS
   src/module.cpp
   src/env_core.cpp
   src/vector_core.cpp
+  src/lyapunov_problem.cpp
   src/to_python.cpp)
-target_link_libraries(isim_python_core PRIVATE isim_campaign isim_flight)
+target_link_libraries(isim_python_core PRIVATE isim_campaign isim_flight isim_method)
 set(ISIM_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/interceptsim)
 set_target_properties(isim_python_core PROPERTIES
   OUTPUT_NAME _core

@@ -6,6 +6,7 @@ Gymnasium-style reinforcement-learning environments of the closed loop.
     result, trajectory = isim.fly("scenarios/paper_balloon_15ms.yaml", run=0)
     rows = isim.batch("scenarios/paper_balloon_15ms.yaml", runs=20)
     env = isim.InterceptEnv("scenarios/paper_balloon_15ms.yaml")
+    problem = isim.LyapunovProblem(isim.PolicyFile("policy/networks/paper_ibvs.json"), "x")
 
 Bad input raises interceptsim.InputError (a ValueError) with the CLI's message (file:line:key).
 """
@@ -14,7 +15,7 @@ import os
 import tempfile
 
 from . import _core
-from ._core import InputError, PolicyFile
+from ._core import InputError, LyapunovProblem, PolicyFile
 
 # The folder of the shipped scenarios, vehicles and networks (the source tree, or the installed
 # share/interceptsim): isim::DataDir() of the C++ side.
@@ -23,7 +24,7 @@ from .env import InterceptEnv, VectorInterceptEnv
 from .gym_compat import AutoresetMode
 from .spaces import Box, HAVE_GYMNASIUM
 
-__all__ = ["DATA_DIR", "InputError", "PolicyFile", "InterceptEnv", "VectorInterceptEnv", "Box", "AutoresetMode",
+__all__ = ["DATA_DIR", "InputError", "PolicyFile", "LyapunovProblem", "InterceptEnv", "VectorInterceptEnv", "Box", "AutoresetMode",
            "load_scenario", "validate_scenario", "resolve", "fly", "batch", "HAVE_GYMNASIUM"]
 
 

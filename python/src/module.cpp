@@ -18,6 +18,7 @@
 #include "isim/policy/method/policy_file.hpp"
 #include "isim/scenarios/campaign_spec.hpp"
 #include "isim/scenarios/scenario_file.hpp"
+#include "lyapunov_problem.hpp"
 #include "to_python.hpp"
 #include "vector_core.hpp"
 
@@ -173,6 +174,8 @@ PYBIND11_MODULE(_core, m) {
             return out;
           },
           py::arg("inputs"), "The case-study command (v_x, v_y) for rows (pbar_x, pbar_y, v_z, c_z), unclamped");
+
+  python::BindLyapunovProblem(m);
 
   // --- RL environments --------------------------------------------------------------------------
   py::class_<python::EnvCore>(m, "EnvCore")

@@ -9,5 +9,5 @@ if(NOT ISIM_PYTHON OR NOT ISIM_RL_TESTS)
 endif()
 isim_require_python_modules(tests/rl "torch;scipy;yaml;pytest"
                             "python3-torch;python3-scipy;python3-yaml;python3-pytest" ISIM_RL_TESTS)
-isim_add_pytests(rl NAMES actor export ppo native keep_start evaluate cli experiment LABELS "python;integration"
+isim_add_pytests(rl NAMES actor export ppo native keep_start lyapunov_constraint evaluate cli experiment LABELS "python;integration"
                  ENVIRONMENT "ISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "ISIM_CLI=$<TARGET_FILE:interceptsim>" "OMP_NUM_THREADS=1")

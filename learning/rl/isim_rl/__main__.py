@@ -42,6 +42,9 @@ CURVE_COLUMNS = ["env_steps", "update", "wall_s", "episodes", "train_return_mean
                  "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "std_mean",
                  "steps_per_s", "eval_success_rate", "eval_ci95_lo", "eval_ci95_hi", "eval_cep_m",
                  "eval_miss_mean_m", "eval_return_mean"]
+# With --lyapunov-constraint true, after those (isim_rl.lyapunov_constraint's stats per update).
+CONSTRAINT_COLUMNS = [f"{k}_{a}" for a in ("x", "y") for k in (
+    "constraint_g", "constraint_budget", "constraint_lambda", "constraint_counterexamples", "sampled_violation")]
 
 
 class UsageError(Exception):
@@ -96,6 +99,18 @@ OPTION_HELP = {
     "guard_tolerance": "how far below the best accepted success a guard check may fall",
     "init_std": "initial action std of the actor's Gaussian, m/s",
     "torch_threads": "PyTorch's intra-op threads while training",
+    "lyapunov_constraint": "constrain every update by the method's dataset condition D + eta W <= 0 over each "
+                           "axis' RoI, a Lagrange multiplier per axis (isim_rl.lyapunov_constraint)",
+    "constraint_budget": "the constraint's budget: this times the initial policy's mean shortfall (1/s)",
+    "constraint_states": "fixed uniform RoI states per axis on which the constraint is measured",
+    "constraint_batch": "of those states, how many each penalty step uses",
+    "constraint_counterexamples": "counterexamples per axis from each refresh (worst of a pool, then gradient ascent)",
+    "constraint_refresh_every": "updates between counterexample refreshes",
+    "constraint_ascent_steps": "projected sign-gradient ascent steps of each refresh",
+    "constraint_steps": "Adam steps on the Lagrangian penalty after each update's PPO epochs",
+    "constraint_dual_lr": "the multipliers' dual ascent step: lambda += this * (g / budget - 1)",
+    "constraint_lambda_init": "the multipliers' initial value",
+    "constraint_epsilon": "states with |pbar| below this are left out of the constraint (certify's excluded set)",
 }
 
 
@@ -124,6 +139,10 @@ def _config_options(parser):
             parser.add_argument(opt, choices=("normalized", "physical"), default=f.default,
                                 help="the environments' action space: normalized ([-1, 1] mapped to the "
                                      "physical limits) or physical (m/s); the same learning either way")
+        elif f.name == "constraint_problem":
+            parser.add_argument(opt, default=f.default, metavar="POLICY.json",
+                                help="with --lyapunov-constraint: the policy file whose problem section defines D, "
+                                     "W, eta and the RoI (default: --policy-file)")
         elif f.name == "update_threads":
             parser.add_argument(opt, type=int, choices=(1, 2), default=f.default,
                                 help="native backend: threads of the learning update, the same numbers on 1 or 2 "
@@ -260,6 +279,8 @@ def cmd_train(args):
     if args.steps < 1 or args.seed < 0 or args.eval_every < 0 or args.eval_episodes < 1:
         raise UsageError("--steps and --eval-episodes must be >= 1, --seed and --eval-every >= 0")
     cfg = config_from_args(args)
+    if cfg.lyapunov_constraint and cfg.constraint_problem is None:
+        cfg.constraint_problem = os.path.abspath(args.policy_file)
     try:
         cfg.validate()
     except ValueError as e:
@@ -286,11 +307,12 @@ def cmd_train(args):
         state = {"next_eval": args.eval_every, "last": None}
         evaluator = Evaluator(args.scenario, args.eval_episodes, args.eval_seed, threads=cfg.env_threads)
         curve = open(partial / "curve.csv", "w", newline="")
-        writer = csv.DictWriter(curve, fieldnames=CURVE_COLUMNS)
+        columns = CURVE_COLUMNS + (CONSTRAINT_COLUMNS if cfg.lyapunov_constraint else [])
+        writer = csv.DictWriter(curve, fieldnames=columns)
         writer.writeheader()
 
         def row(stats, ev):
-            r = {k: stats.get(k) for k in CURVE_COLUMNS}
+            r = {k: stats.get(k) for k in columns}
             if ev is not None:
                 for k in ("success_rate", "ci95_lo", "ci95_hi", "cep_m", "miss_mean_m", "return_mean"):
                     r["eval_" + k] = ev[k]

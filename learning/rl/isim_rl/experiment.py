@@ -15,12 +15,17 @@ network, and from the paper network with the Lyapunov reward term (rl.reward.lya
 together. `keep_start` trains with the trainer's defaults (no options: PPOConfig's, which are
 CURRENT with the guard on, `--guard-every 1`) and is the recommended arm (RECOMMENDED,
 summary.json's recommended_arm); `guard_critic_warmup` adds a 10-update critic warm-up to it.
-`lyapunov` and `keep_start` train with --seeds, the others with --ablation-seeds.
+`constrained` is keep_start with the Lyapunov constraint (--lyapunov-constraint true:
+isim_rl.lyapunov_constraint, the method's dataset condition over each axis' RoI kept by Lagrange
+multipliers). `lyapunov` and `keep_start` train with --seeds, the others with --ablation-seeds.
 
 Each training is `python3 -m isim_rl train` (its own process, --jobs at a time), evaluated on the
 same held-out campaign every --eval-every steps; then `interceptsim verify` runs on the initial
-network and on every fine-tuned one. Writes OUT/runs/<arm>_<seed>/ (curve.csv, actor.pt,
-policy.json, verify/), OUT/curves.png, OUT/table.md and OUT/summary.json. Run again on the same
+network and on every fine-tuned one, and `interceptsim certify` on the initial network and on those
+of CERTIFY_ARMS (lyapunov, lyapunov_penalised, keep_start, constrained): table.md's "before and
+after" section and the constrained arm against its goal (summary.json: certified,
+constrained_goal). Writes OUT/runs/<arm>_<seed>/ (curve.csv, actor.pt, policy.json, verify/,
+certify/), OUT/curves.png, OUT/table.md and OUT/summary.json. Run again on the same
 OUT, it keeps every training whose policy.json exists and starts the others over (train --force).
 --steps is rounded up to whole rollouts as train rounds it (summary.json: steps, steps_taken).
 
@@ -58,6 +63,7 @@ CURRENT = {"critic-warmup-updates": "0", "kl-init-coef": "0", "kl-init-anneal-st
 FIVE = {"critic-warmup-updates": "10", "kl-init-coef": "1", "kl-init-anneal-steps": "100000", "init-std": "0.2",
         "target-kl": "0.01", "lr-warmup-steps": "30000"}
 RECOMMENDED = "keep_start"
+CONSTRAINED = "constrained"  # the trainer's defaults with the Lyapunov constraint (isim_rl.lyapunov_constraint)
 # arm: (init, train options, seeds: "main" (--seeds) or "ablation" (--ablation-seeds)).
 ARMS = {
     "lyapunov": ("lyapunov", CURRENT, "main"),
@@ -71,7 +77,10 @@ ARMS = {
     "all_five": ("lyapunov", {**CURRENT, **FIVE}, "ablation"),
     "guard_critic_warmup": ("lyapunov", {"critic-warmup-updates": "10"}, "ablation"),
     RECOMMENDED: ("lyapunov", {}, "main"),
+    CONSTRAINED: ("lyapunov", {"lyapunov-constraint": "true"}, "ablation"),
 }
+# The arms whose every network `interceptsim certify` proves (and the initial network).
+CERTIFY_ARMS = ("lyapunov", PENALISED, RECOMMENDED, CONSTRAINED)
 
 
 def _train(args, arm, seed, out, scenario):
@@ -93,6 +102,17 @@ def _verify(cli, policy, out):
                    stdout=subprocess.DEVNULL)
     v = json.loads((out / "verify.json").read_text())["full_roi"]
     return {"x": v["x"]["violation_fraction"], "y": v["y"]["violation_fraction"]}
+
+
+def _certify(cli, policy, out, time_limit):
+    """certify's fractions per axis ({axis: {safe, violating, undecided}}); an existing certify.json
+    newer than the policy is kept."""
+    result = out / "certify.json"
+    if not (result.exists() and result.stat().st_mtime >= policy.stat().st_mtime):
+        subprocess.run([cli, "certify", str(policy), "--out", str(out), "--no-plots", "--jobs", "1",
+                        "--time-limit", str(time_limit)], check=True, stdout=subprocess.DEVNULL)
+    axes = json.loads(result.read_text())["axes"]
+    return {a: {k: axes[a][f"{k}_fraction"] for k in ("safe", "violating", "undecided")} for a in ("x", "y")}
 
 
 def _curve(path):
@@ -170,6 +190,9 @@ def _parser():
     ap.add_argument("--lyapunov-penalty", type=float, default=0.0,
                     help="> 0: the lyapunov_penalised arm, the Lyapunov start trained with rl.reward.lyapunov_penalty "
                          "set to this (per tick where D + eta W > 0); 0 leaves that arm out")
+    ap.add_argument("--certify-time-limit", type=float, default=120,
+                    help="interceptsim certify --time-limit (s per axis) for the initial network and those of the "
+                         "arms " + ", ".join(CERTIFY_ARMS))
     ap.add_argument("--cli", default=str(SOURCE / "build" / "bin" / "interceptsim"), help="interceptsim binary")
     ap.add_argument("--out", required=True, type=pathlib.Path,
                     help="output directory; trainings whose OUT/runs/<arm>_<seed>/policy.json exists are kept")
@@ -191,6 +214,54 @@ def _row(arm, seed, c, initial, floor, eval_episodes, v, policy):
             "final_cep_m": final["cep"], "best_success": max(r["success"] for r in c), "steps_taken": final["steps"],
             "violation_x": v["x"], "violation_y": v["y"],
             "guard_env_steps": training.get("guard_env_steps", 0), "guard_rejections": training.get("guard_rejections", 0)}
+
+
+def _goal(rows, verification, certified):
+    """The constrained arm against the issue's goal: held-out success >= 0.95 on every seed, certified
+    safe fraction >= the initial network's on both axes and sampled (verify's full-RoI) violation <= it."""
+    r = [x for x in rows if x["arm"] == CONSTRAINED]
+    if not r:
+        return None
+    names = [f"{CONSTRAINED}_{x['seed']}" for x in r]
+    return {"success_ge_0_95_every_seed": all(x["final_success"] >= 0.95 for x in r),
+            "safe_ge_initial_both_axes": all(certified[n][a]["safe"] >= certified["initial"][a]["safe"]
+                                             for n in names for a in ("x", "y")),
+            "violation_le_initial_both_axes": all(verification[n][a] <= verification["initial"][a]
+                                                  for n in names for a in ("x", "y"))}
+
+
+def _before_after(rows, arms, curves, verification, certified, eval_episodes):
+    """table.md's section: per certified arm, before (the initial network) and after (each seed):
+    held-out success with its Wilson interval, CEP, verify's sampled violation, certify's fractions."""
+    from .evaluate import wilson_interval
+    pct = lambda v: f"{100 * v:.3f} %"
+    start = next(c[0] for (arm, _), c in curves.items() if ARMS[arm][0] == "lyapunov")
+    lo, hi = wilson_interval(round(start["success"] * eval_episodes), eval_episodes)
+
+    def line(name, success, ci, cep, v, c):
+        return (f"| {name} | {success:.3f} ({ci[0]:.3f}–{ci[1]:.3f}) | {cep:.3f} | {100 * v['x']:.3f} / "
+                f"{100 * v['y']:.3f} % | {pct(c['x']['safe'])} / {pct(c['y']['safe'])} | "
+                f"{pct(c['x']['violating'])} / {pct(c['y']['violating'])} | "
+                f"{pct(c['x']['undecided'])} / {pct(c['y']['undecided'])} |")
+    out = ["", "Before and after, certified (`interceptsim certify`, its defaults) and sampled (`verify`'s full-RoI "
+           "grid): x / y per cell.", "",
+           "| network | held-out success (95 % CI) | CEP (m) | sampled violation | certified safe | "
+           "certified violating | undecided |", "|---|---|---|---|---|---|---|",
+           line("initial (paper network)", start["success"], (lo, hi), start["cep"], verification["initial"],
+                certified["initial"])]
+    for r in rows:
+        name = f"{r['arm']}_{r['seed']}"
+        if r["arm"] in CERTIFY_ARMS and name in certified:
+            out.append(line(f"{r['arm']}, seed {r['seed']}", r["final_success"], r["ci95"], r["final_cep_m"],
+                            verification[name], certified[name]))
+    goal = _goal(rows, verification, certified)
+    if goal is not None:
+        words = {"success_ge_0_95_every_seed": "held-out success ≥ 0.95 on every seed",
+                 "safe_ge_initial_both_axes": "certified safe fraction ≥ the initial network's on both axes",
+                 "violation_le_initial_both_axes": "sampled violation ≤ the initial network's on both axes"}
+        out += ["", f"The {CONSTRAINED} arm against the goal: " + "; ".join(
+            f"{words[k]}: {'met' if v else 'not met'}" for k, v in goal.items()) + "."]
+    return out
 
 
 def _describe(options):
@@ -258,6 +329,13 @@ def main(argv=None):
     verification = {"initial": _verify(args.cli, PAPER_POLICY, args.out / "verify_initial")}
     for arm, seed, out in jobs:
         verification[f"{arm}_{seed}"] = _verify(args.cli, out / "policy.json", out / "verify")
+    certified = {}
+    certify_jobs = [("initial", PAPER_POLICY, args.out / "certify_initial")] + [
+        (f"{arm}_{seed}", out / "policy.json", out / "certify") for arm, seed, out in jobs if arm in CERTIFY_ARMS]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = {name: pool.submit(_certify, args.cli, policy, out, args.certify_time_limit)
+                   for name, policy, out in certify_jobs}
+        certified = {name: f.result() for name, f in futures.items()}
     start = next(c[0] for (arm, _), c in curves.items() if ARMS[arm][0] == "lyapunov")
     initial = start["success"]
     band = wilson_interval(round(initial * args.eval_episodes), args.eval_episodes)
@@ -298,6 +376,7 @@ def main(argv=None):
         lines.append(f"| {arm} | {opts} | {len(a['seeds'])} | {a['seeds_below_initial_lower_bound']} | {worst} | "
                      f"{fmt(a['steps_stay_0_95_max'])} | {a['auc_mean']:.3f} | {a['final_success_mean']:.3f} | "
                      f"{a['guard_env_steps_mean']:,.0f} |")
+    lines += _before_after(rows, arms, curves, verification, certified, args.eval_episodes)
     rule = (f"Selection rule: of the arms from the Lyapunov start whose every evaluation stays at or above "
             f"{band[0]:.3f}, the one whose slowest seed stays at 0.95 earliest (then the higher mean AUC): "
             f"{best or 'none qualifies'}. The recommended arm (the trainer's defaults): {RECOMMENDED}.")
@@ -308,7 +387,8 @@ def main(argv=None):
          "steps_taken": taken, "seeds": args.seeds, "ablation_seeds": args.ablation_seeds,
          "eval_every": args.eval_every, "eval_episodes": args.eval_episodes, "initial_success": initial,
          "initial_ci95": list(band), "recommended_arm": RECOMMENDED, "best_arm_by_rule": best,
-         "arms": summaries, "verification": verification, "rows": rows}, indent=1) + "\n")
+         "arms": summaries, "verification": verification, "certified": certified,
+         "constrained_goal": _goal(rows, verification, certified), "rows": rows}, indent=1) + "\n")
     print("\n".join(lines))
     if best is not None and RECOMMENDED in arms and best != RECOMMENDED:
         print(f"isim_rl.experiment: note: by the selection rule the best arm is {best}, not {RECOMMENDED}",

@@ -58,7 +58,7 @@ from torch import nn
 
 import interceptsim
 
-from . import native
+from . import lyapunov_constraint, native
 
 SEED_STRIDE = 10_000  # environment reset seed = seed * SEED_STRIDE (+ environment index)
 
@@ -115,6 +115,22 @@ class PPOConfig:
     action_space: str = "normalized"  # the environments' action space: "normalized" ([-1, 1],
                                       # rl.action.normalized true) or "physical" (m/s); the
                                       # same learning either way (see the module's doc)
+    # The Lyapunov constraint (isim_rl.lyapunov_constraint): the method's dataset condition
+    # D + eta W <= 0 over each axis problem's RoI, kept by a Lagrange multiplier per axis.
+    lyapunov_constraint: bool = False  # on: penalty steps after every update's PPO epochs
+    constraint_problem: Optional[str] = None  # policy file whose problem section defines D, W,
+                                      # eta and the RoI (None: the shipped paper_ibvs.json)
+    constraint_budget: float = 1.0    # budget = this x the initial policy's mean shortfall
+    constraint_states: int = 16384    # fixed uniform RoI states per axis (the measure g)
+    constraint_batch: int = 4096      # of those, per penalty step
+    constraint_counterexamples: int = 512  # per axis, from each refresh
+    constraint_refresh_every: int = 5  # updates between counterexample refreshes
+    constraint_ascent_steps: int = 10  # projected sign-gradient steps of each refresh
+    constraint_steps: int = 40        # Adam steps on the penalty after each update (40: as many
+                                      # as the PPO epochs' minibatch steps at the defaults)
+    constraint_dual_lr: float = 1.0   # lambda += this * (g / budget - 1), then max(0, .)
+    constraint_lambda_init: float = 1.0  # the multipliers' start
+    constraint_epsilon: float = 1.0 / 640  # excluded set |pbar| < this (certify's default)
 
     def steps_taken(self):
         """total_steps rounded up to a whole number of updates (rollouts of num_envs x
@@ -154,6 +170,8 @@ class PPOConfig:
             raise ValueError(f"target_kl must be >= 0 (0: off), got {self.target_kl}")
         if self.action_space not in ("normalized", "physical"):
             raise ValueError(f"action_space must be normalized or physical, got {self.action_space!r}")
+        if self.lyapunov_constraint:
+            lyapunov_constraint.validate(self)
 
     def uses_native(self):
         return self.backend == "native" or (self.backend == "auto" and native.AVAILABLE)
@@ -447,6 +465,10 @@ def train(scenario, actor, config, critic=None, on_update=None):
     init_mean_of = native.mean_function(copy.deepcopy(actor))
     actor_updates = 0
     lr = cfg.actor_lr
+    constraint = None
+    if cfg.lyapunov_constraint:
+        problem = cfg.constraint_problem or interceptsim.DATA_DIR + "/policy/networks/paper_ibvs.json"
+        constraint = lyapunov_constraint.LyapunovConstraint(problem, actor, cfg)
     guard = _Guard(scenario, actor, cfg) if cfg.guard_every > 0 else None
 
     def values(o):
@@ -539,9 +561,15 @@ def train(scenario, actor, config, critic=None, on_update=None):
             if use_native:
                 native.load_actor(actor, learner.actor())
                 native.load_critic(critic, learner.critic())
+            if constraint is not None and train_actor:
+                means.update(constraint.step())
+                if use_native:
+                    learner.restore_actor(native.actor_dict(actor), reset_moments=False)
             if guard is not None and train_actor and actor_updates % cfg.guard_every == 0:
                 if not guard.check(actor):
                     guard.restore(actor)
+                    if constraint is not None:
+                        constraint.reset_optimizer()
                     if use_native:
                         learner.restore_actor(native.actor_dict(actor))
                     else:

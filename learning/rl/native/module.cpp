@@ -228,8 +228,9 @@ PYBIND11_MODULE(_native, m) {
            py::arg("minibatches"), py::arg("train_actor"), py::arg("init_mean") = py::none(),
            py::arg("init_log_std") = py::none(), py::arg("kl_coef") = 0.0)
       .def("set_actor_lr", &PpoLearner::set_actor_lr, py::arg("lr"))
-      .def("restore_actor", [](PpoLearner& l, const py::dict& actor) { l.RestoreActor(ActorOf(actor)); },
-           py::arg("actor"));
+      .def("restore_actor",
+           [](PpoLearner& l, const py::dict& actor, bool reset_moments) { l.RestoreActor(ActorOf(actor), reset_moments); },
+           py::arg("actor"), py::arg("reset_moments") = true);
   m.def("gaussian_kl", [](const Rows& mean, const Rows& log_std, const Rows& mean0, const Rows& log_std0) {
     return ArrayOf(GaussianKl(Columns(mean, 2, "mean"), Vector(log_std, 2, "log_std"), Columns(mean0, 2, "mean0"),
                               Vector(log_std0, 2, "log_std0")));

@@ -111,7 +111,7 @@ void PpoLearner::BuildSlots() {
   }
 }
 
-void PpoLearner::RestoreActor(const PaperActor& actor) {
+void PpoLearner::RestoreActor(const PaperActor& actor, bool reset_moments) {
   auto copy_net = [](const AxisNet& from, AxisNet* to) {
     if (from.mlp.layers.size() != to->mlp.layers.size())
       throw std::invalid_argument("PpoLearner::RestoreActor: a different architecture");
@@ -127,6 +127,7 @@ void PpoLearner::RestoreActor(const PaperActor& actor) {
   copy_net(actor.x, &actor_.x);
   copy_net(actor.y, &actor_.y);
   actor_.log_std = actor.log_std;
+  if (!reset_moments) return;
   for (AdamSlot& sl : slots_)
     if (sl.actor) {
       std::fill(sl.m.begin(), sl.m.end(), 0.0);

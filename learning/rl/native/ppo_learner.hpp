@@ -86,9 +86,11 @@ class PpoLearner {
                   const InitAnchor* anchor = nullptr);
   // The actor's Adam learning rate from the next step on (a schedule's warm-up).
   void set_actor_lr(double lr) { s_.actor_lr = lr; }
-  // Puts `actor`'s weights and log-std back (a rolled-back update: the same architecture) and
-  // starts the actor's Adam moments and step counts afresh; the critic is untouched.
-  void RestoreActor(const PaperActor& actor);
+  // Puts `actor`'s weights and log-std back (the same architecture): a rolled-back update, which
+  // starts the actor's Adam moments and step counts afresh (reset_moments), or weights changed
+  // outside the PPO step (the Lyapunov constraint's penalty steps), which keep them. The critic
+  // is untouched.
+  void RestoreActor(const PaperActor& actor, bool reset_moments = true);
 
   const PaperActor& actor() const { return actor_; }
   const Critic& critic() const { return critic_; }
