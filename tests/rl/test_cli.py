@@ -221,6 +221,8 @@ def check_defaults(entries, defaults, required):
             assert value is None and shown.group(1) == "min(their number of environments, CPUs)", text
         elif opt == "--update-threads":
             assert value is None and shown.group(1) == "2 with 2 CPUs or more", text
+        elif opt == "--constraint-problem":
+            assert value is None and shown.group(1) == "--policy-file", text
         else:
             assert shown.group(1) == str(value), (opt, text)
 

@@ -40,6 +40,7 @@ which the recommended arm should be.
 import argparse
 import concurrent.futures
 import csv
+import hashlib
 import json
 import math
 import os
@@ -104,13 +105,19 @@ def _verify(cli, policy, out):
     return {"x": v["x"]["violation_fraction"], "y": v["y"]["violation_fraction"]}
 
 
-def _certify(cli, policy, out, time_limit):
-    """certify's fractions per axis ({axis: {safe, violating, undecided}}); an existing certify.json
-    newer than the policy is kept."""
-    result = out / "certify.json"
-    if not (result.exists() and result.stat().st_mtime >= policy.stat().st_mtime):
+def _certify(cli, policy, out, time_limit, max_depth):
+    """certify's fractions per axis ({axis: {safe, violating, undecided}}). certify.json is kept with
+    the digest of the policy it certified and the settings (policy.sha256): an existing one of the
+    same policy and settings is reused; the boxes and map CSVs (tens of MB) are removed."""
+    result, digest_file = out / "certify.json", out / "policy.sha256"
+    digest = hashlib.sha256(policy.read_bytes() + f" {time_limit} {max_depth}".encode()).hexdigest()
+    if not (result.exists() and digest_file.exists() and digest_file.read_text().strip() == digest):
+        depth = ["--max-depth", str(max_depth)] if max_depth else []
         subprocess.run([cli, "certify", str(policy), "--out", str(out), "--no-plots", "--jobs", "1",
-                        "--time-limit", str(time_limit)], check=True, stdout=subprocess.DEVNULL)
+                        "--time-limit", str(time_limit), *depth], check=True, stdout=subprocess.DEVNULL)
+        for f in out.glob("*.csv"):
+            f.unlink()
+        digest_file.write_text(digest + "\n")
     axes = json.loads(result.read_text())["axes"]
     return {a: {k: axes[a][f"{k}_fraction"] for k in ("safe", "violating", "undecided")} for a in ("x", "y")}
 
@@ -193,6 +200,8 @@ def _parser():
     ap.add_argument("--certify-time-limit", type=float, default=120,
                     help="interceptsim certify --time-limit (s per axis) for the initial network and those of the "
                          "arms " + ", ".join(CERTIFY_ARMS))
+    ap.add_argument("--certify-max-depth", type=int, default=0,
+                    help="interceptsim certify --max-depth (0: certify's own default)")
     ap.add_argument("--cli", default=str(SOURCE / "build" / "bin" / "interceptsim"), help="interceptsim binary")
     ap.add_argument("--out", required=True, type=pathlib.Path,
                     help="output directory; trainings whose OUT/runs/<arm>_<seed>/policy.json exists are kept")
@@ -295,6 +304,8 @@ def main(argv=None):
     if (min(args.seeds + args.ablation_seeds) < 0 or args.steps < 1 or args.eval_every < 1
             or args.eval_episodes < 1):
         ap.error("--seeds and --ablation-seeds must be >= 0; --steps, --eval-every and --eval-episodes positive")
+    if args.certify_max_depth < 0 or not (args.certify_time_limit > 0 and math.isfinite(args.certify_time_limit)):
+        ap.error("--certify-max-depth must be >= 0 and --certify-time-limit a positive number")
     if args.lyapunov_penalty < 0 or not math.isfinite(args.lyapunov_penalty):
         ap.error("--lyapunov-penalty must be a finite number >= 0")
     arms = [a for a in ARMS if a in args.arms and (a != PENALISED or args.lyapunov_penalty > 0)]
@@ -333,7 +344,7 @@ def main(argv=None):
     certify_jobs = [("initial", PAPER_POLICY, args.out / "certify_initial")] + [
         (f"{arm}_{seed}", out / "policy.json", out / "certify") for arm, seed, out in jobs if arm in CERTIFY_ARMS]
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = {name: pool.submit(_certify, args.cli, policy, out, args.certify_time_limit)
+        futures = {name: pool.submit(_certify, args.cli, policy, out, args.certify_time_limit, args.certify_max_depth)
                    for name, policy, out in certify_jobs}
         certified = {name: f.result() for name, f in futures.items()}
     start = next(c[0] for (arm, _), c in curves.items() if ARMS[arm][0] == "lyapunov")
