@@ -4,8 +4,6 @@ shortfall through PyTorch against the C++ network evaluator, the Lagrangian's be
 multiplier rises while the constraint is violated and falls once it holds; the penalty steps
 lower the constraint), counterexamples inside the RoI and outside the excluded set, the native
 and PyTorch trainers agreeing with the constraint on, and the CLI's refusals."""
-import copy
-import dataclasses
 import subprocess
 import sys
 
@@ -93,38 +91,51 @@ def shifted_actor(shift):
 
 def test_multiplier_rises_while_violated_and_the_penalty_lowers_the_constraint():
     actor = actor_mod.from_policy_json(PAPER_POLICY)
-    c = lc.LyapunovConstraint(PAPER_POLICY, actor, config(constraint_steps=0, constraint_dual_lr=0.5))
+    c = lc.LyapunovConstraint(PAPER_POLICY, actor, config(constraint_dual_lr=0.5))
     # Make the constraint violated after the budget was set: shift the output.
     with torch.no_grad():
         actor.net_x.linears()[-1].bias += 0.5
         actor.net_y.linears()[-1].bias += 0.5
     g = c.measure()
     assert all(g[a] > c.axes[a].budget for a in lc.AXES)
-    stats = c.step()  # no penalty steps: pure dual ascent
+    terms = c.begin_update()
+    stats = c.end_update()  # the dual ascent step
     for a in lc.AXES:
         expect = max(0.0, 1.0 + 0.5 * (g[a] / c.axes[a].budget - 1))
         assert stats[f"constraint_lambda_{a}"] == pytest.approx(expect, rel=1e-12)
         assert stats[f"constraint_lambda_{a}"] > 1.0
-    # Penalty steps now: the constraint goes down on both axes.
-    c.cfg = dataclasses.replace(c.cfg, constraint_steps=20)
+    # The Lagrangian's term: lambda (1 here) * (mean shortfall of its batch + of the
+    # counterexamples) / budget, and descending it lowers the constraint on both axes.
+    for a in lc.AXES:
+        ax = c.axes[a]
+        n = c.cfg.constraint_batch
+        t = terms[a]
+        states = np.zeros((n, len(ax.lo)))
+        states[:, ax.inputs] = t["inputs"][:n]  # the network sees only these
+        u = ax.command(torch.from_numpy(states), *c.ranges).detach().numpy()
+        s = np.maximum(0, t["offset"][:n] + t["slope"][:n] * u)
+        assert np.all(t["weight"][:n] == pytest.approx(1.0 / (ax.budget * n)))
+        assert lc.penalty_loss(actor, {a: {k: v[:n] for k, v in t.items()}}).item() == pytest.approx(
+            s.mean() / ax.budget, rel=1e-12)
     before = c.measure()
-    c.step()
+    opt = torch.optim.Adam(actor.parameters(), lr=1e-3)
+    for _ in range(20):
+        opt.zero_grad()
+        lc.penalty_loss(actor, terms).backward()
+        opt.step()
     after = c.measure()
     assert all(after[a] < before[a] for a in lc.AXES), (before, after)
 
 
 def test_multiplier_falls_to_zero_once_the_constraint_holds():
     actor = actor_mod.from_policy_json(PAPER_POLICY)
-    c = lc.LyapunovConstraint(PAPER_POLICY, actor, config(constraint_budget=10.0, constraint_steps=0,
-                                                          constraint_dual_lr=0.5))
+    c = lc.LyapunovConstraint(PAPER_POLICY, actor, config(constraint_budget=10.0, constraint_dual_lr=0.5))
     lams = []
     for _ in range(3):
-        lams.append(c.step()["constraint_lambda_x"])
-    assert lams[0] < 1.0 and lams[-1] == 0.0  # g = budget / 10: -0.45 per step
-    before = [p.detach().clone() for p in actor.parameters()]
-    c.cfg = dataclasses.replace(c.cfg, constraint_steps=5)
-    c.step()  # lambda 0 on both axes: no penalty step moves the actor
-    assert all(torch.equal(p, q) for p, q in zip(before, actor.parameters()))
+        assert c.begin_update() is not None or lams[-1] == 0.0
+        lams.append(c.end_update()["constraint_lambda_x"])
+    assert lams[0] < 1.0 and lams[-1] == 0.0  # g = budget / 10: -0.45 per update
+    assert c.begin_update() is None  # lambda 0 on both axes: no term, PPO alone
 
 
 def test_counterexamples_are_in_the_roi_and_short():

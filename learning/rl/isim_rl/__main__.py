@@ -107,7 +107,6 @@ OPTION_HELP = {
     "constraint_counterexamples": "counterexamples per axis from each refresh (worst of a pool, then gradient ascent)",
     "constraint_refresh_every": "updates between counterexample refreshes",
     "constraint_ascent_steps": "projected sign-gradient ascent steps of each refresh",
-    "constraint_steps": "Adam steps on the Lagrangian penalty after each update's PPO epochs",
     "constraint_dual_lr": "the multipliers' dual ascent step: lambda += this * (g / budget - 1)",
     "constraint_lambda_init": "the multipliers' initial value",
     "constraint_epsilon": "states with |pbar| below this are left out of the constraint (certify's excluded set)",

@@ -22,9 +22,11 @@ the network's u(x) = pi(x) is differentiated by PyTorch):
   states of a fresh uniform pool with the largest shortfall, then moved uphill by a projected
   (sign-)gradient ascent of s (finite differences: the model's a, b, W from C++, the network by
   PyTorch) within the RoI and outside the excluded set; those still short are kept;
-- after each update's PPO epochs, `constraint_steps` Adam steps (learning rate actor_lr) on
-  sum_axis lambda_axis * (mean s over a batch of the fixed states + mean s over the
-  counterexamples) / budget_axis;
+- the Lagrangian: every minibatch step of the update minimises PPO's loss plus
+  sum_axis lambda_axis * (mean s over `constraint_batch` of the fixed states, drawn per update,
+  + mean s over the counterexamples) / budget_axis, in the same gradient (clipped together) and
+  the same Adam step, so that lambda trades the constraint against PPO's objective (the native
+  learner computes the term in C++, LyapunovPenalty; the PyTorch backend with penalty_loss);
 - a Lagrange multiplier per axis, adapted by dual ascent after every update:
   lambda <- max(0, lambda + constraint_dual_lr * (g / budget - 1)), starting at
   constraint_lambda_init: it grows while the constraint is violated and decays once it holds.
@@ -126,14 +128,40 @@ class AxisConstraint:
         self.counter = self._terms(keep) if len(keep) else None
         return len(keep)
 
-    def penalty(self, ranges, batch):
-        """lambda * (mean shortfall over a batch of the fixed states + over the counterexamples) / budget."""
-        idx = torch.from_numpy(self.rng.choice(len(self.fixed[0]), size=min(batch, len(self.fixed[0])), replace=False))
-        terms = tuple(t[idx] for t in self.fixed)
-        loss = self.shortfall(terms, *ranges).mean()
+    def penalty_terms(self, batch):
+        """This update's term of the Lagrangian as arrays: the network inputs (rows, 3: p̄, v_z, c_z,
+        unclamped), slope b/W, offset a/W + eta and weight per state, so that the term is
+        sum weight * max(0, offset + slope * u): lambda * (mean shortfall over `batch` fixed
+        states + mean over the counterexamples) / budget. None when lambda is 0."""
+        if self.lam <= 0:
+            return None
+        idx = self.rng.choice(len(self.fixed[0]), size=min(batch, len(self.fixed[0])), replace=False)
+        sets = [tuple(t.numpy()[idx] for t in self.fixed)]
         if self.counter is not None:
-            loss = loss + self.shortfall(self.counter, *ranges).mean()
-        return self.lam * loss / self.budget
+            sets.append(tuple(t.numpy() for t in self.counter))
+        parts = {"inputs": [], "slope": [], "offset": [], "weight": []}
+        for x, a, b, w in sets:
+            parts["inputs"].append(x[:, self.inputs])
+            parts["slope"].append(b / w)
+            parts["offset"].append(a / w + self.eta)
+            parts["weight"].append(np.full(len(x), self.lam / (self.budget * len(x))))
+        return {k: np.ascontiguousarray(np.concatenate(v)) for k, v in parts.items()}
+
+
+def penalty_loss(actor, terms):
+    """The Lagrangian's term (a torch scalar) of `terms` ({axis: penalty_terms(...)}) for the
+    PyTorch actor: what the native learner adds to each minibatch step's loss."""
+    loss = torch.zeros((), dtype=torch.float64)
+    for axis, net in (("x", actor.net_x), ("y", actor.net_y)):
+        t = terms.get(axis)
+        if t is None:
+            continue
+        z = torch.from_numpy(t["inputs"])
+        z = torch.stack([z[:, 0], z[:, 1].clamp(*actor.v_z_range), z[:, 2].clamp(*actor.c_z_range)], dim=-1)
+        u = net(z).squeeze(-1)
+        loss = loss + (torch.from_numpy(t["weight"]) *
+                       torch.relu(torch.from_numpy(t["offset"]) + torch.from_numpy(t["slope"]) * u)).sum()
+    return loss
 
 
 class LyapunovConstraint:
@@ -147,8 +175,6 @@ class LyapunovConstraint:
         self.ranges = (actor.v_z_range, actor.c_z_range)
         self.axes = {axis: AxisConstraint(interceptsim.LyapunovProblem(f, axis), net, rng, cfg)
                      for axis, net in zip(AXES, (actor.net_x, actor.net_y))}
-        params = list(actor.net_x.parameters()) + list(actor.net_y.parameters())
-        self.optimizer = torch.optim.Adam(params, lr=cfg.actor_lr, eps=1e-5)
         self.counterexamples = {a: 0 for a in AXES}
         g = self.measure()
         for axis, c in self.axes.items():
@@ -165,35 +191,29 @@ class LyapunovConstraint:
     def violations(self):
         return {axis: c.violation(c.fixed, *self.ranges) for axis, c in self.axes.items()}
 
-    def step(self):
-        """After an update's PPO epochs (the actor holds its weights): dual ascent, a counterexample
-        refresh when due, and the penalty steps. Returns the stats of this step."""
-        cfg = self.cfg
-        g = self.measure()
-        for axis, c in self.axes.items():
-            c.lam = max(0.0, c.lam + cfg.constraint_dual_lr * (g[axis] / c.budget - 1.0))
-        if self.updates % cfg.constraint_refresh_every == 0:
+    def begin_update(self):
+        """Before an update's PPO epochs: a counterexample refresh when due, and the update's term
+        of the Lagrangian ({axis: arrays}, the axes whose lambda is > 0; None if none)."""
+        if self.updates % self.cfg.constraint_refresh_every == 0:
             self.counterexamples = {axis: c.refresh(self.ranges) for axis, c in self.axes.items()}
         self.updates += 1
-        if any(c.lam > 0 for c in self.axes.values()):
-            for _ in range(cfg.constraint_steps):
-                loss = sum(c.penalty(self.ranges, cfg.constraint_batch) for c in self.axes.values() if c.lam > 0)
-                self.optimizer.zero_grad()
-                loss.backward()
-                self.optimizer.step()
-        after = self.measure()
+        terms = {axis: c.penalty_terms(self.cfg.constraint_batch) for axis, c in self.axes.items()}
+        terms = {a: t for a, t in terms.items() if t is not None}
+        return terms or None
+
+    def end_update(self):
+        """After the update (the actor holds its weights): the dual ascent step per axis,
+        lambda <- max(0, lambda + dual_lr (g / budget - 1)). Returns the stats."""
+        g = self.measure()
         stats = {}
         for axis, c in self.axes.items():
-            stats[f"constraint_g_{axis}"] = after[axis]
+            c.lam = max(0.0, c.lam + self.cfg.constraint_dual_lr * (g[axis] / c.budget - 1.0))
+            stats[f"constraint_g_{axis}"] = g[axis]
             stats[f"constraint_budget_{axis}"] = c.budget
             stats[f"constraint_lambda_{axis}"] = c.lam
             stats[f"constraint_counterexamples_{axis}"] = self.counterexamples[axis]
         stats.update({f"sampled_violation_{a}": v for a, v in self.violations().items()})
         return stats
-
-    def reset_optimizer(self):
-        """Forget the Adam moments (after the guard rolled the actor back)."""
-        self.optimizer.state.clear()
 
 
 def validate(cfg):
@@ -202,8 +222,8 @@ def validate(cfg):
     for name in ints:
         if getattr(cfg, name) < 1:
             raise ValueError(f"{name} must be >= 1, got {getattr(cfg, name)}")
-    if cfg.constraint_steps < 0 or cfg.constraint_ascent_steps < 0:
-        raise ValueError("constraint_steps and constraint_ascent_steps must be >= 0")
+    if cfg.constraint_ascent_steps < 0:
+        raise ValueError("constraint_ascent_steps must be >= 0")
     for name in ("constraint_budget", "constraint_dual_lr", "constraint_lambda_init"):
         v = getattr(cfg, name)
         if not (math.isfinite(v) and v >= 0):

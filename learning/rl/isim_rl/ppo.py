@@ -126,8 +126,6 @@ class PPOConfig:
     constraint_counterexamples: int = 512  # per axis, from each refresh
     constraint_refresh_every: int = 5  # updates between counterexample refreshes
     constraint_ascent_steps: int = 10  # projected sign-gradient steps of each refresh
-    constraint_steps: int = 40        # Adam steps on the penalty after each update (40: as many
-                                      # as the PPO epochs' minibatch steps at the defaults)
     constraint_dual_lr: float = 1.0   # lambda += this * (g / budget - 1), then max(0, .)
     constraint_lambda_init: float = 1.0  # the multipliers' start
     constraint_epsilon: float = 1.0 / 640  # excluded set |pbar| < this (certify's default)
@@ -374,9 +372,10 @@ class _Guard:
 
 
 def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_ret, perms, train_actor,
-                  init_mean=None, init_log_std=None, kl_coef=0.0):
+                  init_mean=None, init_log_std=None, kl_coef=0.0, penalty=None):
     """The PPO epochs with PyTorch's autograd and Adam (backend "torch"); the means of the stats.
-    init_mean (batch, 2), init_log_std, kl_coef: the KL penalty to the initial policy."""
+    init_mean (batch, 2), init_log_std, kl_coef: the KL penalty to the initial policy; penalty:
+    the Lyapunov constraint's term (lyapunov_constraint.penalty_loss's terms), added to the loss."""
     anchored = init_mean is not None and kl_coef > 0
     batch = f_obs.shape[0]
     mb_size = batch // cfg.minibatches
@@ -401,6 +400,9 @@ def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_
                 loss = loss + policy_loss - cfg.entropy_coef * entropy
                 if anchored:
                     loss = loss + kl_coef * kl_init
+            pen = lyapunov_constraint.penalty_loss(actor, penalty) if penalty is not None and train_actor else None
+            if pen is not None:
+                loss = loss + pen
             optimizer.zero_grad()
             loss.backward()
             nn.utils.clip_grad_norm_(list(actor.parameters()) + list(critic.parameters()), cfg.max_grad_norm)
@@ -412,6 +414,7 @@ def _torch_update(actor, critic, optimizer, cfg, f_obs, f_act, f_logp, f_adv, f_
                 sums["approx_kl"] += ((ratio - 1) - log_ratio).mean().item()
                 sums["clip_fraction"] += ((ratio - 1).abs() > cfg.clip_coef).double().mean().item()
                 sums["kl_init"] += kl_init.item() if anchored else 0.0
+                sums["constraint_penalty"] += pen.item() if pen is not None else 0.0
             count += 1
     return {k: v / count for k, v in sums.items()}
 
@@ -425,7 +428,11 @@ def train(scenario, actor, config, critic=None, on_update=None):
     part of wall_s: environment steps and the policy's actions), kl_init (the mean
     KL(pi || pi_init) over the update's minibatch steps; 0 without the penalty), kl_init_coef
     (its weight in this update), epochs (run; fewer than update_epochs when target_kl stopped
-    them), actor_lr (0 in a critic warm-up update), and after a guard check guard_success,
+    them), actor_lr (0 in a critic warm-up update), constraint_penalty (the Lyapunov constraint's
+    term of the loss, mean over the minibatch steps; 0 without it), with the constraint
+    constraint_g_<axis>, constraint_budget_<axis>, constraint_lambda_<axis>,
+    constraint_counterexamples_<axis> and sampled_violation_<axis> (isim_rl.lyapunov_constraint),
+    and after a guard check guard_success,
     guard_best, guard_accepted, guard_rejections, guard_env_steps; the actor and critic hold
     the update's weights then. Returns (actor, critic, list of those dicts).
 
@@ -539,19 +546,20 @@ def train(scenario, actor, config, critic=None, on_update=None):
                     optimizer.param_groups[0]["lr"] = lr
             # All epochs in one call, or (target_kl) one at a time, stopping after the first whose
             # mean approx_kl exceeds target_kl (the same numbers as one call until then).
+            penalty = constraint.begin_update() if constraint is not None and train_actor else None
             groups = [perms] if cfg.target_kl <= 0 or not train_actor else [[p] for p in perms]
             parts = []
             for group in groups:
                 if use_native:
                     m = learner.update(f_obs, f_act, f_logp, f_adv, f_ret, torch.stack(group).numpy(),
-                                       cfg.minibatches, train_actor, init_mean, init_log_std, kl_coef)
+                                       cfg.minibatches, train_actor, init_mean, init_log_std, kl_coef, penalty)
                     m.pop("count")
                 else:
                     m = _torch_update(actor, critic, optimizer, cfg, torch.from_numpy(f_obs), torch.from_numpy(f_act),
                                       torch.from_numpy(f_logp), torch.from_numpy(f_adv), torch.from_numpy(f_ret),
                                       group, train_actor,
                                       None if init_mean is None else torch.from_numpy(init_mean),
-                                      torch.from_numpy(init_log_std), kl_coef)
+                                      torch.from_numpy(init_log_std), kl_coef, penalty)
                 parts.append(m)
                 if cfg.target_kl > 0 and train_actor and m["approx_kl"] > cfg.target_kl:
                     break
@@ -562,14 +570,10 @@ def train(scenario, actor, config, critic=None, on_update=None):
                 native.load_actor(actor, learner.actor())
                 native.load_critic(critic, learner.critic())
             if constraint is not None and train_actor:
-                means.update(constraint.step())
-                if use_native:
-                    learner.restore_actor(native.actor_dict(actor), reset_moments=False)
+                means.update(constraint.end_update())
             if guard is not None and train_actor and actor_updates % cfg.guard_every == 0:
                 if not guard.check(actor):
                     guard.restore(actor)
-                    if constraint is not None:
-                        constraint.reset_optimizer()
                     if use_native:
                         learner.restore_actor(native.actor_dict(actor))
                     else:

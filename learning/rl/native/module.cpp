@@ -192,7 +192,8 @@ PYBIND11_MODULE(_native, m) {
       .def("update",
            [](PpoLearner& l, const Rows& obs, const Rows& act, const Rows& logp_old, const Rows& adv, const Rows& ret,
               const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& perms, int minibatches,
-              bool train_actor, const py::object& init_mean, const py::object& init_log_std, double kl_coef) {
+              bool train_actor, const py::object& init_mean, const py::object& init_log_std, double kl_coef,
+              const py::object& penalty) {
              const Eigen::MatrixXd o = Columns(obs, l.critic().obs_offset.size(), "obs");
              const Eigen::Index B = o.cols();
              const Eigen::MatrixXd a = Columns(act, 2, "act");
@@ -208,10 +209,25 @@ PYBIND11_MODULE(_native, m) {
                anchor.log_std = Vector(init_log_std.cast<Rows>(), 2, "init_log_std");
                anchor.coef = kl_coef;
              }
+             LyapunovPenalty pen;
+             if (!penalty.is_none()) {
+               const py::dict d = penalty.cast<py::dict>();
+               const char* axes[2] = {"x", "y"};
+               for (int i = 0; i < 2; ++i) {
+                 if (!d.contains(axes[i])) continue;
+                 const py::dict t = d[axes[i]].cast<py::dict>();
+                 pen.inputs[i] = Columns(t["inputs"].cast<Rows>(), 3, "penalty inputs");
+                 const Eigen::Index K = pen.inputs[i].cols();
+                 pen.slope[i] = Vector(t["slope"].cast<Rows>(), K, "penalty slope");
+                 pen.offset[i] = Vector(t["offset"].cast<Rows>(), K, "penalty offset");
+                 pen.weight[i] = Vector(t["weight"].cast<Rows>(), K, "penalty weight");
+               }
+             }
              PpoStats s;
              {
                py::gil_scoped_release release;
-               s = l.Update(o, a, lp, A, R, p, minibatches, train_actor, anchored ? &anchor : nullptr);
+               s = l.Update(o, a, lp, A, R, p, minibatches, train_actor, anchored ? &anchor : nullptr,
+                            penalty.is_none() ? nullptr : &pen);
              }
              py::dict d;
              const double n = s.count;
@@ -221,12 +237,13 @@ PYBIND11_MODULE(_native, m) {
              d["approx_kl"] = s.approx_kl / n;
              d["clip_fraction"] = s.clip_fraction / n;
              d["kl_init"] = s.kl_init / n;
+             d["constraint_penalty"] = s.constraint_penalty / n;
              d["count"] = s.count;
              return d;
            },
            py::arg("obs"), py::arg("act"), py::arg("logp_old"), py::arg("adv"), py::arg("ret"), py::arg("perms"),
            py::arg("minibatches"), py::arg("train_actor"), py::arg("init_mean") = py::none(),
-           py::arg("init_log_std") = py::none(), py::arg("kl_coef") = 0.0)
+           py::arg("init_log_std") = py::none(), py::arg("kl_coef") = 0.0, py::arg("penalty") = py::none())
       .def("set_actor_lr", &PpoLearner::set_actor_lr, py::arg("lr"))
       .def("restore_actor",
            [](PpoLearner& l, const py::dict& actor, bool reset_moments) { l.RestoreActor(ActorOf(actor), reset_moments); },

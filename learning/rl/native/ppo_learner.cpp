@@ -206,6 +206,30 @@ void PartGradients(const PaperActor& actor, const Critic& critic, const PpoSetti
   Backward(actor.y.mlp, py.acts, (d_mean.row(1) * actor.y.output_scale).eval(), &g->y);
 }
 
+// Adds the LyapunovPenalty's gradient to the axis networks' gradients; returns its value.
+double PenaltyGradients(const PaperActor& actor, const LyapunovPenalty& pen, Mlp* gx, Mlp* gy) {
+  double value = 0.0;
+  const AxisNet* nets[2] = {&actor.x, &actor.y};
+  Mlp* grads[2] = {gx, gy};
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Index K = pen.inputs[i].cols();
+    if (K == 0) continue;
+    Eigen::MatrixXd in = pen.inputs[i];
+    in.row(1) = in.row(1).cwiseMax(actor.v_z_lo).cwiseMin(actor.v_z_hi);
+    in.row(2) = in.row(2).cwiseMax(actor.c_z_lo).cwiseMin(actor.c_z_hi);
+    AxisPass pass;
+    const Eigen::RowVectorXd u = AxisForward(*nets[i], in, &pass);
+    Eigen::RowVectorXd d_u(K);
+    for (Eigen::Index j = 0; j < K; ++j) {
+      const double s = pen.offset[i](j) + pen.slope[i](j) * u(j);
+      value += s > 0 ? pen.weight[i](j) * s : 0.0;
+      d_u(j) = s > 0 ? pen.weight[i](j) * pen.slope[i](j) : 0.0;  // torch.relu's gradient: 0 at 0
+    }
+    Backward(nets[i]->mlp, pass.acts, (d_u * nets[i]->output_scale).eval(), grads[i]);
+  }
+  return value;
+}
+
 void AddInto(Mlp* to, const Mlp& from) {
   for (std::size_t l = 0; l < to->layers.size(); ++l) {
     to->layers[l].weight += from.layers[l].weight;
@@ -218,7 +242,7 @@ void AddInto(Mlp* to, const Mlp& from) {
 PpoStats PpoLearner::Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& act, const Eigen::VectorXd& logp_old,
                             const Eigen::VectorXd& adv, const Eigen::VectorXd& ret,
                             const std::vector<std::vector<std::int64_t>>& permutations, int minibatches,
-                            bool train_actor, const InitAnchor* anchor) {
+                            bool train_actor, const InitAnchor* anchor, const LyapunovPenalty* penalty) {
   if (anchor && (anchor->mean.rows() != 2 || anchor->mean.cols() != obs.cols()))
     throw std::invalid_argument("PpoLearner::Update: the anchor's mean is not 2 x batch");
   const Eigen::Index B = obs.cols();
@@ -274,6 +298,8 @@ PpoStats PpoLearner::Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& a
       AddInto(&g0.y, g1.y);
       AddInto(&g0.critic, g1.critic);
       g0.log_std += g1.log_std;
+      double penalty_value = 0.0;
+      if (penalty && train_actor) penalty_value = PenaltyGradients(actor_, *penalty, &g0.x, &g0.y);
       double entropy = 0.0;
       for (int i = 0; i < 2; ++i) entropy += 0.5 + 0.5 * std::log(2 * kPi) + std::log(std::exp(actor_.log_std(i)));
       if (train_actor)
@@ -324,6 +350,7 @@ PpoStats PpoLearner::Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& a
       st.approx_kl += (g0.kl + g1.kl) / n;
       st.clip_fraction += (g0.clipped + g1.clipped) / n;
       st.kl_init += (g0.kl_init + g1.kl_init) / n;
+      st.constraint_penalty += penalty_value;
       ++st.count;
     }
   }

@@ -54,6 +54,7 @@ struct PpoSettings {
 
 struct PpoStats {  // sums over the minibatch steps of one update
   double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0, kl_init = 0;
+  double constraint_penalty = 0;  // the LyapunovPenalty term's value
   int count = 0;
 };
 
@@ -64,6 +65,16 @@ struct InitAnchor {
   Eigen::MatrixXd mean;     // π₀'s mean at every observation of the batch (2 x batch)
   Eigen::Vector2d log_std;  // π₀'s log-std
   double coef = 0.0;
+};
+
+// The Lyapunov constraint's term of the Lagrangian (isim_rl.lyapunov_constraint), added to the
+// actor's loss of every minibatch step: per axis network i (0: x, 1: y) and constraint state j,
+// weight_j · max(0, offset_j + slope_j · u_j), u_j the network's output at the state's inputs
+// (p̄, v_z, c_z, physical, clamped as the actor clamps them). With offset = a/W + η and
+// slope = b/W (D = a + b u) that is the weighted shortfall max(0, D/W + η).
+struct LyapunovPenalty {
+  Eigen::MatrixXd inputs[2];                 // 3 x K_i
+  Eigen::VectorXd slope[2], offset[2], weight[2];  // K_i each
 };
 
 // KL(N(mean, σ) ‖ N(mean0, σ₀)) summed over the two components, per column.
@@ -80,16 +91,16 @@ class PpoLearner {
   // steps of (batch / minibatches) columns (the rest left out, as the Python trainer does).
   // train_actor false: only the value loss (the actor, its Adam state and step counts untouched).
   // anchor (optional): the KL penalty to the initial policy, added to the actor's loss.
+  // penalty (optional): the Lyapunov constraint's term, added to the actor's loss.
   PpoStats Update(const Eigen::MatrixXd& obs, const Eigen::MatrixXd& act, const Eigen::VectorXd& logp_old,
                   const Eigen::VectorXd& adv, const Eigen::VectorXd& ret,
                   const std::vector<std::vector<std::int64_t>>& permutations, int minibatches, bool train_actor,
-                  const InitAnchor* anchor = nullptr);
+                  const InitAnchor* anchor = nullptr, const LyapunovPenalty* penalty = nullptr);
   // The actor's Adam learning rate from the next step on (a schedule's warm-up).
   void set_actor_lr(double lr) { s_.actor_lr = lr; }
   // Puts `actor`'s weights and log-std back (the same architecture): a rolled-back update, which
   // starts the actor's Adam moments and step counts afresh (reset_moments), or weights changed
-  // outside the PPO step (the Lyapunov constraint's penalty steps), which keep them. The critic
-  // is untouched.
+  // outside the PPO step, which keep them. The critic is untouched.
   void RestoreActor(const PaperActor& actor, bool reset_moments = true);
 
   const PaperActor& actor() const { return actor_; }
