@@ -17,13 +17,16 @@ CURRENT with the guard on, `--guard-every 1`) and is the recommended arm (RECOMM
 summary.json's recommended_arm); `guard_critic_warmup` adds a 10-update critic warm-up to it.
 `constrained` is keep_start with the Lyapunov constraint (--lyapunov-constraint true:
 isim_rl.lyapunov_constraint, the method's dataset condition over each axis' RoI kept by Lagrange
-multipliers). `lyapunov` and `keep_start` train with --seeds, the others with --ablation-seeds.
+multipliers, budget 0.25 of the start's shortfall); `constrained_budget_1` and
+`constrained_budget_0_5` loosen its budget to 1 and 0.5 (the first ablation seed only: the
+trade-off as the constraint tightens). `lyapunov` and `keep_start` train with --seeds, the
+others with --ablation-seeds.
 
 Each training is `python3 -m isim_rl train` (its own process, --jobs at a time), evaluated on the
 same held-out campaign every --eval-every steps; then `interceptsim verify` runs on the initial
 network and on every fine-tuned one, and `interceptsim certify` on the initial network and on those
-of CERTIFY_ARMS (lyapunov, lyapunov_penalised, keep_start, constrained): table.md's "before and
-after" section and the constrained arm against its goal (summary.json: certified,
+of CERTIFY_ARMS (lyapunov, lyapunov_penalised, keep_start and the constrained ones): table.md's
+"before and after" section and the constrained arm against its goal (summary.json: certified,
 constrained_goal). Writes OUT/runs/<arm>_<seed>/ (curve.csv, actor.pt, policy.json, verify/,
 certify/), OUT/curves.png, OUT/table.md and OUT/summary.json. Run again on the same
 OUT, it keeps every training whose policy.json exists and starts the others over (train --force).
@@ -65,7 +68,8 @@ FIVE = {"critic-warmup-updates": "10", "kl-init-coef": "1", "kl-init-anneal-step
         "target-kl": "0.01", "lr-warmup-steps": "30000"}
 RECOMMENDED = "keep_start"
 CONSTRAINED = "constrained"  # the trainer's defaults with the Lyapunov constraint (isim_rl.lyapunov_constraint)
-# arm: (init, train options, seeds: "main" (--seeds) or "ablation" (--ablation-seeds)).
+# arm: (init, train options, seeds: "main" (--seeds), "ablation" (--ablation-seeds) or "sweep" (the
+# first of --ablation-seeds)).
 ARMS = {
     "lyapunov": ("lyapunov", CURRENT, "main"),
     "random": ("random", CURRENT, "ablation"),
@@ -79,9 +83,12 @@ ARMS = {
     "guard_critic_warmup": ("lyapunov", {"critic-warmup-updates": "10"}, "ablation"),
     RECOMMENDED: ("lyapunov", {}, "main"),
     CONSTRAINED: ("lyapunov", {"lyapunov-constraint": "true"}, "ablation"),
+    # The constraint loosened (budget 1: no worse than the start; 0.5), first ablation seed only.
+    "constrained_budget_1": ("lyapunov", {"lyapunov-constraint": "true", "constraint-budget": "1"}, "sweep"),
+    "constrained_budget_0_5": ("lyapunov", {"lyapunov-constraint": "true", "constraint-budget": "0.5"}, "sweep"),
 }
 # The arms whose every network `interceptsim certify` proves (and the initial network).
-CERTIFY_ARMS = ("lyapunov", PENALISED, RECOMMENDED, CONSTRAINED)
+CERTIFY_ARMS = ("lyapunov", PENALISED, RECOMMENDED, CONSTRAINED, "constrained_budget_1", "constrained_budget_0_5")
 
 
 def _train(args, arm, seed, out, scenario):
@@ -328,7 +335,8 @@ def main(argv=None):
         penalised = args.out / f"{args.scenario.stem}_lyapunov_penalty.yaml"
         penalised.write_text(text + f"\nrl:\n  reward: {{lyapunov_penalty: {args.lyapunov_penalty!r}}}\n")
         scenarios[PENALISED] = penalised
-    seeds = {arm: args.seeds if ARMS[arm][2] == "main" else args.ablation_seeds for arm in arms}
+    groups = {"main": args.seeds, "ablation": args.ablation_seeds, "sweep": args.ablation_seeds[:1]}
+    seeds = {arm: groups[ARMS[arm][2]] for arm in arms}
     jobs = [(arm, seed, runs / f"{arm}_{seed}") for arm in arms for seed in seeds[arm]]
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         for done in concurrent.futures.as_completed(

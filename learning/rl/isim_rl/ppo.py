@@ -120,7 +120,8 @@ class PPOConfig:
     lyapunov_constraint: bool = False  # on: penalty steps after every update's PPO epochs
     constraint_problem: Optional[str] = None  # policy file whose problem section defines D, W,
                                       # eta and the RoI (None: the shipped paper_ibvs.json)
-    constraint_budget: float = 1.0    # budget = this x the initial policy's mean shortfall
+    constraint_budget: float = 0.25   # budget = this x the initial policy's mean shortfall (the
+                                      # experiment's constrained arm; 1: no worse than the start)
     constraint_states: int = 16384    # fixed uniform RoI states per axis (the measure g)
     constraint_batch: int = 4096      # of those, per penalty step
     constraint_counterexamples: int = 512  # per axis, from each refresh
