@@ -35,10 +35,10 @@ OUT, it keeps every training whose policy.json exists and starts the others over
 Curve metrics (isim_rl.curve_metrics): the steps from which the held-out success stays at or
 above 0.95 and at or above the initial level, the worst success after the start (the dip) and
 its steps, the area under the success curve (its mean level), and the first touch of 0.95
-(labelled so: it may fall back). The selection rule the table states: an arm qualifies when no
-evaluation of any seed falls below the initial policy's lower Wilson bound; of those, the one
-whose slowest seed stays at 0.95 earliest (then the higher mean area) is the measured best,
-which the recommended arm should be.
+(labelled so: it may fall back). The selection rule the table states, over the arms of several
+seeds (not the one-seed budget sweep): an arm qualifies when no evaluation of any seed falls
+below the initial policy's lower Wilson bound; of those, the one whose slowest seed stays at 0.95
+earliest (then the higher mean area) is the measured best, which the recommended arm should be.
 """
 import argparse
 import concurrent.futures
@@ -360,7 +360,8 @@ def main(argv=None):
     band = wilson_interval(round(initial * args.eval_episodes), args.eval_episodes)
     rows = [_row(arm, seed, curves[(arm, seed)], initial, band[0], args.eval_episodes, verification[f"{arm}_{seed}"],
                  out / "policy.json") for arm, seed, out in jobs]
-    lyapunov_arms = [a for a in arms if ARMS[a][0] == "lyapunov"]
+    # The rule compares arms of several seeds: the one-seed budget sweep is left out of it.
+    lyapunov_arms = [a for a in arms if ARMS[a][0] == "lyapunov" and ARMS[a][2] != "sweep"]
     best = _best_arm(rows, lyapunov_arms, band[0])
     _plot(curves, arms, initial, band, args.out / "curves.png")
     fmt = lambda s: "never" if s is None else f"{s:,}"
@@ -396,7 +397,7 @@ def main(argv=None):
                      f"{fmt(a['steps_stay_0_95_max'])} | {a['auc_mean']:.3f} | {a['final_success_mean']:.3f} | "
                      f"{a['guard_env_steps_mean']:,.0f} |")
     lines += _before_after(rows, arms, curves, verification, certified, args.eval_episodes)
-    rule = (f"Selection rule: of the arms from the Lyapunov start whose every evaluation stays at or above "
+    rule = (f"Selection rule: of the arms from the Lyapunov start (of several seeds) whose every evaluation stays at or above "
             f"{band[0]:.3f}, the one whose slowest seed stays at 0.95 earliest (then the higher mean AUC): "
             f"{best or 'none qualifies'}. The recommended arm (the trainer's defaults): {RECOMMENDED}.")
     lines += ["", rule]
