@@ -24,6 +24,8 @@ add_library(isim_render
   src/detect/detection.cpp
   src/detect/hsv_detector.cpp
   src/detect/target_detector.cpp
+  src/detect/detect_regions.cpp
+  src/sensor/image_tracker.cpp
   src/sensor/oracle.cpp
   src/sensor/sensor.cpp
   src/effects/camera_effects.cpp

@@ -97,6 +97,7 @@ void CheckScenario(const Scenario& s) {
   try {
     render::ValidateDetectorConfig(s.sensor.detector);
     render::ValidateCameraEffectsConfig(s.sensor.effects, s.camera);
+    render::ValidateTrackerConfig(s.sensor.tracker);
     if (s.sensor.effects.any() && s.sensor.source != "render")
       throw FieldError("effects", "camera effects need sensor.source 'render'");
   } catch (const FieldError& e) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "isim/base/errors.hpp"
+#include "isim/render/detect_regions.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/sensor.hpp"
 #include "isim/render/target_detector.hpp"
@@ -64,6 +65,54 @@ TEST_P(ShippedOnnxDetector, FindsTheRenderedBalloonNearTheEllipseCentre) {
     EXPECT_LT((d.centre_px - truth.centre_px).norm(), 3.0) << "balloon at " << p_WT_W.transpose();
   }
   EXPECT_EQ(found, 3);
+}
+
+// Re-detection at native resolution: where the full-frame (letterboxed) path sees the balloon,
+// the window of the input size centred near it (as the tracker places it, here 25 px off) and
+// the tiled search find the same balloon: centres within 3 px of the full-frame one (the
+// full-frame path resolves the frame at 0.4 of its pixels, so 3 px there is ~1 input pixel),
+// box edges within 6 px, and both within 3 px of the exact ellipse centre.
+TEST_P(ShippedOnnxDetector, WindowAndTilesAgreeWithTheFullFrame) {
+  const CameraConfig cam;
+  std::unique_ptr<Renderer> renderer;
+  try {
+    renderer = CreateRenderer(RenderConfig{"osmesa"}, cam, SceneConfig{});
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "osmesa: " << e.what();
+  }
+  DetectorConfig c;
+  c.type = "onnx";
+  c.model = GetParam().path;
+  c.input_size = {GetParam().input_w_px, GetParam().input_h_px};
+  c.layout = GetParam().layout;
+  const std::unique_ptr<TargetDetector> detector = CreateDetector(c, "");
+  const Intrinsics K = IntrinsicsOf(cam);
+  const Eigen::Vector3d p_WB_W(0, 0, -10);
+  const std::vector<cv::Rect> tiles = TileGrid(K.width_px, K.height_px, c.input_size[0], c.input_size[1], 0.25);
+  int compared = 0;
+  for (const Eigen::Vector3d& p_WT_W : {Eigen::Vector3d(12, -2, -10.5), Eigen::Vector3d(20, 1, -11),
+                                        Eigen::Vector3d(30, 3, -11.5)}) {
+    SceneState state;
+    state.p_WT_W = p_WT_W;
+    state.target_radius_m = 0.3;
+    const CameraPose pose = StrapdownPose(cam, Eigen::Quaterniond::Identity(), p_WB_W);
+    const cv::Mat frame = renderer->Render(state, pose);
+    const SphereImage truth = ProjectSphere(K, pose, p_WT_W, state.target_radius_m);
+    const Detection full = detector->Detect(frame);
+    if (!full.detected) continue;
+    ++compared;
+    const cv::Rect window = WindowAround(truth.centre_px + Eigen::Vector2d(25, -15), c.input_size[0],
+                                         c.input_size[1], K.width_px, K.height_px);
+    const Detection win = DetectInWindow(detector.get(), frame, window);
+    const Detection tiled = DetectTiled(detector.get(), frame, tiles, c.nms_iou);
+    for (const auto& [name, d] : {std::pair<const char*, const Detection&>{"window", win}, {"tiles", tiled}}) {
+      ASSERT_TRUE(d.detected) << name << " at " << p_WT_W.transpose();
+      EXPECT_LT((d.centre_px - full.centre_px).norm(), 3.0) << name << " at " << p_WT_W.transpose();
+      EXPECT_LT((d.bbox_px - full.bbox_px).cwiseAbs().maxCoeff(), 6.0) << name << " at " << p_WT_W.transpose();
+      EXPECT_LT((d.centre_px - truth.centre_px).norm(), 3.0) << name << " at " << p_WT_W.transpose();
+    }
+  }
+  EXPECT_EQ(compared, 3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, ShippedOnnxDetector, ::testing::ValuesIn(ExistingModels()));

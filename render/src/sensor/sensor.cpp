@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "isim/base/errors.hpp"
+#include "isim/render/detect_regions.hpp"
 
 namespace isim::render {
 
@@ -42,6 +43,12 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const SensorConfig& senso
       throw FieldError("sensor.effects", "camera effects need sensor.source 'render'");
     effects_ = std::make_unique<EffectsCamera>(camera_, config_.effects);
   }
+  try {
+    ValidateTrackerConfig(config_.tracker);
+  } catch (const FieldError& e) {
+    throw FieldError("sensor." + e.key(), e.reason());
+  }
+  if (config_.tracker.enabled) tracker_ = std::make_unique<ImageTracker>(config_.tracker);
 }
 
 CameraSensor::~CameraSensor() = default;
@@ -96,12 +103,17 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
     } else {
       renderer_->RenderBgra(state, pose, &frame_);
     }
-    out.strapdown = detector_->Detect(frame_);
+    out.strapdown = DetectRendered();
     // A calibrated camera measures in the pinhole model.
     const DistortionConfig& distortion = config_.effects.distortion;
     if (effects_ && distortion.enabled() && distortion.undistort_detections)
       out.strapdown = UndistortDetection(K_, distortion, out.strapdown);
     if (config_.keep_frames) cv::cvtColor(frame_, last_frame_, cv::COLOR_BGRA2BGR);
+  }
+  if (tracker_) {
+    const TrackerFrame f = tracker_->Step(1.0 / camera_.rate_hz, {out.strapdown});
+    out.strapdown = f.detection;
+    out.coasted = f.coasted;
   }
   out.p_bar_s = PixelToNormalised(K_, out.strapdown.centre_px);
   // Ground truth in the gimbal frame at capture time.
@@ -117,6 +129,26 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
   }
   pending_.push_back(out);
   next_capture_time_s_ = sample.t_s + 1.0 / camera_.rate_hz;
+}
+
+// The detector on the rendered frame_: the whole frame without a tracker; with one, a window
+// around the track's prediction for this frame, or tiles when there is no track (as configured).
+Detection CameraSensor::DetectRendered() {
+  if (!tracker_) return detector_->Detect(frame_);
+  const TrackerSearchConfig& s = config_.tracker.search;
+  const int in_w = config_.detector.input_size.at(0), in_h = config_.detector.input_size.at(1);
+  if (tracker_->HasTrack() && s.crop) {
+    const int w = std::max(1, static_cast<int>(std::lround(in_w * s.crop_scale)));
+    const int h = std::max(1, static_cast<int>(std::lround(in_h * s.crop_scale)));
+    const cv::Rect window = WindowAround(tracker_->PredictedCentre(1.0 / camera_.rate_hz), w, h,
+                                         frame_.cols, frame_.rows);
+    return DetectInWindow(detector_.get(), frame_, window);
+  }
+  if (!tracker_->HasTrack() && s.acquire == "tiles")
+    return DetectTiled(detector_.get(), frame_,
+                       TileGrid(frame_.cols, frame_.rows, in_w, in_h, s.tile_overlap),
+                       config_.detector.nms_iou);
+  return detector_->Detect(frame_);
 }
 
 void CameraSensor::Finish(SensorOutput* out) const {

@@ -7,6 +7,10 @@
 //     while (sensor.NextCaptureTime() <= t + 1e-9)    // camera ticks
 //       sensor.Capture(world_sample_at(sensor.NextCaptureTime()), &rng);
 //     SensorOutput out = sensor.Latest(t);            // newest frame with available <= t
+// With sensor.tracker on (image_tracker.hpp), each capture's detection goes through the tracker
+// (frame time 1 / camera.rate_hz): the detector of a rendered frame looks in a window around
+// the track's prediction (search.crop) or, without a track, in tiles (search.acquire), see
+// detect_regions.hpp; what is reported is the tracker's output, coasted frames flagged.
 // Capture() renders (with sensor.effects, camera_effects.hpp, when any is on: the frame is then
 // exposed around the capture time; source "render" only) and detects at once (so the world state is the one at capture time);
 // the conversion into gimbal coordinates uses the attitude at capture + attitude_time_offset_s,
@@ -29,6 +33,7 @@
 #include "isim/render/detection.hpp"
 #include "isim/render/target_detector.hpp"
 #include "isim/render/gimbal.hpp"
+#include "isim/render/image_tracker.hpp"
 #include "isim/render/oracle.hpp"
 #include "isim/render/renderer.hpp"
 #include "isim/render/scene.hpp"
@@ -48,6 +53,7 @@ struct SensorConfig {
   DetectorConfig detector;
   RenderConfig render;
   CameraEffectsConfig effects;         // blur, rolling shutter, distortion, noise (all off)
+  TrackerConfig tracker;               // image-space tracker, re-detection windows (off)
   // Not part of the file: the folder a relative detector.model is resolved against (the
   // scenario's folder; see DetectorModelPath). Empty: the working folder, then DataDir().
   std::string base_dir;
@@ -62,6 +68,7 @@ struct SensorConfig {
     a->Visit("detector", &detector);
     a->Visit("render", &render);
     a->Visit("effects", &effects);
+    a->Visit("tracker", &tracker);
   }
 };
 
@@ -75,7 +82,10 @@ struct SensorOutput {
   double attitude_time_s = 0.0;   // time of the attitude used for the conversion, s
   Eigen::Quaterniond q_WB_used = Eigen::Quaterniond::Identity();
   CameraAngles strapdown_angles;  // φ_s, θ_s, ψ_s from q_WB_used and the mount
-  Detection strapdown;            // the raw detection, strapdown pixels
+  // The detection, strapdown pixels: the detector's (or oracle's) raw one, or with
+  // sensor.tracker on the confirmed track's associated one or, when coasted, its prediction.
+  Detection strapdown;
+  bool coasted = false;           // strapdown is the tracker's prediction (no detection this frame)
   Eigen::Vector2d p_bar_s = Eigen::Vector2d::Zero();  // normalised strapdown coordinates
   Eigen::Vector2d p_bar_g = Eigen::Vector2d::Zero();  // normalised GIMBAL coordinates (policy)
   Eigen::Vector2d p_g_px = Eigen::Vector2d::Zero();   // f_oc * p_bar_g, pixels from centre
@@ -115,6 +125,7 @@ class CameraSensor {
 
  private:
   Eigen::Quaterniond AttitudeAt(double t_s) const;
+  Detection DetectRendered();
   void Finish(SensorOutput* out) const;
 
   CameraConfig camera_;
@@ -124,6 +135,7 @@ class CameraSensor {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<TargetDetector> detector_;
   std::unique_ptr<EffectsCamera> effects_;  // null when every effect is off (the clean path)
+  std::unique_ptr<ImageTracker> tracker_;   // null when sensor.tracker is off
   cv::Mat frame_;  // BGRA, as the renderer reads it back
   cv::Mat last_frame_;
   std::deque<std::pair<double, Eigen::Quaterniond>> attitudes_;

@@ -1,0 +1,39 @@
+// Running a TargetDetector on part of a frame: a window (the tracker's re-detection around its
+// prediction, at the frame's native resolution when the window has the network's input size)
+// and a tiled search of the whole frame (windows of the input size, overlapping, merged by NMS).
+// Detections come back in full-frame STRAPDOWN pixels: a window's pixel (i, j) is the frame's
+// pixel (x0 + i, y0 + j), so continuous coordinates shift by (x0, y0).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "isim/render/detection.hpp"
+#include "isim/render/target_detector.hpp"
+
+namespace isim::render {
+
+// The w x h window (each at least 1 px, at most the frame) whose centre is nearest to
+// centre_px (continuous pixels) while lying inside a frame_w x frame_h frame.
+cv::Rect WindowAround(const Eigen::Vector2d& centre_px, int w, int h, int frame_w, int frame_h);
+
+// The windows of w x h covering the frame, adjacent ones overlapping by at least overlap
+// (0..0.9) of their size, the last row/column flush with the frame's edge; one window = the
+// frame when the frame is not larger than w x h.
+std::vector<cv::Rect> TileGrid(int frame_w, int frame_h, int w, int h, double overlap);
+
+// The detector's best detection in `window` of the frame, mapped back to frame pixels
+// (detected = false if none). The window must lie inside the frame (InvariantError otherwise).
+Detection DetectInWindow(TargetDetector* detector, const cv::Mat& frame, const cv::Rect& window);
+
+// Greedy NMS over detections (best confidence first, a box overlapping a kept one by IoU above
+// nms_iou dropped): the survivors, best first. Undetected entries are ignored.
+std::vector<Detection> SuppressDetections(std::vector<Detection> detections, double nms_iou);
+
+// Each tile's best detection (DetectInWindow), merged by SuppressDetections: the best survivor.
+Detection DetectTiled(TargetDetector* detector, const cv::Mat& frame,
+                      const std::vector<cv::Rect>& tiles, double nms_iou);
+
+}  // namespace isim::render

@@ -1,0 +1,88 @@
+#include "isim/render/detect_regions.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "isim/base/errors.hpp"
+
+namespace isim::render {
+
+namespace {
+
+double Iou(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  const double iw = std::min(a(2), b(2)) - std::max(a(0), b(0));
+  const double ih = std::min(a(3), b(3)) - std::max(a(1), b(1));
+  if (!(iw > 0.0 && ih > 0.0)) return 0.0;
+  const double inter = iw * ih;
+  const double area_a = (a(2) - a(0)) * (a(3) - a(1)), area_b = (b(2) - b(0)) * (b(3) - b(1));
+  return inter / (area_a + area_b - inter);
+}
+
+// Window origins along one axis: tiles of n px over a side of `side` px, overlap >= `overlap`.
+std::vector<int> Origins(int side, int n, double overlap) {
+  if (n >= side) return {0};
+  const int stride = std::max(1, static_cast<int>(std::floor(n * (1.0 - overlap))));
+  std::vector<int> o;
+  for (int x = 0; x + n < side; x += stride) o.push_back(x);
+  o.push_back(side - n);  // flush with the far edge
+  return o;
+}
+
+}  // namespace
+
+cv::Rect WindowAround(const Eigen::Vector2d& c, int w, int h, int frame_w, int frame_h) {
+  w = std::clamp(w, 1, frame_w);
+  h = std::clamp(h, 1, frame_h);
+  // Pixel i spans [i - 0.5, i + 0.5): a window from x0 has its centre at x0 + (w - 1) / 2.
+  auto origin = [](double centre, int n, int side) {
+    const double x0 = std::isfinite(centre) ? std::round(centre - 0.5 * (n - 1)) : 0.0;
+    return static_cast<int>(std::clamp(x0, 0.0, static_cast<double>(side - n)));
+  };
+  return {origin(c.x(), w, frame_w), origin(c.y(), h, frame_h), w, h};
+}
+
+std::vector<cv::Rect> TileGrid(int frame_w, int frame_h, int w, int h, double overlap) {
+  w = std::clamp(w, 1, frame_w);
+  h = std::clamp(h, 1, frame_h);
+  std::vector<cv::Rect> tiles;
+  for (int y : Origins(frame_h, h, overlap))
+    for (int x : Origins(frame_w, w, overlap)) tiles.emplace_back(x, y, w, h);
+  return tiles;
+}
+
+Detection DetectInWindow(TargetDetector* detector, const cv::Mat& frame, const cv::Rect& window) {
+  if ((window & cv::Rect(0, 0, frame.cols, frame.rows)) != window || window.empty())
+    throw InvariantError("DetectInWindow: the window must lie inside the frame");
+  // A copy: detectors may assume continuous images.
+  Detection d = detector->Detect(frame(window).clone());
+  if (!d.detected) return d;
+  const Eigen::Vector2d shift(window.x, window.y);
+  d.centre_px += shift;
+  d.bbox_px += Eigen::Vector4d(shift.x(), shift.y(), shift.x(), shift.y());
+  return d;
+}
+
+std::vector<Detection> SuppressDetections(std::vector<Detection> ds, double nms_iou) {
+  ds.erase(std::remove_if(ds.begin(), ds.end(), [](const Detection& d) { return !d.detected; }),
+           ds.end());
+  std::stable_sort(ds.begin(), ds.end(),
+                   [](const Detection& a, const Detection& b) { return a.confidence > b.confidence; });
+  std::vector<Detection> kept;
+  for (const Detection& d : ds) {
+    const bool overlaps = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
+      return Iou(k.bbox_px, d.bbox_px) > nms_iou;
+    });
+    if (!overlaps) kept.push_back(d);
+  }
+  return kept;
+}
+
+Detection DetectTiled(TargetDetector* detector, const cv::Mat& frame,
+                      const std::vector<cv::Rect>& tiles, double nms_iou) {
+  std::vector<Detection> found;
+  for (const cv::Rect& t : tiles) found.push_back(DetectInWindow(detector, frame, t));
+  const std::vector<Detection> kept = SuppressDetections(std::move(found), nms_iou);
+  return kept.empty() ? Detection{} : kept.front();
+}
+
+}  // namespace isim::render
