@@ -307,3 +307,51 @@ TEST(Cli, PolicyOptionFliesTheGivenPolicyFile) {
 }
 
 }  // namespace
+
+namespace {
+
+// Each sensor.tracker key with a bad value stops fly before the first run (whether the tracker is
+// enabled or not): exit 2, the scenario's file:line (the key's line) and the key named, nothing
+// written.
+TEST(Cli, BadTrackerKeysExitTwoNamingFileLineAndKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"enabled: maybe", "enabled"},
+      {"gate_chi2: -1", "gate_chi2"},
+      {"process_noise_px_s2: -5", "process_noise_px_s2"},
+      {"measurement_noise_px: 0", "measurement_noise_px"},
+      {"initial_speed_px_s: -1", "initial_speed_px_s"},
+      {"confirm_hits: 0", "confirm_hits"},
+      {"confirm_hits: 1.5", "confirm_hits"},
+      {"confirm_window: 1", "confirm_window"},  // below confirm_hits (2)
+      {"max_coast_frames: -1", "max_coast_frames"},
+      {"max_coast: 3", "max_coast"},            // unknown key
+      {"search: {crop: sometimes}", "search.crop"},
+      {"search: {crop_scale: 0}", "search.crop_scale"},
+      {"search: {acquire: everywhere}", "search.acquire"},
+      {"search: {tile_overlap: 0.95}", "search.tile_overlap"},
+  };
+  const std::string dir = FreshDir("tracker_keys");
+  fs::create_directories(dir);
+  const std::string scenario = dir + "/scenario.yaml";
+  for (const auto& [line, key] : cases) {
+    std::ofstream(scenario) << "name: tracker_keys\n"
+                            << "vehicle: vehicles/paper_quad.yaml\n"
+                            << "duration_s: 0.3\n"
+                            << "initial: {position_ned_m: [0, 0, -10]}\n"
+                            << "target: {present: true, position_ned_m: [30, 0, -10], radius_m: 0.3}\n"
+                            << "sensor:\n"
+                            << "  tracker:\n"
+                            << "    " << line << "\n"
+                            << "commands:\n"
+                            << "  - {t_s: 0, velocity_ned_mps: [1, 0, 0]}\n";
+    const std::string out = FreshDir(std::string("tracker_out_") + key);
+    const Outcome r = RunCli("fly " + scenario + " --out " + out);
+    EXPECT_EQ(r.code, 2) << line << ": " << r.output;
+    EXPECT_NE(r.output.find(scenario + ":8:"), std::string::npos) << line << ": " << r.output;
+    EXPECT_NE(r.output.find(std::string("key 'sensor.tracker.") + key + "'"), std::string::npos)
+        << line << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << line << ": output written despite bad input";
+  }
+}
+
+}  // namespace

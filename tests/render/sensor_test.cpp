@@ -256,3 +256,69 @@ TEST(CameraSensor, NoisyCapturesAreReproducibleFromTheRunGenerator) {
 
 }  // namespace
 }  // namespace isim::render
+
+namespace isim::render {
+namespace {
+
+// The tracker in the sensor (oracle source with dropouts; a target crossing the view at constant
+// velocity, the attitude fixed): a frame with a detection reports it unchanged, not coasted; a
+// dropped frame while the track lives reports the prediction, coasted, and once the track has
+// had 3 detections (a velocity) within 1 px of the target's true image position (it moves
+// ~3 px a frame); without the tracker the same frames report no detection.
+TEST(CameraSensor, TrackerCoastsThroughOracleDropouts) {
+  const CameraConfig cam;
+  const Intrinsics K = IntrinsicsOf(cam);
+  SensorConfig raw_cfg;
+  raw_cfg.oracle.dropout_probability = 0.3;
+  SensorConfig tracked_cfg = raw_cfg;
+  tracked_cfg.tracker.enabled = true;
+  tracked_cfg.tracker.confirm_hits = 1;
+  tracked_cfg.tracker.confirm_window = 1;
+  tracked_cfg.tracker.max_coast_frames = 50;
+  CameraSensor raw(cam, raw_cfg, SceneConfig{}), tracked(cam, tracked_cfg, SceneConfig{});
+  std::mt19937_64 rng_raw(3), rng_tracked(3);  // the tracker draws nothing: the same dropouts
+  const Eigen::Quaterniond q(RotationFromRpy(0.0, -0.1, 0.0));
+  int coasted = 0, coasted_with_velocity = 0, seen = 0;
+  for (int k = 0; k < 60; ++k) {
+    WorldSample s;
+    s.t_s = 0.1 * k;
+    s.p_WB_W = {0, 0, -10};
+    s.q_WB = q;
+    s.p_WT_W = {40.0, -6.0 + 0.2 * k, -10.0};
+    raw.Capture(s, &rng_raw);
+    tracked.Capture(s, &rng_tracked);
+    const SensorOutput r = raw.Latest(s.t_s), t = tracked.Latest(s.t_s);
+    if (r.strapdown.detected) {
+      ++seen;
+      EXPECT_FALSE(t.coasted) << k;
+      EXPECT_EQ(t.strapdown.centre_px, r.strapdown.centre_px) << k;
+    } else if (seen > 0) {
+      ++coasted;
+      ASSERT_TRUE(t.coasted) << k;
+      ASSERT_TRUE(t.detected) << k;
+      EXPECT_FALSE(r.detected) << k;
+      if (seen < 3) continue;
+      ++coasted_with_velocity;
+      const Eigen::Vector2d truth = ProjectPoint(K, StrapdownPose(cam, q, s.p_WB_W), s.p_WT_W).pixel_px;
+      EXPECT_LT((t.strapdown.centre_px - truth).norm(), 1.0) << k;
+    }
+  }
+  EXPECT_GT(coasted_with_velocity, 5);
+  EXPECT_GE(coasted, coasted_with_velocity);
+}
+
+TEST(CameraSensor, BadTrackerConfigNamesTheKey) {
+  SensorConfig cfg;
+  cfg.tracker.enabled = true;
+  cfg.tracker.confirm_hits = 3;
+  cfg.tracker.confirm_window = 2;
+  try {
+    CameraSensor sensor(CameraConfig{}, cfg, SceneConfig{});
+    FAIL() << "no error";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.key(), "sensor.tracker.confirm_window");
+  }
+}
+
+}  // namespace
+}  // namespace isim::render

@@ -23,8 +23,8 @@ void ValidateTrackerConfig(const TrackerConfig& c) {
   if (!(c.search.crop_scale > 0.0)) throw FieldError("tracker.search.crop_scale", "must be > 0");
   if (c.search.acquire != "full" && c.search.acquire != "tiles")
     throw FieldError("tracker.search.acquire", "expected 'full' or 'tiles', got '" + c.search.acquire + "'");
-  if (!(c.search.tile_overlap >= 0.0 && c.search.tile_overlap <= 0.9))
-    throw FieldError("tracker.search.tile_overlap", "must be in [0, 0.9]");
+  if (!(c.search.tile_overlap >= 0.0 && c.search.tile_overlap <= 0.75))
+    throw FieldError("tracker.search.tile_overlap", "must be in [0, 0.75]");
 }
 
 ImageTracker::ImageTracker(const TrackerConfig& config) : config_(config) {

@@ -38,23 +38,25 @@ struct TrackerSearchConfig {
   double crop_scale = 1.0;        // window / detector.input_size, > 0
   // Without a track: "full" (the whole frame, shrunk into the input as without a tracker) or
   // "tiles" (windows of detector.input_size at native resolution covering the frame, adjacent
-  // ones overlapping by tile_overlap of their size, results merged by NMS).
+  // ones overlapping by at least tile_overlap of their size, results merged by NMS).
   std::string acquire = "full";
-  double tile_overlap = 0.25;     // 0..0.9
+  double tile_overlap = 0.25;     // 0..0.75
 
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("crop", &crop);
     a->Visit("crop_scale", &crop_scale, Bounds::Closed(0.05, 16.0));
     a->VisitChoice("acquire", &acquire, {"full", "tiles"});
-    a->Visit("tile_overlap", &tile_overlap, Bounds::Closed(0.0, 0.9));
+    a->Visit("tile_overlap", &tile_overlap, Bounds::Closed(0.0, 0.75));
   }
 };
 
 struct TrackerConfig {
   bool enabled = false;                // off: the sensor reports each frame's raw detection
   double gate_chi2 = 9.21;             // association gate on d², chi-square with 2 dof
-  double process_noise_px_s2 = 300.0;  // σ_a, standard deviation of the image acceleration, px/s²
+  // σ_a, standard deviation of the image acceleration, px/s²: strapdown pixels move with the
+  // vehicle's attitude, and a manoeuvring quadrotor accelerates the image by ~10³ px/s².
+  double process_noise_px_s2 = 2000.0;
   double measurement_noise_px = 1.5;   // σ_m, standard deviation of a detected centre, px
   double initial_speed_px_s = 200.0;   // velocity standard deviation of a new track, px/s
   int confirm_hits = 2;                // N: associated detections needed ...
