@@ -16,7 +16,8 @@
 // a tentative track that can no longer reach confirm_hits is dropped.
 // Track loss: a confirmed track coasts through up to max_coast_frames consecutive misses (each
 // reported as coasted) and is dropped at the end of the max_coast_frames-th one (0: at the
-// first miss, which is then reported as not detected).
+// first miss, which is then reported as not detected). A frame that drops a track starts none;
+// the next frame's candidates may.
 #pragma once
 
 #include <string>
@@ -85,9 +86,10 @@ enum class TrackState { kNone, kTentative, kConfirmed };
 
 // What one frame gives.
 struct TrackerFrame {
-  // detected: a confirmed track exists after this frame; centre_px is then the associated
+  // detected: the track was confirmed in this frame (a frame coasted at its last allowed miss
+  // counts, though the track is dropped at its end); centre_px is then the associated
   // measurement, or the prediction when coasted (bbox moved with it, area and confidence those
-  // of the last associated detection).
+  // of the last associated detection). Before confirmation nothing is reported.
   Detection detection;
   bool coasted = false;      // detection is a prediction (no associated detection this frame)
   bool associated = false;   // one of the candidates was associated with the track
