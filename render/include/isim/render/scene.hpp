@@ -85,7 +85,7 @@ struct SkyConfig {
     a->VisitChoice("model", &model, {"gradient", "daylight"});
     a->Visit("turbidity", &turbidity, Bounds::Closed(1.7, 10.0));
     a->Visit("cloud_cover", &cloud_cover, Bounds::Closed(0.0, 1.0));
-    a->Visit("haze_per_m", &haze_per_m, Bounds::Closed(0.0, 0.1));
+    a->Visit("haze_per_m", &haze_per_m, Bounds::Closed(0.0, 1.0));
     a->Visit("zenith_rgb", &zenith_rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("horizon_rgb", &horizon_rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("fog_start_m", &fog_start_m, Bounds::Distance());
