@@ -204,6 +204,9 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
                               -std::sin(el));
   const Eigen::Vector3f horizon = gl::ToF(sky.horizon_rgb);
   auto loc = [this](unsigned prog, const char* name) { return gl_->GetUniformLocation(prog, name); };
+  // The mesh and balloon programs take the outdoor lighting uniforms only when built with the
+  // daylight sky or haze (the default scene's programs have none).
+  const bool outdoor_light = sky.model == "daylight" || sky.haze_per_m > 0.0;
 
   gl_->BindFramebuffer(GL_FRAMEBUFFER, ms_fbo_ != 0 ? ms_fbo_ : fbo_);
   gl_->Viewport(0, 0, K_.width_px, K_.height_px);
@@ -295,7 +298,8 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
                          float(d.perez[2][k]));
         gl_->Uniform3f(loc(p, "u_pscale"), float(d.scale(0)), float(d.scale(1)), float(d.scale(2)));
         gl_->Uniform3f(loc(p, "u_sun"), float(d.sun_W.x()), float(d.sun_W.y()), float(d.sun_W.z()));
-        // The sun's disc: 0.27 deg radius (a little larger than the true 0.267) with a soft rim.
+        // The sun's disc: solid to 0.25 deg from its centre (the true radius is 0.267 deg), a
+        // soft rim out to 0.32 deg.
         gl_->Uniform3f(loc(p, "u_disc"), float(std::cos(0.32 * M_PI / 180.0)),
                        float(std::cos(0.25 * M_PI / 180.0)), 0.f);
         const Eigen::Vector3d disc = d.sun_rgb / d.sun_rgb.maxCoeff();
@@ -358,7 +362,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
             fan(p, cuts[3], inf);
           continue;
         }
-        gl_->Uniform1f(loc(p, "u_grid_m"), float(g.grid_spacing_m));
+        if (daylight || sky.haze_per_m > 0.0) gl_->Uniform1f(loc(p, "u_grid_m"), float(g.grid_spacing_m));
         gl_->Uniform4f(loc(p, "u_g"), float(h), float(inv_grid / (K_.focal_px * h)),
                        float(0.5 * line_w), float(line_w));
         gl_->Uniform3f(loc(p, "u_ne"), float(ne_n - std::floor(ne_n)),
@@ -395,7 +399,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       gl_->Uniform1f(loc(prog_.mesh, "u_ambient"), static_cast<float>(sky.ambient));
       gl_->Uniform2f(loc(prog_.mesh, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
       gl_->Uniform3f(loc(prog_.mesh, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
-      SetOutdoorUniforms(prog_.mesh);
+      if (outdoor_light) SetOutdoorUniforms(prog_.mesh);
       const GLint l_scale = loc(prog_.mesh, "u_scale"), l_offset = loc(prog_.mesh, "u_offset"),
                   l_rgb = loc(prog_.mesh, "u_rgb");
       gl_->BindVertexArray(vao_mesh_);
@@ -448,9 +452,11 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
         gl_->Uniform1f(loc(p, "u_specular"), float(scene_.balloon.specular));
         gl_->Uniform2f(loc(p, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
         gl_->Uniform3f(loc(p, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
-        SetOutdoorUniforms(p);
-        const Eigen::Matrix3f R_WC = pose.R_WC.cast<float>();
-        gl_->UniformMatrix3fv(loc(p, "u_R_WC"), 1, GL_FALSE, R_WC.data());
+        if (outdoor_light) {
+          SetOutdoorUniforms(p);
+          const Eigen::Matrix3f R_WC = pose.R_WC.cast<float>();
+          gl_->UniformMatrix3fv(loc(p, "u_R_WC"), 1, GL_FALSE, R_WC.data());
+        }
         gl_->BindVertexArray(vao_empty_);
         gl_->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
       }
