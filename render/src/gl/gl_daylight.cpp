@@ -72,7 +72,9 @@ Eigen::Vector3d DaylightRgb(const DaylightSky& s, const Eigen::Vector3d& dir_W) 
   const double X = x / y * Y, Z = (1.0 - x - y) / y * Y;
   Eigen::Vector3d rgb(3.2406 * X - 1.5372 * Y - 0.4986 * Z, -0.9689 * X + 1.8758 * Y + 0.0415 * Z,
                       0.0557 * X - 0.2040 * Y + 1.0570 * Z);
-  return rgb.cwiseMax(0.0).cwiseMin(1.0);
+  rgb = rgb.cwiseMax(0.0).cwiseMin(1.0);
+  for (int i = 0; i < 3; ++i) rgb(i) = std::pow(rgb(i), 1.0 / 2.2);  // linear -> display
+  return rgb;
 }
 
 std::vector<Eigen::Vector3f> HorizonTable(const DaylightSky& s, int n) {

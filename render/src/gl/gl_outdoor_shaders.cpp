@@ -71,7 +71,7 @@ void main() {
 
 // Daylight sky: Preetham's model, F(θ, γ) = (1 + A e^(B / cos θ)) (1 + C e^(D γ) + E cos² γ) for
 // Y, x, y with the coefficients of gl_daylight.cpp; Y mapped to display as 1 - e^(-0.55 Y)
-// (Y relative to the zenith's), xyY -> XYZ -> linear sRGB. Below the horizon (the fully fogged
+// (Y relative to the zenith's), xyY -> XYZ -> linear sRGB -> display (gamma 1/2.2). Below the horizon (the fully fogged
 // far ground): the horizon colour. Clouds: the noise texture on a layer at u_cloud.x metres,
 // thresholded for the cover fraction, lit by the sun and sky, fading out towards the horizon.
 const char* const kDaylightSkyFs = R"(
@@ -102,8 +102,8 @@ void main() {
     vec3 v = u_pscale * (1.0 + u_pA * exp(u_pB / ct)) * (1.0 + u_pC * exp(u_pD * g) + u_pE * cg * cg);
     float Y = 1.0 - exp(-0.55 * v.x);
     vec3 xyz = vec3(v.y / v.z * Y, Y, (1.0 - v.y - v.z) / v.z * Y);
-    c = clamp(mat3(3.2406, -0.9689, 0.0557, -1.5372, 1.8758, -0.2040, -0.4986, 0.0415, 1.0570) * xyz,
-              0.0, 1.0);
+    c = pow(clamp(mat3(3.2406, -0.9689, 0.0557, -1.5372, 1.8758, -0.2040, -0.4986, 0.0415, 1.0570) * xyz,
+                  0.0, 1.0), vec3(1.0 / 2.2));
     float clear = 1.0;
 #ifdef ISIM_CLOUDS
     vec2 q = u_cam.xy + d.xy * (u_cloud.x / ct);
