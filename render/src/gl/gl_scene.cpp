@@ -1,6 +1,6 @@
 // The GL scene drawer: owns the framebuffer object, the programs (gl_shaders) and the mesh
-// buffer (gl_meshes), and draws a frame: sky and ground bands, distractors and markers, the
-// balloon, then the read-back.
+// buffer (gl_meshes), the outdoor textures (gl_noise, gl_daylight), and draws a frame: sky and
+// ground bands, distractors and markers, the balloon, the MSAA resolve if any, the read-back.
 #include "gl_scene.hpp"
 
 #include <cmath>

@@ -1,10 +1,10 @@
 #include "gl_shaders.hpp"
 
-#include "gl_outdoor_shaders.hpp"
-
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
+
+#include "gl_outdoor_shaders.hpp"
 
 namespace isim::render::gl {
 
