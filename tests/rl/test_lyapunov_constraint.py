@@ -185,8 +185,9 @@ def test_cli_refuses_bad_constraint_options(tmp_path):
             "--lyapunov-constraint", "true"]
     r = run_cli(*base, "--out", str(tmp_path / "a"), "--constraint-budget", "-1")
     assert r.returncode == 2 and "constraint_budget must be a finite number >= 0" in r.stderr
-    r = run_cli(*base, "--out", str(tmp_path / "b"), "--constraint-epsilon", "1.5")
-    assert r.returncode == 2 and "constraint_epsilon" in r.stderr
+    for eps in ("1.5", "0"):  # W = p̄² must stay > 0 on the constraint's states
+        r = run_cli(*base, "--out", str(tmp_path / "b"), "--constraint-epsilon", eps)
+        assert r.returncode == 2 and "constraint_epsilon must be in (0, 1)" in r.stderr, r.stderr
     missing = tmp_path / "missing.json"
     r = run_cli(*base, "--out", str(tmp_path / "c"), "--constraint-problem", str(missing))
     assert r.returncode == 2 and str(missing) in r.stderr, r.stderr

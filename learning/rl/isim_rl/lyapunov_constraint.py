@@ -228,5 +228,6 @@ def validate(cfg):
         v = getattr(cfg, name)
         if not (math.isfinite(v) and v >= 0):
             raise ValueError(f"{name} must be a finite number >= 0, got {v}")
-    if not (math.isfinite(cfg.constraint_epsilon) and 0 <= cfg.constraint_epsilon < 1):
-        raise ValueError(f"constraint_epsilon must be in [0, 1) (the RoI's p̄ is [-1, 1]), got {cfg.constraint_epsilon}")
+    if not (math.isfinite(cfg.constraint_epsilon) and 0 < cfg.constraint_epsilon < 1):
+        raise ValueError(f"constraint_epsilon must be in (0, 1): the shortfall divides by W = p̄², and the RoI's "
+                         f"p̄ is [-1, 1]; got {cfg.constraint_epsilon}")
