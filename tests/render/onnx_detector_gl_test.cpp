@@ -31,23 +31,30 @@ std::vector<ShippedModel> ExistingModels() {
   return found;
 }
 
-class ShippedOnnxDetector : public ::testing::TestWithParam<ShippedModel> {};
+// An OSMesa renderer of the default scene and the parameter's detector (skipped without OSMesa).
+class ShippedOnnxDetector : public ::testing::TestWithParam<ShippedModel> {
+ protected:
+  void SetUp() override {
+    try {
+      renderer = CreateRenderer(RenderConfig{"osmesa"}, cam, SceneConfig{});
+    } catch (const std::exception& e) {
+      GTEST_SKIP() << "osmesa: " << e.what();
+    }
+    config.type = "onnx";
+    config.model = GetParam().path;
+    config.input_size = {GetParam().input_w_px, GetParam().input_h_px};
+    config.layout = GetParam().layout;
+    detector = CreateDetector(config, "");
+  }
+
+  const CameraConfig cam;
+  std::unique_ptr<Renderer> renderer;
+  DetectorConfig config;
+  std::unique_ptr<TargetDetector> detector;
+};
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ShippedOnnxDetector);
 
 TEST_P(ShippedOnnxDetector, FindsTheRenderedBalloonNearTheEllipseCentre) {
-  const CameraConfig cam;
-  std::unique_ptr<Renderer> renderer;
-  try {
-    renderer = CreateRenderer(RenderConfig{"osmesa"}, cam, SceneConfig{});
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "osmesa: " << e.what();
-  }
-  DetectorConfig c;
-  c.type = "onnx";
-  c.model = GetParam().path;
-  c.input_size = {GetParam().input_w_px, GetParam().input_h_px};
-  c.layout = GetParam().layout;
-  const std::unique_ptr<TargetDetector> detector = CreateDetector(c, "");
   // Balloons from near to far, left to right of the optical axis.
   const Eigen::Vector3d p_WB_W(0, 0, -10);
   int found = 0;
@@ -73,19 +80,7 @@ TEST_P(ShippedOnnxDetector, FindsTheRenderedBalloonNearTheEllipseCentre) {
 // full-frame path resolves the frame at 0.4 of its pixels, so 3 px there is ~1 input pixel),
 // box edges within 6 px, and both within 3 px of the exact ellipse centre.
 TEST_P(ShippedOnnxDetector, WindowAndTilesAgreeWithTheFullFrame) {
-  const CameraConfig cam;
-  std::unique_ptr<Renderer> renderer;
-  try {
-    renderer = CreateRenderer(RenderConfig{"osmesa"}, cam, SceneConfig{});
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "osmesa: " << e.what();
-  }
-  DetectorConfig c;
-  c.type = "onnx";
-  c.model = GetParam().path;
-  c.input_size = {GetParam().input_w_px, GetParam().input_h_px};
-  c.layout = GetParam().layout;
-  const std::unique_ptr<TargetDetector> detector = CreateDetector(c, "");
+  const DetectorConfig& c = config;
   const Intrinsics K = IntrinsicsOf(cam);
   const Eigen::Vector3d p_WB_W(0, 0, -10);
   const std::vector<cv::Rect> tiles = TileGrid(K.width_px, K.height_px, c.input_size[0], c.input_size[1], 0.25);
