@@ -47,6 +47,18 @@ class ShippedOnnxDetector : public ::testing::TestWithParam<ShippedModel> {
     detector = CreateDetector(config, "");
   }
 
+  // The scene both tests render: a balloon of 0.3 m at `p_WT_W`, seen level from (0, 0, -10).
+  SceneState StateAt(const Eigen::Vector3d& p_WT_W) const {
+    SceneState state;
+    state.p_WT_W = p_WT_W;
+    state.target_radius_m = 0.3;
+    return state;
+  }
+  CameraPose Pose() const { return StrapdownPose(cam, Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, -10)); }
+
+  // Balloons from near to far, left to right of the optical axis.
+  const std::vector<Eigen::Vector3d> balloons = {Eigen::Vector3d(12, -2, -10.5), Eigen::Vector3d(20, 1, -11),
+                                                 Eigen::Vector3d(30, 3, -11.5)};
   const CameraConfig cam;
   std::unique_ptr<Renderer> renderer;
   DetectorConfig config;
@@ -55,15 +67,10 @@ class ShippedOnnxDetector : public ::testing::TestWithParam<ShippedModel> {
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ShippedOnnxDetector);
 
 TEST_P(ShippedOnnxDetector, FindsTheRenderedBalloonNearTheEllipseCentre) {
-  // Balloons from near to far, left to right of the optical axis.
-  const Eigen::Vector3d p_WB_W(0, 0, -10);
   int found = 0;
-  for (const Eigen::Vector3d& p_WT_W : {Eigen::Vector3d(12, -2, -10.5), Eigen::Vector3d(20, 1, -11),
-                                        Eigen::Vector3d(30, 3, -11.5)}) {
-    SceneState state;
-    state.p_WT_W = p_WT_W;
-    state.target_radius_m = 0.3;
-    const CameraPose pose = StrapdownPose(cam, Eigen::Quaterniond::Identity(), p_WB_W);
+  for (const Eigen::Vector3d& p_WT_W : balloons) {
+    const SceneState state = StateAt(p_WT_W);
+    const CameraPose pose = Pose();
     const Detection d = detector->Detect(renderer->Render(state, pose));
     const SphereImage truth = ProjectSphere(IntrinsicsOf(cam), pose, p_WT_W, state.target_radius_m);
     ASSERT_TRUE(truth.in_image);
@@ -82,15 +89,11 @@ TEST_P(ShippedOnnxDetector, FindsTheRenderedBalloonNearTheEllipseCentre) {
 TEST_P(ShippedOnnxDetector, WindowAndTilesAgreeWithTheFullFrame) {
   const DetectorConfig& c = config;
   const Intrinsics K = IntrinsicsOf(cam);
-  const Eigen::Vector3d p_WB_W(0, 0, -10);
   const std::vector<cv::Rect> tiles = TileGrid(K.width_px, K.height_px, c.input_size[0], c.input_size[1], 0.25);
   int compared = 0;
-  for (const Eigen::Vector3d& p_WT_W : {Eigen::Vector3d(12, -2, -10.5), Eigen::Vector3d(20, 1, -11),
-                                        Eigen::Vector3d(30, 3, -11.5)}) {
-    SceneState state;
-    state.p_WT_W = p_WT_W;
-    state.target_radius_m = 0.3;
-    const CameraPose pose = StrapdownPose(cam, Eigen::Quaterniond::Identity(), p_WB_W);
+  for (const Eigen::Vector3d& p_WT_W : balloons) {
+    const SceneState state = StateAt(p_WT_W);
+    const CameraPose pose = Pose();
     const cv::Mat frame = renderer->Render(state, pose);
     const SphereImage truth = ProjectSphere(K, pose, p_WT_W, state.target_radius_m);
     const Detection full = detector->Detect(frame);
