@@ -38,6 +38,7 @@ struct BenchOptions {
   bool no_render = false;
   int frames = 300;
   std::string ground_pattern = "field";
+  std::string render_scene;  // scenario file whose scene the rendering figures draw
 };
 
 struct Measure {
@@ -162,6 +163,9 @@ isim::cli::Registrar reg{
       app->add_option("--ground-pattern", o->ground_pattern, "scene.ground.pattern of the rendering figures")
           ->check(CLI::IsMember({"field", "plain"}))
           ->capture_default_str();
+      app->add_option("--render-scene", o->render_scene,
+                      "Scenario file whose scene: the rendering figures draw (instead of the default "
+                      "scene with --ground-pattern)");
       app->add_option("--frames", o->frames, "Timed frames per rendering figure")
           ->capture_default_str()
           ->check(CLI::Range(10, 100000));
@@ -234,6 +238,8 @@ isim::cli::Registrar reg{
           ro.frames = o->frames;
           ro.repeats = o->repeats;
           ro.ground_pattern = o->ground_pattern;
+          if (!o->render_scene.empty())
+            ro.scene = isim::scenarios::LoadScenario(o->render_scene).scene;
           const auto rb = isim::render::RunRenderBenchmark(ro);
           for (const auto& [key, value] : isim::render::BenchmarkFigures(rb)) j[key] = value;
           for (const auto& b : rb.backends) j["gl_renderer_" + b.backend] = b.description;

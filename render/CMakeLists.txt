@@ -62,6 +62,7 @@ if(TARGET PkgConfig::OSMESA OR TARGET PkgConfig::EGL)
   isim_add_runtime_module(isim_gl
     SOURCES src/gl/gl_module.cpp src/gl/gl_api.cpp src/gl/gl_meshes.cpp src/gl/gl_projection.cpp
             src/gl/gl_renderer.cpp src/gl/gl_scene.cpp src/gl/gl_shaders.cpp
+            src/gl/gl_outdoor_shaders.cpp src/gl/gl_daylight.cpp src/gl/gl_noise.cpp
     INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/src/gl LINK isim_render)
 endif()
 # Which back-ends this build has: compiled into the module, and known to isim_render

@@ -74,6 +74,7 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
       options.backends.empty() ? AvailableGlBackends() : options.backends;
   SceneConfig scene;
   scene.ground.pattern = options.ground_pattern;
+  if (options.scene) scene = *options.scene;
   ValidateSceneConfig(scene);
   const int n = std::max(1, options.frames);
   for (const std::string& name : backends) {

@@ -66,6 +66,39 @@ TEST(Cli, HostileScenariosStopEveryCommandNamingFileLineAndKey) {
   }
 }
 
+// Each outdoor scene key (docs/rendering.md) out of range, misspelt or inconsistent stops fly
+// before anything is written: exit 2, file:line:col and the key.
+TEST(Cli, BadOutdoorSceneKeysExitTwoNamingFileLineAndKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"msaa_samples: 16", ":5:17: key 'scene.msaa_samples': value 16 is out of range [1, 8]"},
+      {"msaa_samples: 3", ":5:17: key 'scene.msaa_samples': expected 1, 2, 4 or 8, got 3"},
+      {"ground: {pattern: hills}", ":5:21: key 'scene.ground.pattern': 'hills' is not one of: field, plain, terrain"},
+      {"ground: {terrain: {seed: -1}}", ":5:28: key 'scene.ground.terrain.seed'"},
+      {"ground: {terrain: {bump: 2}}", ":5:28: key 'scene.ground.terrain.bump': value 2 is out of range [0, 1]"},
+      {"ground: {terrain: {path_width_m: .nan}}", ":5:36: key 'scene.ground.terrain.path_width_m'"},
+      {"ground: {terrain: {soil_rgb: [0, 2, 0]}}", ":5:36: key 'scene.ground.terrain.soil_rgb[1]': value 2 is out of range [0, 1]"},
+      {"ground: {terrain: {seedd: 2}}", ":5:22: key 'scene.ground.terrain.seedd': unknown key (did you mean 'seed'?"},
+      {"sky: {model: preetham}", ":5:16: key 'scene.sky.model': 'preetham' is not one of: gradient, daylight"},
+      {"sky: {model: daylight, turbidity: 20}", ":5:37: key 'scene.sky.turbidity': value 20 is out of range [1.7, 10]"},
+      {"sky: {model: daylight, cloud_cover: 1.5}", ":5:39: key 'scene.sky.cloud_cover': value 1.5 is out of range [0, 1]"},
+      {"sky: {cloud_cover: 0.5}", ":5:22: key 'scene.sky.cloud_cover': clouds need sky.model daylight"},
+      {"sky: {haze_per_m: -1}", ":5:21: key 'scene.sky.haze_per_m': value -1 is out of range [0, 1]"},
+  };
+  const std::string dir = FreshDir("bad_outdoor_scene");
+  fs::create_directories(dir);
+  int i = 0;
+  for (const auto& [line, message] : cases) {
+    const std::string path = dir + "/scene" + std::to_string(i++) + ".yaml";
+    std::ofstream(path) << "name: t\nvehicle: vehicles/paper_quad.yaml\nduration_s: 0.1\nscene:\n  "
+                        << line << "\n";
+    const std::string out = dir + "/out";
+    const Outcome r = RunCli("fly " + path + " --out " + out);
+    EXPECT_EQ(r.code, 2) << line << ": " << r.output;
+    EXPECT_NE(r.output.find(path + message), std::string::npos) << line << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << line << ": output written despite bad input";
+  }
+}
+
 // An ONNX detector scenario in its own folder: `model` as written, the other keys as given.
 std::string OnnxScenario(const std::string& dir, const std::string& model, const std::string& size,
                          const std::string& layout, double duration_s = 0.5) {

@@ -46,7 +46,16 @@ DiffBox Difference(const cv::Mat& a, const cv::Mat& b) {
   return out;
 }
 
-TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabelled) {
+// The outdoor features of docs/rendering.md, all on (they change pixels, never geometry).
+void TurnOutdoorFeaturesOn(render::SceneConfig* scene) {
+  scene->ground.pattern = "terrain";
+  scene->sky.model = "daylight";
+  scene->sky.cloud_cover = 0.4;
+  scene->sky.haze_per_m = 0.003;
+  scene->msaa_samples = 4;
+}
+
+void CheckLabelsAgainstDrawnPixels(bool outdoor) {
   const std::vector<std::string> backends = render::AvailableGlBackends();
   if (backends.empty()) GTEST_SKIP() << "no GL back-end initialises here";
   scenarios::ScenarioFile file = scenarios::LoadScenarioFile(kScenario);
@@ -56,7 +65,8 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
   const render::Intrinsics K = render::IntrinsicsOf(file.scenario.camera);
   int compared = 0, sized = 0, hidden = 0, partly = 0;
   for (int i = 0; i < 120; ++i) {
-    const DatasetFrameSpec f = SampleDatasetFrame(file.scenario, file.campaign, 7, i, 120);
+    DatasetFrameSpec f = SampleDatasetFrame(file.scenario, file.campaign, 7, i, 120);
+    if (outdoor) TurnOutdoorFeaturesOn(&f.scene);
     const auto renderer = render::CreateRenderer(rc, file.scenario.camera, f.scene);
     const render::SceneState with = render::SceneStateOf(f.world);
     render::SceneState without = with;
@@ -100,6 +110,13 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
   EXPECT_GE(hidden, 2);
   EXPECT_GE(partly, 1);
 }
+
+TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabelled) {
+  CheckLabelsAgainstDrawnPixels(false);
+}
+
+// The same over terrain, daylight sky, clouds, haze and 4x MSAA.
+TEST(Dataset, LabelsMatchTheDrawnBalloonOnTheOutdoorScene) { CheckLabelsAgainstDrawnPixels(true); }
 
 // Relative luminance of an 8-bit sRGB grey level.
 double Luminance(int v) {

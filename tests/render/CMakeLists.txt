@@ -17,7 +17,7 @@ target_link_libraries(test_render PRIVATE isim_render isim_render_onnx GTest::gt
 target_compile_definitions(test_render PRIVATE ISIM_RENDER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(test_render PROPERTIES LABELS unit)
 
-add_executable(test_render_gl render_gl_test.cpp onnx_detector_gl_test.cpp)
+add_executable(test_render_gl render_gl_test.cpp onnx_detector_gl_test.cpp outdoor_scene_test.cpp)
 target_link_libraries(test_render_gl PRIVATE isim_render isim_render_onnx opencv_imgcodecs GTest::gtest_main)
 # The shipped detector model, render/models/balloon_detector.onnx, is looked for in the source tree.
 target_compile_definitions(test_render_gl PRIVATE ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -67,7 +67,18 @@ namespace isim::render::gl {
   X(void, BufferData, (GLenum, GLsizeiptr, const void*, GLenum))                              \
   X(void, VertexAttribPointer, (GLuint, GLint, GLenum, GLboolean, GLsizei, const void*))      \
   X(void, EnableVertexAttribArray, (GLuint))                                                  \
-  X(void, DrawArrays, (GLenum, GLint, GLsizei))
+  X(void, DrawArrays, (GLenum, GLint, GLsizei))                                              \
+  X(void, GetIntegerv, (GLenum, GLint*))                                                      \
+  X(void, RenderbufferStorageMultisample, (GLenum, GLsizei, GLenum, GLsizei, GLsizei))        \
+  X(void, BlitFramebuffer, (GLint, GLint, GLint, GLint, GLint, GLint, GLint, GLint, GLbitfield, GLenum)) \
+  X(void, GenTextures, (GLsizei, GLuint*))                                                    \
+  X(void, DeleteTextures, (GLsizei, const GLuint*))                                           \
+  X(void, BindTexture, (GLenum, GLuint))                                                      \
+  X(void, ActiveTexture, (GLenum))                                                            \
+  X(void, TexImage2D, (GLenum, GLint, GLint, GLsizei, GLsizei, GLint, GLenum, GLenum, const void*)) \
+  X(void, TexParameteri, (GLenum, GLenum, GLint))                                             \
+  X(void, GenerateMipmap, (GLenum))                                                           \
+  X(void, Uniform1i, (GLint, GLint))
 
 struct Api {
 #define ISIM_GL_DECLARE(ret, name, params) ret(APIENTRY* name) params = nullptr;

@@ -1,6 +1,6 @@
 // The GL scene drawer: owns the framebuffer object, the programs (gl_shaders) and the mesh
-// buffer (gl_meshes), and draws a frame: sky and ground bands, distractors and markers, the
-// balloon, then the read-back.
+// buffer (gl_meshes), the outdoor textures (gl_noise, gl_daylight), and draws a frame: sky and
+// ground bands, distractors and markers, the balloon, the MSAA resolve if any, the read-back.
 #include "gl_scene.hpp"
 
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "gl_noise.hpp"
 #include "gl_projection.hpp"
 
 namespace isim::render {
@@ -34,8 +35,25 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
     throw std::runtime_error("render: framebuffer incomplete (status " + std::to_string(status) +
                              ")");
 
+  if (scene_.msaa_samples > 1) CreateMultisampleFramebuffer();
+
+  // Lighting: the daylight sky's sun and sky light, or white light split by `ambient`.
+  const SkyConfig& sky = scene_.sky;
+  const double el = sky.sun_elevation_deg * M_PI / 180.0, az = sky.sun_azimuth_deg * M_PI / 180.0;
+  const Eigen::Vector3d sun_W(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              -std::sin(el));
+  if (sky.model == "daylight") {
+    daylight_ = gl::MakeDaylightSky(sky.turbidity, sun_W, sky.ambient);
+    sun_rgb_ = daylight_.sun_rgb.cast<float>();
+    ambient_rgb_ = daylight_.ambient_rgb.cast<float>();
+  } else {
+    sun_rgb_ = Eigen::Vector3f::Constant(float(1.0 - sky.ambient));
+    ambient_rgb_ = Eigen::Vector3f::Constant(float(sky.ambient));
+  }
+  CreateTextures();
+
   // Programs: sky, ground (near and fog band), distractor meshes, balloon.
-  prog_ = gl::BuildScenePrograms(gl_, scene_.ground);
+  prog_ = gl::BuildScenePrograms(gl_, scene_);
 
   // Static meshes, one object per distractor part.
   gl::SceneMeshes meshes = gl::BuildSceneMeshes(scene_.distractors);
@@ -75,6 +93,86 @@ GlSceneDrawer::~GlSceneDrawer() {
   gl_->DeleteRenderbuffers(1, &colour_rb_);
   gl_->DeleteRenderbuffers(1, &depth_rb_);
   gl_->DeleteFramebuffers(1, &fbo_);
+  if (ms_fbo_ != 0) {
+    gl_->DeleteRenderbuffers(1, &ms_colour_rb_);
+    gl_->DeleteRenderbuffers(1, &ms_depth_rb_);
+    gl_->DeleteFramebuffers(1, &ms_fbo_);
+  }
+  if (noise_tex_ != 0) gl_->DeleteTextures(1, &noise_tex_);
+  if (horizon_tex_ != 0) gl_->DeleteTextures(1, &horizon_tex_);
+}
+
+void GlSceneDrawer::CreateMultisampleFramebuffer() {
+  GLint max_samples = 0;
+  gl_->GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (scene_.msaa_samples > max_samples)
+    throw std::runtime_error("render: scene.msaa_samples " + std::to_string(scene_.msaa_samples) +
+                             " is more than this OpenGL's GL_MAX_SAMPLES (" +
+                             std::to_string(max_samples) + ")");
+  gl_->GenFramebuffers(1, &ms_fbo_);
+  gl_->BindFramebuffer(GL_FRAMEBUFFER, ms_fbo_);
+  gl_->GenRenderbuffers(1, &ms_colour_rb_);
+  gl_->BindRenderbuffer(GL_RENDERBUFFER, ms_colour_rb_);
+  gl_->RenderbufferStorageMultisample(GL_RENDERBUFFER, scene_.msaa_samples, GL_RGBA8, K_.width_px,
+                                      K_.height_px);
+  gl_->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_colour_rb_);
+  gl_->GenRenderbuffers(1, &ms_depth_rb_);
+  gl_->BindRenderbuffer(GL_RENDERBUFFER, ms_depth_rb_);
+  gl_->RenderbufferStorageMultisample(GL_RENDERBUFFER, scene_.msaa_samples, GL_DEPTH_COMPONENT24,
+                                      K_.width_px, K_.height_px);
+  gl_->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth_rb_);
+  const GLenum status = gl_->CheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("render: multisample framebuffer incomplete (status " +
+                             std::to_string(status) + ")");
+}
+
+void GlSceneDrawer::CreateTextures() {
+  constexpr int kNoiseSize = 256, kHorizonSize = 256;
+  const bool clouds = scene_.sky.cloud_cover > 0.0;
+  if (scene_.ground.pattern == "terrain" || clouds) {
+    const std::vector<std::uint8_t> noise = gl::NoiseTexture(scene_.ground.terrain.seed, kNoiseSize);
+    if (clouds) cloud_threshold_ = gl::CloudThreshold(noise, kNoiseSize, scene_.sky.cloud_cover);
+    gl_->GenTextures(1, &noise_tex_);
+    gl_->ActiveTexture(GL_TEXTURE0);
+    gl_->BindTexture(GL_TEXTURE_2D, noise_tex_);
+    gl_->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kNoiseSize, kNoiseSize, 0, GL_RGBA,
+                    GL_UNSIGNED_BYTE, noise.data());
+    gl_->GenerateMipmap(GL_TEXTURE_2D);
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  }
+  if (scene_.sky.model == "daylight") {
+    const std::vector<Eigen::Vector3f> table = gl::HorizonTable(daylight_, kHorizonSize);
+    std::vector<std::uint8_t> bytes(4 * kHorizonSize);
+    for (int i = 0; i < kHorizonSize; ++i)
+      for (int c = 0; c < 4; ++c)
+        bytes[4 * i + c] = c == 3 ? 255 : static_cast<std::uint8_t>(std::lround(255.0f * table[i](c)));
+    gl_->GenTextures(1, &horizon_tex_);
+    gl_->ActiveTexture(GL_TEXTURE1);
+    gl_->BindTexture(GL_TEXTURE_2D, horizon_tex_);
+    gl_->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kHorizonSize, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                    bytes.data());
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl_->ActiveTexture(GL_TEXTURE0);
+  }
+}
+
+void GlSceneDrawer::SetOutdoorUniforms(unsigned p) const {
+  auto loc = [this, p](const char* name) { return gl_->GetUniformLocation(p, name); };
+  gl_->Uniform3f(loc("u_sun_rgb"), sun_rgb_.x(), sun_rgb_.y(), sun_rgb_.z());
+  gl_->Uniform3f(loc("u_amb_rgb"), ambient_rgb_.x(), ambient_rgb_.y(), ambient_rgb_.z());
+  gl_->Uniform1f(loc("u_haze"), float(scene_.sky.haze_per_m));
+  gl_->Uniform1i(loc("u_noise"), 0);
+  gl_->Uniform1i(loc("u_horizon_lut"), 1);
+  Eigen::Vector2d h = daylight_.sun_W.head<2>();
+  h = h.norm() > 1e-9 ? h.normalized() : Eigen::Vector2d(1.0, 0.0);
+  gl_->Uniform2f(loc("u_sun_h"), float(h.x()), float(h.y()));
 }
 
 std::string GlSceneDrawer::Description() const {
@@ -106,9 +204,21 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
                               -std::sin(el));
   const Eigen::Vector3f horizon = gl::ToF(sky.horizon_rgb);
   auto loc = [this](unsigned prog, const char* name) { return gl_->GetUniformLocation(prog, name); };
+  // The mesh and balloon programs take the outdoor lighting uniforms only when built with the
+  // daylight sky or haze (the default scene's programs have none).
+  const bool outdoor_light = sky.model == "daylight" || sky.haze_per_m > 0.0;
 
-  gl_->BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  gl_->BindFramebuffer(GL_FRAMEBUFFER, ms_fbo_ != 0 ? ms_fbo_ : fbo_);
   gl_->Viewport(0, 0, K_.width_px, K_.height_px);
+  if (noise_tex_ != 0) {
+    gl_->ActiveTexture(GL_TEXTURE0);
+    gl_->BindTexture(GL_TEXTURE_2D, noise_tex_);
+  }
+  if (horizon_tex_ != 0) {
+    gl_->ActiveTexture(GL_TEXTURE1);
+    gl_->BindTexture(GL_TEXTURE_2D, horizon_tex_);
+    gl_->ActiveTexture(GL_TEXTURE0);
+  }
   gl_->DepthMask(GL_TRUE);
   gl_->ClearDepth(1.0);
   // Colour needs no clear: sky and ground cover every pixel no object covers. Depth is needed
@@ -176,9 +286,30 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
     auto bgr3 = [&](unsigned p, const char* name, const Eigen::Vector3d& rgb) {
       gl_->Uniform3f(loc(p, name), float(rgb.z()), float(rgb.y()), float(rgb.x()));
     };
+    const bool daylight = sky.model == "daylight";
     {
       const unsigned p = prog_.sky;
       common(p, 1.0);
+      if (daylight) {
+        const gl::DaylightSky& d = daylight_;
+        const char* names[5] = {"u_pA", "u_pB", "u_pC", "u_pD", "u_pE"};
+        for (int k = 0; k < 5; ++k)
+          gl_->Uniform3f(loc(p, names[k]), float(d.perez[0][k]), float(d.perez[1][k]),
+                         float(d.perez[2][k]));
+        gl_->Uniform3f(loc(p, "u_pscale"), float(d.scale(0)), float(d.scale(1)), float(d.scale(2)));
+        gl_->Uniform3f(loc(p, "u_sun"), float(d.sun_W.x()), float(d.sun_W.y()), float(d.sun_W.z()));
+        // The sun's disc: solid to 0.25 deg from its centre (the true radius is 0.267 deg), a
+        // soft rim out to 0.32 deg.
+        gl_->Uniform3f(loc(p, "u_disc"), float(std::cos(0.32 * M_PI / 180.0)),
+                       float(std::cos(0.25 * M_PI / 180.0)), 0.f);
+        const Eigen::Vector3d disc = d.sun_rgb / d.sun_rgb.maxCoeff();
+        gl_->Uniform3f(loc(p, "u_disc_rgb"), float(disc.x()), float(disc.y()), float(disc.z()));
+        gl_->Uniform4f(loc(p, "u_cam"), float(pose.p_WC_W.x()), float(pose.p_WC_W.y()), 0.f, 0.f);
+        // Cloud layer 1500 m above the ground; noise tiles of 3.1 km and 0.7 km.
+        gl_->Uniform4f(loc(p, "u_cloud"), float(1500.0 + h), float(1.0 / 3100.0),
+                       float(1.0 / 700.0), float(cloud_threshold_));
+        SetOutdoorUniforms(p);
+      }
       bgr3(p, "u_horizon", sky.horizon_rgb);
       bgr3(p, "u_delta", sky.zenith_rgb - sky.horizon_rgb);
       gl_->Uniform1f(loc(p, "u_k"), float(kSkyK));
@@ -196,8 +327,42 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       const double ne_n = pose.p_WC_W.x() * inv_grid, ne_e = pose.p_WC_W.y() * inv_grid;
       const double ns = pose.p_WC_W.x() / (2.0 * g.stripe_width_m);
       const double span = sky.fog_end_m - sky.fog_start_m;
+      const bool terrain = g.pattern == "terrain";
       for (const unsigned p : {prog_.ground_fog, prog_.ground}) {
-        common(p, inv_grid);
+        common(p, terrain ? 1.0 : inv_grid);
+        if (terrain || daylight || sky.haze_per_m > 0.0) SetOutdoorUniforms(p);
+        if (terrain) {
+          const TerrainConfig& tc = g.terrain;
+          // Noise tiles of 97, 13.3 and 1.9 m; relief amplitudes 0.35 m and 0.04 m (at bump 1)
+          // over the 8-cell octave of the medium and fine tiles.
+          const double tiles[3] = {97.0, 13.3, 1.9};
+          gl_->Uniform4f(loc(p, "u_cam"), float(pose.p_WC_W.x()), float(pose.p_WC_W.y()), float(h), 0.f);
+          gl_->Uniform3f(loc(p, "u_tile"), float(1.0 / tiles[0]), float(1.0 / tiles[1]),
+                         float(1.0 / tiles[2]));
+          gl_->Uniform2f(loc(p, "u_bump"), float(tc.bump * 8.0 * 0.35 / (tiles[1] / 8.0)),
+                         float(tc.bump * 8.0 * 0.04 / (tiles[2] / 8.0)));
+          const double phase = 0.001 * (tc.seed % 6283);  // the path's shape follows the seed
+          gl_->Uniform3f(loc(p, "u_path"), float(0.5 * tc.path_width_m), float(-14.0), float(phase));
+          const Eigen::Vector3f sun = gl::ToF(sun_W);
+          gl_->Uniform3f(loc(p, "u_sun"), sun.x(), sun.y(), sun.z());
+          auto rgb3 = [&](const char* name, const Eigen::Vector3d& c) {
+            gl_->Uniform3f(loc(p, name), float(c.x()), float(c.y()), float(c.z()));
+          };
+          rgb3("u_grass", g.grass_rgb);
+          rgb3("u_grass_alt", g.grass_alt_rgb);
+          rgb3("u_soil", tc.soil_rgb);
+          rgb3("u_gravel", tc.gravel_rgb);
+          rgb3("u_path_rgb", tc.path_rgb);
+          rgb3("u_horizon", sky.horizon_rgb);
+          gl_->Uniform2f(loc(p, "u_fog"), float(1.0 / (sky.fog_end_m - sky.fog_start_m)),
+                         float(sky.fog_start_m / (sky.fog_end_m - sky.fog_start_m)));
+          if (p == prog_.ground_fog)
+            fan(p, cuts[2], cuts[3]);
+          else
+            fan(p, cuts[3], inf);
+          continue;
+        }
+        if (daylight || sky.haze_per_m > 0.0) gl_->Uniform1f(loc(p, "u_grid_m"), float(g.grid_spacing_m));
         gl_->Uniform4f(loc(p, "u_g"), float(h), float(inv_grid / (K_.focal_px * h)),
                        float(0.5 * line_w), float(line_w));
         gl_->Uniform3f(loc(p, "u_ne"), float(ne_n - std::floor(ne_n)),
@@ -234,6 +399,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       gl_->Uniform1f(loc(prog_.mesh, "u_ambient"), static_cast<float>(sky.ambient));
       gl_->Uniform2f(loc(prog_.mesh, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
       gl_->Uniform3f(loc(prog_.mesh, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
+      if (outdoor_light) SetOutdoorUniforms(prog_.mesh);
       const GLint l_scale = loc(prog_.mesh, "u_scale"), l_offset = loc(prog_.mesh, "u_offset"),
                   l_rgb = loc(prog_.mesh, "u_rgb");
       gl_->BindVertexArray(vao_mesh_);
@@ -286,6 +452,11 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
         gl_->Uniform1f(loc(p, "u_specular"), float(scene_.balloon.specular));
         gl_->Uniform2f(loc(p, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
         gl_->Uniform3f(loc(p, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
+        if (outdoor_light) {
+          SetOutdoorUniforms(p);
+          const Eigen::Matrix3f R_WC = pose.R_WC.cast<float>();
+          gl_->UniformMatrix3fv(loc(p, "u_R_WC"), 1, GL_FALSE, R_WC.data());
+        }
         gl_->BindVertexArray(vao_empty_);
         gl_->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
       }
@@ -293,6 +464,14 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
     if (scissor) gl_->Disable(GL_SCISSOR_TEST);
   }
 
+  // With MSAA, resolve the samples into the single-sample framebuffer first.
+  if (ms_fbo_ != 0) {
+    gl_->BindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo_);
+    gl_->BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_);
+    gl_->BlitFramebuffer(0, 0, K_.width_px, K_.height_px, 0, 0, K_.width_px, K_.height_px,
+                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl_->BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  }
   // Read back: the shaders wrote BGRA bytes; rows come top first (see ProjectionMatrix).
   cv::Mat* target = bgra ? image : &bgra_;
   if (!target->isContinuous()) target->release();  // a view into a bigger image

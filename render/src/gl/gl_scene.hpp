@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "gl_api.hpp"
+#include "gl_daylight.hpp"
 #include "gl_meshes.hpp"
 #include "gl_shaders.hpp"
 #include "isim/render/camera.hpp"
@@ -36,6 +37,12 @@ class GlSceneDrawer {
 
  private:
   void CheckGl(const char* where) const;
+  // With MSAA: the multisampled framebuffer the frame is drawn into (fbo_ gets its resolve).
+  void CreateMultisampleFramebuffer();
+  // The noise texture (terrain, clouds) and the daylight horizon table, when the scene uses them.
+  void CreateTextures();
+  // Sets the lighting, haze and daylight uniforms program `p` declares (others are ignored).
+  void SetOutdoorUniforms(unsigned p) const;
 
   const gl::Api* gl_;
   CameraConfig camera_;
@@ -44,6 +51,11 @@ class GlSceneDrawer {
   std::vector<gl::MeshObject> objects_;
   int cyl_first_ = 0, cyl_count_ = 0, sph_first_ = 0, sph_count_ = 0;  // unit meshes for markers
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
+  unsigned ms_fbo_ = 0, ms_colour_rb_ = 0, ms_depth_rb_ = 0;  // msaa_samples > 1
+  unsigned noise_tex_ = 0, horizon_tex_ = 0;                  // 0: not used by the scene
+  double cloud_threshold_ = 1.0;
+  gl::DaylightSky daylight_;  // sky.model daylight
+  Eigen::Vector3f sun_rgb_, ambient_rgb_;  // direct and sky light (gradient: white, by ambient)
   unsigned vao_mesh_ = 0, vbo_mesh_ = 0, vao_empty_ = 0;
   gl::ScenePrograms prog_;
   cv::Mat bgra_;  // read-back buffer

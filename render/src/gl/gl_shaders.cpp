@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "gl_outdoor_shaders.hpp"
+
 namespace isim::render::gl {
 
 namespace {
@@ -70,6 +72,10 @@ uniform vec3 u_grass;     // bgr
 uniform vec3 u_dstripe;   // (alternate - grass) bgr
 uniform vec3 u_dline;     // (line - grass) bgr
 uniform vec3 u_horizon;   // bgr
+#if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
+uniform float u_haze;     // 1/m
+uniform float u_grid_m;   // grid spacing, m
+#endif
 noperspective in vec3 v_d;
 layout(location = 0) out vec4 o_colour;
 void main() {
@@ -91,7 +97,21 @@ void main() {
   // mix(grass + dstripe * stripe, line, lines), with two multiply-adds per channel
   vec3 c = u_grass + u_dstripe * (stripe - stripe * lines) + u_dline * lines;
 #endif
+#if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
+  // Fog and haze towards the sky's horizon colour in the ray's azimuth (daylight) or
+  // horizon_rgb; the ray's north/east are in grid periods, u_grid_m converts back to metres.
+#ifdef ISIM_DAYLIGHT
+  vec3 fogc = HorizonRgb(v_d).bgr;
+#else
+  vec3 fogc = u_horizon;
+#endif
+#ifdef ISIM_HAZE
+  c = mix(c, fogc, 1.0 - exp(-u_haze * t * length(vec3(v_d.xy * u_grid_m, v_d.z))));
+#endif
 #ifdef ISIM_GROUND_FOG
+  c = mix(c, fogc, clamp(t * u_fog.x - u_fog.y, 0.0, 1.0));
+#endif
+#elif defined(ISIM_GROUND_FOG)
   c += (u_horizon - c) * clamp(t * u_fog.x - u_fog.y, 0.0, 1.0);
 #endif
   o_colour = vec4(c, 1.0);
@@ -123,12 +143,30 @@ uniform vec3 u_horizon;
 in vec3 v_normal;
 in vec3 v_rel;
 layout(location = 0) out vec4 o_colour;
+#if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
+uniform vec3 u_sun_rgb;  // direct light
+uniform vec3 u_amb_rgb;  // sky light
+uniform float u_haze;    // 1/m
+void main() {
+  vec3 n = normalize(v_normal);
+  vec3 c = u_rgb * (u_amb_rgb + u_sun_rgb * max(dot(n, u_sun), 0.0));
+#ifdef ISIM_DAYLIGHT
+  vec3 fogc = HorizonRgb(v_rel);
+#else
+  vec3 fogc = u_horizon;
+#endif
+  float dist = length(v_rel);
+  c = mix(c, fogc, 1.0 - exp(-u_haze * dist));
+  o_colour = vec4(mix(c, fogc, smoothstep(u_fog.x, u_fog.y, dist)).bgr, 1.0);
+}
+#else
 void main() {
   vec3 n = normalize(v_normal);
   float diffuse = max(dot(n, u_sun), 0.0);
   vec3 c = u_rgb * (u_ambient + (1.0 - u_ambient) * diffuse);
   o_colour = vec4(mix(c, u_horizon, smoothstep(u_fog.x, u_fog.y, length(v_rel))).bgr, 1.0);
 }
+#endif
 )";
 
 // The balloon: a screen rectangle around its image, ray-cast against the exact sphere, so the
@@ -154,8 +192,20 @@ uniform float u_specular;
 uniform vec2 u_fog;
 uniform vec3 u_horizon;
 layout(location = 0) out vec4 o_colour;
+#if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
+uniform vec3 u_sun_rgb;  // direct light
+uniform vec3 u_amb_rgb;  // sky light
+uniform float u_haze;    // 1/m
+uniform mat3 u_R_WC;     // camera -> NED (the haze colour's azimuth)
+#endif
 void main() {
+#ifdef ISIM_MSAA
+  // One ray per sample (the sample-rate shading gl_SamplePosition asks for): the edge pixels
+  // get the covered fraction of the balloon.
+  vec2 uv = floor(gl_FragCoord.xy) + gl_SamplePosition - 0.5;
+#else
   vec2 uv = gl_FragCoord.xy - 0.5;
+#endif
   vec3 d = vec3((uv.x - u_intr.y) / u_intr.x, (uv.y - u_intr.z) / u_intr.x, 1.0);
   float dd = dot(d, d);
   vec3 cr = cross(u_centre, d);
@@ -168,9 +218,22 @@ void main() {
   vec3 n = (p - u_centre) / u_radius;
   float diffuse = max(dot(n, u_sun), 0.0);
   vec3 view = -normalize(p);
+#if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
+  // Blinn-Phong highlight of the sun's colour.
+  float spec = pow(max(dot(normalize(u_sun + view), n), 0.0), 60.0);
+  vec3 c = u_rgb * (u_amb_rgb + u_sun_rgb * diffuse) + u_specular * spec * u_sun_rgb / max(u_sun_rgb.r, 1e-3);
+#ifdef ISIM_DAYLIGHT
+  vec3 fogc = HorizonRgb(u_R_WC * p);
+#else
+  vec3 fogc = u_horizon;
+#endif
+  c = mix(min(c, vec3(1.0)), fogc, 1.0 - exp(-u_haze * length(p)));
+  c = mix(c, fogc, smoothstep(u_fog.x, u_fog.y, length(p)));
+#else
   float spec = pow(max(dot(reflect(-u_sun, n), view), 0.0), 24.0);
   vec3 c = u_rgb * (u_ambient + (1.0 - u_ambient) * diffuse) + vec3(u_specular * spec);
   c = mix(min(c, vec3(1.0)), u_horizon, smoothstep(u_fog.x, u_fog.y, length(p)));
+#endif
   o_colour = vec4(c.bgr, 1.0);
   gl_FragDepth = 0.5 * (u_depth.y + u_depth.z / t) + 0.5;
 }
@@ -211,27 +274,57 @@ unsigned BuildProgram(const Api* api, const char* vs, const char* fs, const char
   return p;
 }
 
-ScenePrograms BuildScenePrograms(const Api* api, const GroundConfig& ground) {
+ScenePrograms BuildScenePrograms(const Api* api, const SceneConfig& scene) {
   ScenePrograms programs;
-  // `src` with a "#define NAME 1" line for each of `defines`.
+  const GroundConfig& ground = scene.ground;
+  const bool daylight = scene.sky.model == "daylight";
+  const bool haze = scene.sky.haze_per_m > 0.0;
+  // `src` with a "#define NAME 1" line for each of `defines` (and, with ISIM_DAYLIGHT among
+  // them, the daylight snippet after them); `body` sources have no #version line of their own.
   auto with = [](const char* src, std::initializer_list<const char*> defines) {
     std::string out = src;
-    for (const char* d : defines)  // after the #version line
-      out.insert(out.find('\n') + 1, std::string("#define ") + d + " 1\n");
+    std::string head;
+    bool day = false;
+    for (const char* d : defines) {
+      if (*d == '\0') continue;
+      head += std::string("#define ") + d + " 1\n";
+      day = day || std::string(d) == "ISIM_DAYLIGHT";
+    }
+    if (day) head += kDaylightCommon;
+    out.insert(out.find('\n') + 1, head);  // after the #version line
     return out;
   };
-  programs.sky = BuildProgram(api, with(kBackgroundVs, {"ISIM_SKY"}).c_str(), kSkyFs, "sky");
-  const bool plain = ground.pattern == "plain";
-  const char* pattern = plain ? "ISIM_PLAIN_GROUND"
-                        : ground.grid_spacing_m == 2.0 * ground.stripe_width_m
-                            ? "ISIM_STRIPE_ON_GRID"
-                            : "ISIM_FIELD_GROUND";
-  const std::string ground_near = with(kGroundFs, {pattern});
-  const std::string ground_far = with(kGroundFs, {pattern, "ISIM_GROUND_FOG"});
-  programs.ground = BuildProgram(api, kBackgroundVs, ground_near.c_str(), "ground");
-  programs.ground_fog = BuildProgram(api, kBackgroundVs, ground_far.c_str(), "ground (fog)");
-  programs.mesh = BuildProgram(api, kMeshVs, kMeshFs, "mesh");
-  programs.balloon = BuildProgram(api, kBalloonVs, kBalloonFs, "balloon");
+  auto body = [](const char* src) { return std::string("#version 330 core\n") + src; };
+  const char* kDay = daylight ? "ISIM_DAYLIGHT" : "";
+  const char* kHaze = haze ? "ISIM_HAZE" : "";
+  if (daylight) {
+    const std::string fs = with(body(kDaylightSkyFs).c_str(),
+                                {"ISIM_DAYLIGHT", scene.sky.cloud_cover > 0.0 ? "ISIM_CLOUDS" : ""});
+    programs.sky = BuildProgram(api, kBackgroundVs, fs.c_str(), "sky (daylight)");
+  } else {
+    programs.sky = BuildProgram(api, with(kBackgroundVs, {"ISIM_SKY"}).c_str(), kSkyFs, "sky");
+  }
+  if (ground.pattern == "terrain") {
+    const std::string near = with(body(kTerrainFs).c_str(), {kDay, kHaze});
+    const std::string far = with(body(kTerrainFs).c_str(), {kDay, kHaze, "ISIM_GROUND_FOG"});
+    programs.ground = BuildProgram(api, kBackgroundVs, near.c_str(), "ground (terrain)");
+    programs.ground_fog = BuildProgram(api, kBackgroundVs, far.c_str(), "ground (terrain, fog)");
+  } else {
+    const bool plain = ground.pattern == "plain";
+    const char* pattern = plain ? "ISIM_PLAIN_GROUND"
+                          : ground.grid_spacing_m == 2.0 * ground.stripe_width_m
+                              ? "ISIM_STRIPE_ON_GRID"
+                              : "ISIM_FIELD_GROUND";
+    const std::string ground_near = with(kGroundFs, {pattern, kDay, kHaze});
+    const std::string ground_far = with(kGroundFs, {pattern, "ISIM_GROUND_FOG", kDay, kHaze});
+    programs.ground = BuildProgram(api, kBackgroundVs, ground_near.c_str(), "ground");
+    programs.ground_fog = BuildProgram(api, kBackgroundVs, ground_far.c_str(), "ground (fog)");
+  }
+  programs.mesh = BuildProgram(api, kMeshVs, with(kMeshFs, {kDay, kHaze}).c_str(), "mesh");
+  std::string balloon_fs = with(kBalloonFs, {kDay, kHaze, scene.msaa_samples > 1 ? "ISIM_MSAA" : ""});
+  if (scene.msaa_samples > 1)  // gl_SamplePosition: ARB_sample_shading (core in GL 4.0)
+    balloon_fs.insert(balloon_fs.find('\n') + 1, "#extension GL_ARB_sample_shading : require\n");
+  programs.balloon = BuildProgram(api, kBalloonVs, balloon_fs.c_str(), "balloon");
   return programs;
 }
 

@@ -15,8 +15,9 @@ struct ScenePrograms {
 // Compiles and links one program; throws std::runtime_error with the GL log, naming `name`.
 unsigned BuildProgram(const Api* api, const char* vs, const char* fs, const char* name);
 
-// Builds the five programs in the order sky, ground, ground (fog), mesh, balloon, the ground
-// shader specialised for `ground`'s pattern. Throws as BuildProgram.
-ScenePrograms BuildScenePrograms(const Api* api, const GroundConfig& ground);
+// Builds the five programs in the order sky, ground, ground (fog), mesh, balloon, specialised
+// for the scene: the ground's pattern, the sky model, haze, clouds and multisampling (the
+// default scene builds exactly the programs it did before these existed). Throws as BuildProgram.
+ScenePrograms BuildScenePrograms(const Api* api, const SceneConfig& scene);
 
 }  // namespace isim::render::gl

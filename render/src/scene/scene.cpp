@@ -32,8 +32,16 @@ std::vector<DistractorConfig> DefaultDistractors() {
 void ValidateSceneConfig(const SceneConfig& s) {
   if (!(s.sky.fog_end_m > s.sky.fog_start_m))
     throw FieldError("scene.sky.fog_end_m", "must be greater than fog_start_m");
-  if (s.ground.pattern != "field" && s.ground.pattern != "plain")
-    throw FieldError("scene.ground.pattern", "expected field or plain, got '" + s.ground.pattern + "'");
+  if (s.ground.pattern != "field" && s.ground.pattern != "plain" && s.ground.pattern != "terrain")
+    throw FieldError("scene.ground.pattern",
+                     "expected field, plain or terrain, got '" + s.ground.pattern + "'");
+  if (s.sky.model != "gradient" && s.sky.model != "daylight")
+    throw FieldError("scene.sky.model", "expected gradient or daylight, got '" + s.sky.model + "'");
+  if (s.sky.cloud_cover > 0.0 && s.sky.model != "daylight")
+    throw FieldError("scene.sky.cloud_cover", "clouds need sky.model daylight");
+  const int m = s.msaa_samples;
+  if (m != 1 && m != 2 && m != 4 && m != 8)
+    throw FieldError("scene.msaa_samples", "expected 1, 2, 4 or 8, got " + std::to_string(m));
   for (std::size_t i = 0; i < s.distractors.size(); ++i) {
     const DistractorConfig& d = s.distractors[i];
     const std::string key = "scene.distractors[" + std::to_string(i) + "]";

@@ -1,9 +1,12 @@
 // Rendering and detection throughput, for `interceptsim bench --json`.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "isim/render/scene.hpp"
 
 namespace isim::render {
 
@@ -13,6 +16,8 @@ struct RenderBenchmarkOptions {
   int warmup_frames = 20;             // untimed frames first (shader compilation, caches)
   std::vector<std::string> backends;  // empty: every GL back-end that initialises here
   std::string ground_pattern = "field";  // scene.ground.pattern of the benchmark scene
+  // The benchmark scene instead of the default one with ground_pattern (e.g. a scenario's).
+  std::optional<SceneConfig> scene;
 };
 
 struct BackendBenchmark {
@@ -36,7 +41,8 @@ struct RenderBenchmarkResult {
   std::string lp_num_threads;  // value of LP_NUM_THREADS ("" = llvmpipe default: all cores)
 };
 
-// Renders a scripted approach to the balloon over the default scene (f = width/2, 90° HFOV).
+// Renders a scripted approach to the balloon over the default scene, or options.scene
+// (f = width/2, 90° HFOV).
 // Throws std::runtime_error if a requested back-end cannot be created.
 RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options);
 

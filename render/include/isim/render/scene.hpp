@@ -11,9 +11,32 @@
 
 namespace isim::render {
 
+// The "terrain" ground pattern: grass, soil, gravel and a winding path blended by tiling
+// value-noise textures made from `seed` (mip-mapped, sampled in world metres at three scales so
+// the detail holds close up and fades without aliasing far away), lit by the sun through a
+// noise bump map. Shading only: the ground stays the plane at ground_down_m (labels, collision).
+struct TerrainConfig {
+  int seed = 1;                   // noise texture seed
+  double bump = 0.5;              // strength of the shading relief, 0 (flat) .. 1
+  double path_width_m = 2.5;      // width of the path (0: no path), m
+  Eigen::Vector3d soil_rgb = Eigen::Vector3d(0.36, 0.28, 0.19);
+  Eigen::Vector3d gravel_rgb = Eigen::Vector3d(0.52, 0.50, 0.46);
+  Eigen::Vector3d path_rgb = Eigen::Vector3d(0.58, 0.50, 0.38);
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("seed", &seed, Bounds::Closed(0.0, 2147483647.0));
+    a->Visit("bump", &bump, Bounds::Closed(0.0, 1.0));
+    a->Visit("path_width_m", &path_width_m, Bounds::Closed(0.0, 100.0));
+    a->Visit("soil_rgb", &soil_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("gravel_rgb", &gravel_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("path_rgb", &path_rgb, Bounds::Closed(0.0, 1.0));
+  }
+};
+
 struct GroundConfig {
   // "field": mown stripes and grid lines; "plain": flat grass with fog only (about 1 ms less
-  // CPU per 1280x720 frame on llvmpipe, for throughput runs).
+  // CPU per 1280x720 frame on llvmpipe, for throughput runs); "terrain": see TerrainConfig.
   std::string pattern = "field";
   double ground_down_m = 0.0;     // NED down coordinate of the ground plane, m
   double grid_spacing_m = 10.0;   // spacing of the painted grid lines, m
@@ -22,10 +45,11 @@ struct GroundConfig {
   Eigen::Vector3d grass_rgb = Eigen::Vector3d(0.24, 0.46, 0.16);
   Eigen::Vector3d grass_alt_rgb = Eigen::Vector3d(0.30, 0.54, 0.20);  // alternate stripes
   Eigen::Vector3d line_rgb = Eigen::Vector3d(0.85, 0.87, 0.80);
+  TerrainConfig terrain;          // used by pattern "terrain"
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->VisitChoice("pattern", &pattern, {"field", "plain"});
+    a->VisitChoice("pattern", &pattern, {"field", "plain", "terrain"});
     a->Visit("ground_down_m", &ground_down_m, Bounds::Closed(-1e4, 1e4));
     a->Visit("grid_spacing_m", &grid_spacing_m, Bounds::Closed(0.5, 1000.0));
     a->Visit("line_width_m", &line_width_m, Bounds::Closed(0.0, 10.0));
@@ -33,10 +57,21 @@ struct GroundConfig {
     a->Visit("grass_rgb", &grass_rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("grass_alt_rgb", &grass_alt_rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("line_rgb", &line_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("terrain", &terrain);
   }
 };
 
+// model "gradient": horizon_rgb to zenith_rgb; "daylight": the Preetham et al. (1999) analytic
+// sky (Perez luminance distribution for `turbidity`) with the sun's disc and, with
+// cloud_cover > 0, a noise cloud layer; objects are then lit by a sun whose colour follows its
+// elevation, and the fog and haze fade to the sky's horizon colour in the view's azimuth.
+// haze_per_m > 0 adds exponential atmospheric perspective, 1 - exp(-haze_per_m * distance),
+// on top of the linear fog (any model).
 struct SkyConfig {
+  std::string model = "gradient";
+  double turbidity = 3.0;         // daylight: atmospheric turbidity, 1.7 (clear) .. 10 (hazy)
+  double cloud_cover = 0.0;       // daylight: fraction of the sky under cloud, 0..1
+  double haze_per_m = 0.0;        // extinction of the haze, 1/m (0: off)
   Eigen::Vector3d zenith_rgb = Eigen::Vector3d(0.25, 0.45, 0.80);
   Eigen::Vector3d horizon_rgb = Eigen::Vector3d(0.75, 0.84, 0.92);
   double fog_start_m = 250.0;     // ground/objects fade to the horizon colour from here, m
@@ -47,6 +82,10 @@ struct SkyConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
+    a->VisitChoice("model", &model, {"gradient", "daylight"});
+    a->Visit("turbidity", &turbidity, Bounds::Closed(1.7, 10.0));
+    a->Visit("cloud_cover", &cloud_cover, Bounds::Closed(0.0, 1.0));
+    a->Visit("haze_per_m", &haze_per_m, Bounds::Closed(0.0, 1.0));
     a->Visit("zenith_rgb", &zenith_rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("horizon_rgb", &horizon_rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("fog_start_m", &fog_start_m, Bounds::Distance());
@@ -103,9 +142,14 @@ struct SceneConfig {
   SkyConfig sky;
   BalloonLook balloon;
   std::vector<DistractorConfig> distractors = DefaultDistractors();
+  // Samples per pixel of the off-screen framebuffer: 1 (no anti-aliasing), 2, 4 or 8; resolved
+  // before the read-back. With more than one the balloon is ray-cast per sample, so its edge
+  // pixels take the covered fraction of its colour.
+  int msaa_samples = 1;
 
   template <class Archive>
   void Serialize(Archive* a) {
+    a->Visit("msaa_samples", &msaa_samples, Bounds::Closed(1.0, 8.0));
     a->Visit("ground", &ground);
     a->Visit("sky", &sky);
     a->Visit("balloon", &balloon);

@@ -1,0 +1,175 @@
+// The outdoor scene features (terrain, daylight sky and clouds, haze, MSAA; docs/rendering.md)
+// on every GL back-end that initialises here: determinism, no invalid pixels, unchanged labels,
+// and MSAA's partial coverage at the balloon's edge.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "isim/render/labels.hpp"
+#include "isim/render/renderer.hpp"
+
+namespace isim::render {
+namespace {
+
+SceneConfig Outdoor(int msaa = 4) {
+  SceneConfig s;
+  s.ground.pattern = "terrain";
+  s.sky.model = "daylight";
+  s.sky.cloud_cover = 0.4;
+  s.sky.haze_per_m = 0.003;
+  s.msaa_samples = msaa;
+  return s;
+}
+
+// Assorted views: level, looking up into the clouds, down at the ground, rolled near the ground,
+// from far and high, towards and away from the sun.
+std::vector<CameraPose> Views(const CameraConfig& cam) {
+  std::vector<CameraPose> out;
+  auto add = [&](double roll, double pitch, double yaw, const Eigen::Vector3d& p) {
+    out.push_back(StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(roll, pitch, yaw)), p));
+  };
+  add(0.1, -0.1, 0.05, {0, 0, -10});
+  add(0.0, 1.2, 0.0, {0, 0, -10});
+  add(0.3, -1.3, 0.4, {5, 3, -2});
+  add(1.2, 0.1, -1.0, {-30, 20, -0.5});
+  add(-0.2, -0.3, 2.4, {300, -200, -120});
+  add(0.0, 0.2, 135.0 * M_PI / 180.0 - 0.4, {0, 0, -10});  // the sun (azimuth 135°) in view
+  return out;
+}
+
+SceneState BalloonAt(const Eigen::Vector3d& p, double r = 0.15) {
+  SceneState s;
+  s.p_WT_W = p;
+  s.target_radius_m = r;
+  return s;
+}
+
+class OutdoorBackend : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    const auto av = AvailableGlBackends();
+    if (std::find(av.begin(), av.end(), GetParam()) == av.end())
+      GTEST_SKIP() << GetParam() << " does not initialise here";
+  }
+};
+
+bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
+
+// Two renderers of the same scene draw the same bytes; another terrain seed draws other bytes.
+TEST_P(OutdoorBackend, SameSeedSameFrameBytes) {
+  const CameraConfig cam;
+  const SceneConfig scene = Outdoor();
+  SceneConfig other = scene;
+  other.ground.terrain.seed = 2;
+  auto a = CreateRenderer(RenderConfig{GetParam()}, cam, scene);
+  auto b = CreateRenderer(RenderConfig{GetParam()}, cam, scene);
+  auto c = CreateRenderer(RenderConfig{GetParam()}, cam, other);
+  const SceneState s = BalloonAt({30, 1, -10.5});
+  for (const CameraPose& pose : Views(cam)) {
+    const cv::Mat fa = a->Render(s, pose), fb = b->Render(s, pose);
+    EXPECT_TRUE(SameBytes(fa, fb));
+  }
+  const CameraPose level = Views(cam).front();
+  EXPECT_FALSE(SameBytes(a->Render(s, level), c->Render(s, level)));
+}
+
+// No black (NaN or overflowed) pixels and no pixel outside the scene's colours: every view of
+// the outdoor scene is lit sky, cloud or ground, nothing darker than the darkest lit material.
+TEST_P(OutdoorBackend, NoBlackPixelsInAnyView) {
+  const CameraConfig cam;
+  auto r = CreateRenderer(RenderConfig{GetParam()}, cam, Outdoor());
+  SceneState none;
+  none.target_present = false;
+  int view = 0;
+  for (const CameraPose& pose : Views(cam)) {
+    const cv::Mat f = r->Render(none, pose);
+    int black = 0;
+    for (int v = 0; v < f.rows; ++v)
+      for (int u = 0; u < f.cols; ++u) {
+        const cv::Vec3b p = f.at<cv::Vec3b>(v, u);
+        if (p[0] < 8 && p[1] < 8 && p[2] < 8) ++black;
+      }
+    EXPECT_EQ(black, 0) << "view " << view;
+    ++view;
+  }
+}
+
+// The haze, sky, clouds, terrain and MSAA change pixels, not geometry: the labels are equal.
+TEST(OutdoorScene, FeaturesChangeNoLabel) {
+  const CameraConfig cam;
+  const Intrinsics K = IntrinsicsOf(cam);
+  int labelled = 0;
+  for (const CameraPose& pose : Views(cam)) {
+    for (const Eigen::Vector3d& rel : {Eigen::Vector3d(0, 0, 20), Eigen::Vector3d(2, -1, 45),
+                                       Eigen::Vector3d(-3, 1, 8)}) {
+      const SceneState s = BalloonAt(pose.p_WC_W + pose.R_WC * rel, 0.3);
+      const TargetLabel off = LabelTarget(K, pose, s, SceneConfig{});
+      const TargetLabel on = LabelTarget(K, pose, s, Outdoor());
+      EXPECT_EQ(off.labelled, on.labelled);
+      EXPECT_EQ(off.bbox_px, on.bbox_px);
+      EXPECT_EQ(off.visible_fraction, on.visible_fraction);
+      labelled += on.labelled;
+    }
+  }
+  EXPECT_GE(labelled, 6);
+}
+
+// A balloon of a few pixels against the sky. Without MSAA every pixel is the background's
+// colour or the balloon's (the ray-cast decides per pixel centre); with 4x MSAA its rim pixels
+// are mixtures, strictly between, and the summed coverage is the analytic ellipse's area.
+TEST_P(OutdoorBackend, MsaaGivesPartialCoverageAtTheBalloonEdge) {
+  const CameraConfig cam;
+  const Intrinsics K = IntrinsicsOf(cam);
+  const CameraPose pose =
+      StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(0.0, 0.6, 0.0)), {0, 0, -10});
+  for (const double dist : {25.0, 60.0}) {  // 3.8 px and 1.6 px radius
+    const SceneState s = BalloonAt(pose.p_WC_W + pose.R_WC * Eigen::Vector3d(0.02, -0.03, 1).normalized() * dist);
+    SceneState none = s;
+    none.target_present = false;
+    const SphereImage img = ProjectSphere(K, pose, s.p_WT_W, s.target_radius_m);
+    ASSERT_TRUE(img.valid);
+    for (const int msaa : {1, 4}) {
+      SceneConfig scene;  // gradient sky behind the balloon: a smooth background
+      scene.balloon.specular = 0.0;
+      scene.msaa_samples = msaa;
+      auto r = CreateRenderer(RenderConfig{GetParam()}, cam, scene);
+      const cv::Mat with = r->Render(s, pose), without = r->Render(none, pose);
+      const cv::Vec3b centre = with.at<cv::Vec3b>(int(std::lround(img.centre_px.y())),
+                                                  int(std::lround(img.centre_px.x())));
+      int partial = 0, changed = 0;
+      double coverage = 0.0;
+      for (int v = int(img.bbox_px(1)) - 2; v <= int(img.bbox_px(3)) + 2; ++v)
+        for (int u = int(img.bbox_px(0)) - 2; u <= int(img.bbox_px(2)) + 2; ++u) {
+          const double g = with.at<cv::Vec3b>(v, u)[1], g_bg = without.at<cv::Vec3b>(v, u)[1];
+          if (g == g_bg) continue;
+          ++changed;
+          // The balloon's green is < 20 (rgb 0.86, 0.06, 0.05); the sky's is > 150.
+          const double frac = (g_bg - g) / (g_bg - centre[1]);
+          coverage += std::clamp(frac, 0.0, 1.0);
+          if (g > centre[1] + 20 && g < g_bg - 20) ++partial;
+        }
+      SCOPED_TRACE("msaa " + std::to_string(msaa) + ", distance " + std::to_string(dist));
+      ASSERT_LT(centre[1], 40);
+      ASSERT_GT(changed, 0);
+      if (msaa == 1) {
+        EXPECT_EQ(partial, 0);
+      } else {
+        EXPECT_GE(partial, 4);
+        EXPECT_NEAR(coverage, img.area_px2, 0.2 * img.area_px2 + 1.0);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, OutdoorBackend, ::testing::Values("osmesa", "egl"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace isim::render
