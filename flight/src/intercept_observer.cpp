@@ -22,6 +22,8 @@ InterceptObserver::InterceptObserver(const Scenario& s, const RunWorld& world)
     } else if (d.kind == "tree") {
       collision_.AddCylinder(name, d.base_W_m, d.radius_m, 0.3 * d.height_m);
       collision_.AddCone(name, d.base_W_m + 0.3 * d.height_m * up, d.canopy_radius_m, 0.7 * d.height_m);
+    } else if (d.kind == "box") {
+      collision_.AddBox(name, d.base_W_m + (d.height_m - 0.5 * d.size_m.z()) * up, d.size_m);
     } else {
       collision_.AddSphere(name, d.base_W_m + (d.height_m - d.radius_m) * up, d.radius_m);
     }

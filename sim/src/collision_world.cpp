@@ -184,6 +184,15 @@ void CollisionWorld::AddCone(const std::string& name, const Eigen::Vector3d& bas
   impl_->clear_radius = -1.0;
 }
 
+void CollisionWorld::AddBox(const std::string& name, const Eigen::Vector3d& centre_W_m,
+                            const Eigen::Vector3d& size_m) {
+  const Eigen::Vector3d half = 0.5 * size_m;
+  impl_->obstacles.Add(name, std::make_unique<btBoxShape>(btVector3(half.x(), half.y(), half.z())),
+                       At(centre_W_m));
+  impl_->bounds.emplace_back(centre_W_m, half.norm());
+  impl_->clear_radius = -1.0;
+}
+
 void CollisionWorld::SetTarget(double radius_m) {
   impl_->target = std::make_unique<BtWorld>();
   impl_->target->Add("target", std::make_unique<btSphereShape>(radius_m), At(Eigen::Vector3d::Zero()));

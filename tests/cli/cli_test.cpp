@@ -83,6 +83,10 @@ TEST(Cli, BadOutdoorSceneKeysExitTwoNamingFileLineAndKey) {
       {"sky: {model: daylight, cloud_cover: 1.5}", ":5:39: key 'scene.sky.cloud_cover': value 1.5 is out of range [0, 1]"},
       {"sky: {cloud_cover: 0.5}", ":5:22: key 'scene.sky.cloud_cover': clouds need sky.model daylight"},
       {"sky: {haze_per_m: -1}", ":5:21: key 'scene.sky.haze_per_m': value -1 is out of range [0, 1]"},
+      {"distractors: [{kind: box, size_m: [1, 0, 1]}]", ":5:41: key 'scene.distractors[0].size_m[1]': value 0 is out of range (0, 100]"},
+      {"distractors: [{kind: box, size_m: [1, 1, 3], height_m: 2}]", ":5:58: key 'scene.distractors[0].height_m': a box needs height_m >= size_m[2]"},
+      {"distractors: [{kind: boxx}]", ":5:24: key 'scene.distractors[0].kind': 'boxx' is not one of: pole, tree, sphere, box"},
+      {"distractors: [{kind: box, sizem: [1, 1, 1]}]", ":5:29: key 'scene.distractors[0].sizem': unknown key (did you mean 'size_m'?"},
   };
   const std::string dir = FreshDir("bad_outdoor_scene");
   fs::create_directories(dir);

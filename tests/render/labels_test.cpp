@@ -99,6 +99,18 @@ TEST(Labels, RayCastsMeetEachShapeWhereTheGeometrySays) {
   // A sphere (radius 1 resting 2 m up: centre 3 m up).
   s.distractors = {Distractor("sphere", {10, 0, 0}, 4.0, 1.0)};
   EXPECT_NEAR(FirstSceneHit(s, {0, 0, -3}, {1, 0, 0}, &which), 9.0, 1e-9);
+  // A box 4 x 2 x 1.5 m (N, E, vertical) whose top is 3 m up: it spans 1.5..3 m in height.
+  DistractorConfig box = Distractor("box", {10, 0, 0}, 3.0, 0.1);
+  box.size_m = {4.0, 2.0, 1.5};
+  s.distractors = {box};
+  EXPECT_NEAR(FirstSceneHit(s, {0, 0, -2}, {1, 0, 0}, &which), 8.0, 1e-12);  // the south face
+  EXPECT_EQ(which, 0);
+  EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 0, -3.1}, {1, 0, 0}, &which)));  // over its top
+  EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 0, -1.4}, {1, 0, 0}, nullptr)));  // under it
+  EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 1.1, -2}, {1, 0, 0}, nullptr)));  // east of it
+  // Down onto the roof from 10 m up: 7 m; diagonally (3-4-5 in the N-down plane) onto the face.
+  EXPECT_NEAR(FirstSceneHit(s, {10, 0, -10}, {0, 0, 1}, &which), 7.0, 1e-12);
+  EXPECT_NEAR(FirstSceneHit(s, {0, 0, -8}, Eigen::Vector3d(0.8, 0, 0.6), &which), 10.0, 1e-12);
 }
 
 TEST(Labels, APoleInFrontHidesTheBalloonOrHalfOfIt) {

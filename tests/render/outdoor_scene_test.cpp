@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -166,6 +167,71 @@ TEST_P(OutdoorBackend, MsaaGivesPartialCoverageAtTheBalloonEdge) {
       }
     }
   }
+}
+
+// A box distractor (a red sign board and a grey van) is drawn where the labels' ray cast meets
+// it: of the pixels whose centre ray hits the box, and those whose ray misses it, all but the
+// one-pixel rim agree with the rendered colour.
+TEST_P(OutdoorBackend, BoxIsDrawnWhereTheRayCastMeetsIt) {
+  CameraConfig cam;
+  cam.width_px = 320;
+  cam.height_px = 180;
+  cam.focal_px = 160.0;
+  const Intrinsics K = IntrinsicsOf(cam);
+  SceneConfig scene;
+  scene.sky.ambient = 1.0;  // unlit: every face of a box is its colour
+  DistractorConfig sign;
+  sign.kind = "box";
+  sign.base_W_m = {30, -2, 0};
+  sign.size_m = {0.3, 3.0, 2.0};
+  sign.height_m = 9.0;
+  sign.rgb = {0.9, 0.05, 0.05};
+  DistractorConfig van = sign;
+  van.base_W_m = {40, 6, 0};
+  van.size_m = {4.5, 1.9, 1.6};
+  van.height_m = 1.6;
+  van.rgb = {0.5, 0.5, 0.5};
+  scene.distractors = {sign, van};
+  const CameraPose pose =
+      StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(0.0, 0.1, 0.05)), {0, 0, -6});
+  auto r = CreateRenderer(RenderConfig{GetParam()}, cam, scene);
+  SceneState none;
+  none.target_present = false;
+  const cv::Mat img = r->Render(none, pose);
+  int hits[2] = {0, 0}, agree = 0, rim = 0, total = 0;
+  for (int v = 0; v < K.height_px; ++v)
+    for (int u = 0; u < K.width_px; ++u) {
+      const Eigen::Vector3d ray_C((u - K.cx_px) / K.focal_px, (v - K.cy_px) / K.focal_px, 1.0);
+      int which = -3;
+      FirstSceneHit(scene, pose.p_WC_W, (pose.R_WC * ray_C).normalized(), &which);
+      // Rendered colour of a box: exactly its rgb (BGR bytes), within rounding.
+      const cv::Vec3b px = img.at<cv::Vec3b>(v, u);
+      auto is = [&](const DistractorConfig& d) {
+        return std::abs(px[2] - 255.0 * d.rgb.x()) <= 3 && std::abs(px[1] - 255.0 * d.rgb.y()) <= 3 &&
+               std::abs(px[0] - 255.0 * d.rgb.z()) <= 3;
+      };
+      const int drawn = is(sign) ? 0 : is(van) ? 1 : -1;
+      const int cast = which >= 0 ? which : -1;
+      if (cast >= 0) ++hits[cast];
+      ++total;
+      if (drawn == cast) {
+        ++agree;
+      } else {
+        // Disagreement only on the rim: a neighbour's ray tells the other story.
+        bool near_edge = false;
+        for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          const Eigen::Vector3d n_C((u + du - K.cx_px) / K.focal_px, (v + dv - K.cy_px) / K.focal_px, 1.0);
+          int w2 = -3;
+          FirstSceneHit(scene, pose.p_WC_W, (pose.R_WC * n_C).normalized(), &w2);
+          if ((w2 >= 0 ? w2 : -1) != cast) near_edge = true;
+        }
+        if (near_edge) ++rim;
+      }
+    }
+  EXPECT_GT(hits[0], 150);  // both boxes are in view and many pixels across (204 and 112)
+  EXPECT_GT(hits[1], 80);
+  EXPECT_EQ(agree + rim, total) << "pixels off the rim where drawing and ray cast disagree";
+  EXPECT_LT(rim, 0.1 * (hits[0] + hits[1]));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, OutdoorBackend, ::testing::Values("osmesa", "egl"),

@@ -107,6 +107,25 @@ TEST(CollisionWorld, ConeSlantSurface) {
   EXPECT_FALSE(w.SweepObstacles({48, -16, -(z0 + H + 0.31)}, {68, -16, -(z0 + H + 0.31)}));
 }
 
+TEST(CollisionWorld, BoxFaceAndEdge) {
+  // A 4 x 2 x 1.5 m box (N, E, vertical) centred 2 m above the ground at (60, 3).
+  CollisionWorld w(kRv);
+  w.AddBox("van", {60, 3, -2}, {4, 2, 1.5});
+  // Head-on along north at the box's mid height: contact when the centre is kRv before the face.
+  const auto face = w.SweepObstacles({50, 3, -2}, {70, 3, -2});
+  ASSERT_TRUE(face.has_value());
+  EXPECT_NEAR(50.0 + 20.0 * face->fraction, 58.0 - kRv, kMarginTol);
+  // Along east, 0.8 kRv north of the north face: meets the north-west vertical edge (62, 2) where
+  // the centre's distance to that edge line is kRv.
+  const double dn = 0.8 * kRv;
+  const auto edge = w.SweepObstacles({62 + dn, -5, -2}, {62 + dn, 11, -2});
+  ASSERT_TRUE(edge.has_value());
+  const double e = -5.0 + 16.0 * edge->fraction;
+  EXPECT_NEAR(std::hypot(dn, 2.0 - e), kRv, 3 * kMarginTol);  // the west face is at e = 2
+  // Over the roof with a clearance of 1.1 kRv: clear.
+  EXPECT_FALSE(w.SweepObstacles({50, 3, -2.75 - 1.1 * kRv}, {70, 3, -2.75 - 1.1 * kRv}));
+}
+
 TEST(CollisionWorld, OverlapAtRest) {
   CollisionWorld w(kRv);
   w.AddSphere("ball", {90, 6, -3.2}, 0.8);

@@ -62,15 +62,40 @@ void Sphere(std::vector<Vertex>* v, int n_lon, int n_lat) {
   }
 }
 
+// Unit box: x and y in [-1/2, 1/2], from z = 0 up to z = -1, flat-shaded faces.
+void Box(std::vector<Vertex>* v) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const float side : {-1.0f, 1.0f}) {
+      Eigen::Vector3f n = Eigen::Vector3f::Zero();
+      n(axis) = side;
+      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      Eigen::Vector3f c[4];
+      const float s1[4] = {-1, 1, 1, -1}, s2[4] = {-1, -1, 1, 1};
+      for (int k = 0; k < 4; ++k) {
+        c[k](axis) = side;
+        c[k](a1) = s1[k];
+        c[k](a2) = s2[k];
+        // [-1, 1]^3 to the unit box standing on z = 0.
+        c[k] = Eigen::Vector3f(0.5f * c[k].x(), 0.5f * c[k].y(), -0.5f * (c[k].z() + 1.0f));
+      }
+      // The box's z is flipped (z' = -z/2 - 1/2), which mirrors the faces: flip the normal's z.
+      const Eigen::Vector3f nn(n.x(), n.y(), -n.z());
+      AddTri(v, c[0], nn, c[1], nn, c[2], nn);
+      AddTri(v, c[0], nn, c[2], nn, c[3], nn);
+    }
+  }
+}
+
 }  // namespace
 
 SceneMeshes BuildSceneMeshes(const std::vector<DistractorConfig>& distractors) {
   SceneMeshes meshes;
   // The unit meshes, back to back in one vertex buffer.
-  std::vector<Vertex> cyl, cone, sph;
+  std::vector<Vertex> cyl, cone, sph, box;
   Cylinder(&cyl, 20);
   Cone(&cone, 20);
   Sphere(&sph, 24, 12);
+  Box(&box);
   std::vector<Vertex>& all = meshes.vertices;
   const int cyl_first = 0;
   all.insert(all.end(), cyl.begin(), cyl.end());
@@ -78,6 +103,8 @@ SceneMeshes BuildSceneMeshes(const std::vector<DistractorConfig>& distractors) {
   all.insert(all.end(), cone.begin(), cone.end());
   const int sph_first = static_cast<int>(all.size());
   all.insert(all.end(), sph.begin(), sph.end());
+  const int box_first = static_cast<int>(all.size());
+  all.insert(all.end(), box.begin(), box.end());
   meshes.cyl_first = cyl_first;
   meshes.cyl_count = static_cast<int>(cyl.size());
   meshes.sph_first = sph_first;
@@ -112,6 +139,16 @@ SceneMeshes BuildSceneMeshes(const std::vector<DistractorConfig>& distractors) {
       o.rgb = ToF(d.rgb);
       o.bound_centre_W = o.translation_W;
       o.bound_radius_m = d.radius_m;
+      meshes.objects.push_back(o);
+    }
+    if (d.kind == "box") {
+      o.first_vertex = box_first;
+      o.vertex_count = static_cast<int>(box.size());
+      o.translation_W = d.base_W_m - Eigen::Vector3d(0, 0, d.height_m - d.size_m.z());
+      o.scale = d.size_m;
+      o.rgb = ToF(d.rgb);
+      o.bound_centre_W = o.translation_W - Eigen::Vector3d(0, 0, 0.5 * d.size_m.z());
+      o.bound_radius_m = 0.5 * d.size_m.norm();
       meshes.objects.push_back(o);
     }
   }

@@ -28,7 +28,7 @@ struct MeshObject {
   double bound_radius_m = 0.0;
 };
 
-// The content of the mesh vertex buffer (cylinder, cone, sphere in that order) and the objects
+// The content of the mesh vertex buffer (cylinder, cone, sphere, box in that order) and the objects
 // drawn from it.
 struct SceneMeshes {
   std::vector<Vertex> vertices;
@@ -37,7 +37,7 @@ struct SceneMeshes {
 };
 
 // Builds the unit meshes and one object per part of each distractor ("pole": a cylinder;
-// "tree": a cylinder trunk and a cone canopy; "sphere": a sphere).
+// "tree": a cylinder trunk and a cone canopy; "sphere": a sphere; "box": a box).
 SceneMeshes BuildSceneMeshes(const std::vector<DistractorConfig>& distractors);
 
 }  // namespace isim::render::gl

@@ -61,6 +61,23 @@ double RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   return std::min(side, RayHorizontalDisc(o, d, cx, cy, z_top, r));
 }
 
+// Axis-aligned box [lo, hi] (slab method): the first positive entry, or kInf (also from inside).
+double RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
+              const Eigen::Vector3d& hi) {
+  double t0 = -kInf, t1 = kInf;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d(k)) < 1e-15) {
+      if (o(k) < lo(k) || o(k) > hi(k)) return kInf;
+      continue;
+    }
+    double a = (lo(k) - o(k)) / d(k), b = (hi(k) - o(k)) / d(k);
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t0 <= t1 && t0 > 0.0 ? t0 : kInf;
+}
+
 // Upright cone: base radius R at z_base, apex at z_apex < z_base (NED: the apex is higher), with
 // its base disc.
 double RayCone(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double cx, double cy,
@@ -100,6 +117,11 @@ double FirstSceneHit(const SceneConfig& scene, const Eigen::Vector3d& o,
       take(RayVerticalCylinder(o, d, bx, by, bz - q.height_m, bz, q.radius_m), idx);
     if (q.kind == "tree")
       take(RayCone(o, d, bx, by, bz - 0.3 * q.height_m, bz - q.height_m, q.canopy_radius_m), idx);
+    if (q.kind == "box") {
+      const Eigen::Vector3d half(0.5 * q.size_m.x(), 0.5 * q.size_m.y(), 0.0);
+      const Eigen::Vector3d top = q.base_W_m - Eigen::Vector3d(0, 0, q.height_m);
+      take(RayBox(o, d, top - half, top + half + Eigen::Vector3d(0, 0, q.size_m.z())), idx);
+    }
     if (q.kind == "sphere")
       take(RaySphere(o, d, q.base_W_m - Eigen::Vector3d(0, 0, q.height_m - q.radius_m), q.radius_m),
            idx);

@@ -45,12 +45,16 @@ void ValidateSceneConfig(const SceneConfig& s) {
   for (std::size_t i = 0; i < s.distractors.size(); ++i) {
     const DistractorConfig& d = s.distractors[i];
     const std::string key = "scene.distractors[" + std::to_string(i) + "]";
-    if (d.kind != "pole" && d.kind != "tree" && d.kind != "sphere")
-      throw FieldError(key + ".kind", "expected pole, tree or sphere, got '" + d.kind + "'");
+    if (d.kind != "pole" && d.kind != "tree" && d.kind != "sphere" && d.kind != "box")
+      throw FieldError(key + ".kind", "expected pole, tree, sphere or box, got '" + d.kind + "'");
     if (!(d.height_m > 0.0) || !(d.radius_m > 0.0) || !(d.canopy_radius_m > 0.0))
       throw FieldError(key, "height_m, radius_m and canopy_radius_m must be > 0");
     if (d.kind == "sphere" && !(d.height_m >= 2.0 * d.radius_m))
       throw FieldError(key + ".height_m", "a sphere needs height_m >= 2 radius_m");
+    if (d.kind == "box" && !(d.size_m.minCoeff() > 0.0))
+      throw FieldError(key + ".size_m", "a box needs every extent > 0");  // scenes built in code
+    if (d.kind == "box" && !(d.height_m >= d.size_m.z()))
+      throw FieldError(key + ".height_m", "a box needs height_m >= size_m[2] (its top above its bottom)");
     if (!d.base_W_m.allFinite()) throw FieldError(key + ".base_W_m", "must be finite");
   }
 }

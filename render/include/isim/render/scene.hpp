@@ -110,23 +110,28 @@ struct BalloonLook {
 // A static object that is not the target. kind "pole": a vertical cylinder of `radius_m` and
 // `height_m` in `rgb`; "tree": a trunk (radius_m, trunk_rgb) topped by a cone of
 // `canopy_radius_m` in `rgb` filling the upper 70 %; "sphere": a ball of radius_m in rgb whose
-// bottom is at height_m - 2 radius_m above the base.
+// bottom is at height_m - 2 radius_m above the base; "box": an axis-aligned box of `size_m`
+// (north, east, vertical extents) centred over the base, its top height_m above the base (a
+// building, a roof, a vehicle, a sign board: a red one is what an HSV threshold takes for the
+// balloon).
 struct DistractorConfig {
   std::string kind = "pole";
   Eigen::Vector3d base_W_m = Eigen::Vector3d::Zero();  // foot point, NED, m
   double height_m = 6.0;
   double radius_m = 0.15;
   double canopy_radius_m = 2.0;
+  Eigen::Vector3d size_m = Eigen::Vector3d(4.0, 2.0, 1.5);  // box: N, E, vertical extents, m
   Eigen::Vector3d rgb = Eigen::Vector3d(0.6, 0.6, 0.6);
   Eigen::Vector3d trunk_rgb = Eigen::Vector3d(0.33, 0.27, 0.20);
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->VisitChoice("kind", &kind, {"pole", "tree", "sphere"});
+    a->VisitChoice("kind", &kind, {"pole", "tree", "sphere", "box"});
     a->Visit("base_W_m", &base_W_m, Bounds::Position());
     a->Visit("height_m", &height_m, Bounds{0.0, 1000.0, true, false});
     a->Visit("radius_m", &radius_m, Bounds::Size());
     a->Visit("canopy_radius_m", &canopy_radius_m, Bounds::Size());
+    a->Visit("size_m", &size_m, Bounds::Size());
     a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("trunk_rgb", &trunk_rgb, Bounds::Closed(0.0, 1.0));
   }

@@ -37,6 +37,8 @@ class CollisionWorld {
   // A vertical cone, apex up, its base circle centred at `base_W_m`.
   void AddCone(const std::string& name, const Eigen::Vector3d& base_W_m, double radius_m,
                double height_m);
+  // An axis-aligned box of extents `size_m` (N, E, down) centred at `centre_W_m`.
+  void AddBox(const std::string& name, const Eigen::Vector3d& centre_W_m, const Eigen::Vector3d& size_m);
   // The moving target (one sphere).
   void SetTarget(double radius_m);
 
