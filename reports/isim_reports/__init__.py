@@ -10,6 +10,8 @@ The package never imports or runs the simulator. Modules:
     campaign_figures  campaign figures (miss distance, impact points, sweep cells, p̄ bundle, ...)
     run_figures       per-run figures (velocity response, detection, trajectory views)
     report_output     the jinja2 template (templates/) and the atomic installation of the report
+  perception_benchmark -- the perception benchmark's table and recall by distance band, from the
+                      campaign folders of its arms (README "Perception benchmark")
 
 Run a module as a script, e.g. ``python3 -m isim_reports.method_maps verify OUT_DIR``.
 """

@@ -135,5 +135,22 @@ TEST(SuccessRate, LearnedDetectorWithCameraEffectsPaperNn) {
   EXPECT_GE(f.slowest_hit_mps, 14.5);
 }
 
+// The perception benchmark (scenarios/perception_far_clutter_*.yaml, README "Perception
+// benchmark"): the balloon 80-150 m out past red distractors. Measured over its 50-run
+// campaigns: the oracle 50/50, the HSV detector 0/50 (it takes the red signs, roofs and vehicles
+// for the balloon). The entry keeps the benchmark what it is: flyable with perfect perception
+// (the floor lets 2 of the 20 oracle runs change) and a failure for the colour threshold (at most
+// 1 of its first 4 runs may hit).
+TEST(SuccessRate, PerceptionBenchmarkOracleFlies) {
+  const Figures f = Campaign("perception_far_clutter_oracle.yaml", 20, [](Scenario*) {});
+  EXPECT_GE(f.rate(), 0.9);
+  EXPECT_GE(f.slowest_hit_mps, 14.5);
+}
+
+TEST(SuccessRate, PerceptionBenchmarkDefeatsTheColourThreshold) {
+  const Figures f = Campaign("perception_far_clutter_hsv.yaml", 4, [](Scenario*) {});
+  EXPECT_LE(f.hits, 1);
+}
+
 }  // namespace
 }  // namespace isim::campaign

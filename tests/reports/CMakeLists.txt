@@ -53,3 +53,16 @@ if(TARGET interceptsim)
   set_tests_properties(reports.e2e.LinksNumbersVideosChromium PROPERTIES LABELS reports FIXTURES_REQUIRED reports_e2e
                        TIMEOUT 180 SKIP_RETURN_CODE 77)
 endif()
+
+# The perception benchmark's table (reports/isim_reports/perception_benchmark.py) against
+# synthetic arms with known counts, and its refusal of a campaign without traces.
+foreach(case counts_match_the_construction:CountsMatchTheConstruction heading_matters:HeadingMatters
+             cli_writes_table_and_refuses_missing_traces:CliWritesTableRefusesMissingTraces)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 fn)
+  list(GET parts 1 name)
+  add_test(NAME reports.PerceptionBenchmark.${name}
+           COMMAND ${ISIM_VENV_RUN} -m pytest -q -rs -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/perception_benchmark_test.py::test_${fn})
+  set_tests_properties(reports.PerceptionBenchmark.${name} PROPERTIES LABELS reports TIMEOUT 60)
+endforeach()
