@@ -2,6 +2,8 @@
 // the randomised scene.
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -98,6 +100,58 @@ render::DistractorConfig RandomDistractor(Rng* rng, const Eigen::Vector3d& base_
   return d;
 }
 
+// A red of the balloon's hue band (what an HSV threshold takes for it), or any other colour.
+Eigen::Vector3d BoxColour(Rng* rng, bool red) {
+  if (red) {
+    const double hue = UniformReal(rng, -12.0, 12.0);
+    return HsvToRgb(hue < 0.0 ? hue + 360.0 : hue, UniformReal(rng, 0.55, 0.9), UniformReal(rng, 0.35, 0.85));
+  }
+  return HsvToRgb(UniformReal(rng, 0.0, 360.0), UniformReal(rng, 0.0, 0.8), UniformReal(rng, 0.2, 0.95));
+}
+
+// A box distractor standing at `foot` (dataset.box_fraction): a house with a roof (red when
+// `red`), a vehicle, or a sign board on a post turned to face along `sight`. Appends its parts.
+void AppendRandomBox(Rng* rng, const Eigen::Vector3d& foot, bool red, const Eigen::Vector3d& sight,
+                     std::vector<render::DistractorConfig>* out) {
+  render::DistractorConfig d;
+  d.kind = "box";
+  d.base_W_m = foot;
+  const double kind = Uniform01(rng);
+  if (kind < 1.0 / 3.0) {  // house
+    d.size_m = {UniformReal(rng, 6.0, 14.0), UniformReal(rng, 6.0, 14.0), UniformReal(rng, 2.5, 7.0)};
+    d.height_m = d.size_m.z();
+    d.rgb = HsvToRgb(UniformReal(rng, 20.0, 50.0), UniformReal(rng, 0.0, 0.25), UniformReal(rng, 0.55, 0.9));
+    render::DistractorConfig roof = d;
+    roof.size_m = {d.size_m.x() + 0.6, d.size_m.y() + 0.6, UniformReal(rng, 0.3, 0.8)};
+    roof.height_m = d.size_m.z() + roof.size_m.z();
+    roof.rgb = red ? BoxColour(rng, true)
+                   : HsvToRgb(UniformReal(rng, 20.0, 40.0), UniformReal(rng, 0.1, 0.4), UniformReal(rng, 0.2, 0.5));
+    out->push_back(d);
+    out->push_back(roof);
+  } else if (kind < 2.0 / 3.0) {  // vehicle
+    d.size_m = {UniformReal(rng, 3.8, 5.0), UniformReal(rng, 1.6, 2.0), UniformReal(rng, 1.3, 1.9)};
+    if (Uniform01(rng) < 0.5) std::swap(d.size_m.x(), d.size_m.y());
+    d.height_m = d.size_m.z();
+    d.rgb = BoxColour(rng, red);
+    out->push_back(d);
+  } else {  // sign board on a post
+    const double thin = UniformReal(rng, 0.08, 0.2), wide = UniformReal(rng, 0.8, 3.0);
+    const double tall = UniformReal(rng, 0.6, 2.0);
+    d.size_m = std::abs(sight.x()) >= std::abs(sight.y()) ? Eigen::Vector3d(thin, wide, tall)
+                                                          : Eigen::Vector3d(wide, thin, tall);
+    d.height_m = tall + UniformReal(rng, 1.5, 4.5);
+    d.rgb = BoxColour(rng, red);
+    render::DistractorConfig post;
+    post.kind = "pole";
+    post.base_W_m = foot;
+    post.radius_m = UniformReal(rng, 0.04, 0.1);
+    post.height_m = d.height_m - tall;
+    post.rgb = HsvToRgb(0.0, 0.0, UniformReal(rng, 0.3, 0.7));
+    out->push_back(d);
+    out->push_back(post);
+  }
+}
+
 }  // namespace
 
 DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
@@ -187,7 +241,10 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
     if (t < 4.0 || t > 150.0) continue;
     Eigen::Vector3d foot = p_C + t * ray;
     foot.z() = ground;
-    f.scene.distractors.push_back(RandomDistractor(&rng, foot, reddish));
+    if (cfg.box_fraction > 0.0 && Uniform01(&rng) < cfg.box_fraction)
+      AppendRandomBox(&rng, foot, reddish, sight, &f.scene.distractors);
+    else
+      f.scene.distractors.push_back(RandomDistractor(&rng, foot, reddish));
   }
 
   // A pole across the line of sight, covering part or all of the balloon.
@@ -216,6 +273,20 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
     f.effects.noise.gain = f.exposure_gain;
     f.effects.noise.read_noise_e = f.read_noise_e;
   }
+
+  // The new world's parameters, drawn last and only when asked for (datasets without them are
+  // drawn as before): haze, the outdoor scene (terrain and the daylight sky), multisampling.
+  if (cfg.haze_per_m[1] > 0.0) sky.haze_per_m = U(&rng, cfg.haze_per_m);
+  if (cfg.outdoor_fraction > 0.0 && Uniform01(&rng) < cfg.outdoor_fraction) {
+    g.pattern = "terrain";
+    g.terrain.seed = static_cast<int>(UniformIndex(&rng, 1000000)) + 1;
+    g.terrain.bump = UniformReal(&rng, 0.2, 0.8);
+    g.terrain.path_width_m = UniformReal(&rng, 0.0, 4.0);
+    sky.model = "daylight";
+    sky.turbidity = U(&rng, cfg.turbidity);
+    sky.cloud_cover = U(&rng, cfg.cloud_cover);
+  }
+  if (cfg.msaa_samples != 1) f.scene.msaa_samples = cfg.msaa_samples;
   return f;
 }
 

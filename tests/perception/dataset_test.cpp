@@ -60,6 +60,7 @@ void CheckLabelsAgainstDrawnPixels(bool outdoor) {
   if (backends.empty()) GTEST_SKIP() << "no GL back-end initialises here";
   scenarios::ScenarioFile file = scenarios::LoadScenarioFile(kScenario);
   file.scenario.dataset.occluder_probability = 0.5;  // more occluded balloons to check
+  if (outdoor) file.scenario.dataset.box_fraction = 0.5;  // houses, vehicles, signs in front too
   render::RenderConfig rc;
   rc.backend = backends.front();
   const render::Intrinsics K = render::IntrinsicsOf(file.scenario.camera);
@@ -88,8 +89,10 @@ void CheckLabelsAgainstDrawnPixels(bool outdoor) {
       EXPECT_LT((c - l.centre_px).norm(), 1.0);
       const double w = l.bbox_px(2) - l.bbox_px(0), h = l.bbox_px(3) - l.bbox_px(1);
       if (w >= 10.0) {
-        EXPECT_NEAR(drawn.box(2) - drawn.box(0), w, 0.1 * w);
-        EXPECT_NEAR(drawn.box(3) - drawn.box(1), h, 0.1 * h);
+        // With 4x MSAA the pixels the edge only partly covers change too: up to a pixel more.
+        const double rim = outdoor ? 1.0 : 0.0;
+        EXPECT_NEAR(drawn.box(2) - drawn.box(0), w, 0.1 * w + rim);
+        EXPECT_NEAR(drawn.box(3) - drawn.box(1), h, 0.1 * h + rim);
         ++sized;
       }
       ++compared;
@@ -115,7 +118,7 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
   CheckLabelsAgainstDrawnPixels(false);
 }
 
-// The same over terrain, daylight sky, clouds, haze and 4x MSAA.
+// The same over terrain, daylight sky, clouds, haze and 4x MSAA, half the distractors boxes.
 TEST(Dataset, LabelsMatchTheDrawnBalloonOnTheOutdoorScene) { CheckLabelsAgainstDrawnPixels(true); }
 
 // Relative luminance of an 8-bit sRGB grey level.
@@ -152,6 +155,74 @@ TEST(Dataset, ContactSheetCaptionsReadOnAnySky) {
     const double contrast = (std::max(lt, lb) + 0.05) / (std::min(lt, lb) + 0.05);
     EXPECT_GE(contrast, 4.5) << "text grey " << text << ", box grey " << box;
   }
+}
+
+// The new world's keys (dataset.box_fraction, outdoor_fraction, haze_per_m, msaa_samples) draw
+// after everything else: with them on, a frame keeps its pose, balloon and look, and only what
+// they name changes; off (the defaults), nothing of the old draw changes.
+TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
+  scenarios::ScenarioFile file = scenarios::LoadScenarioFile(kScenario);
+  scenarios::Scenario world = file.scenario;
+  world.dataset.outdoor_fraction = 1.0;
+  world.dataset.haze_per_m = {0.001, 0.004};
+  world.dataset.cloud_cover = {0.1, 0.5};
+  world.dataset.msaa_samples = 4;
+  scenarios::Scenario boxes = file.scenario;
+  boxes.dataset.box_fraction = 1.0;
+  boxes.dataset.reddish_fraction = 1.0;
+  int box_parts = 0, red_boxes = 0, houses = 0, posts = 0;
+  for (int i = 0; i < 40; ++i) {
+    const DatasetFrameSpec a = SampleDatasetFrame(file.scenario, file.campaign, 3, i, 40);
+    const DatasetFrameSpec b = SampleDatasetFrame(world, file.campaign, 3, i, 40);
+    const DatasetFrameSpec c = SampleDatasetFrame(boxes, file.campaign, 3, i, 40);
+    SCOPED_TRACE("frame " + std::to_string(i));
+    // Defaults: the old world.
+    EXPECT_NE(a.scene.ground.pattern, "terrain");
+    EXPECT_EQ(a.scene.sky.model, "gradient");
+    EXPECT_EQ(a.scene.sky.haze_per_m, 0.0);
+    EXPECT_EQ(a.scene.msaa_samples, 1);
+    for (const auto& d : a.scene.distractors) EXPECT_NE(d.kind, "box");
+    // Outdoor: the same frame under the new sky and ground.
+    EXPECT_EQ(b.world.p_WB_W, a.world.p_WB_W);
+    EXPECT_EQ(b.world.q_WB.coeffs(), a.world.q_WB.coeffs());
+    EXPECT_EQ(b.world.p_WT_W, a.world.p_WT_W);
+    EXPECT_EQ(b.scene.balloon.rgb, a.scene.balloon.rgb);
+    EXPECT_EQ(b.scene.distractors.size(), a.scene.distractors.size());
+    EXPECT_EQ(b.exposure_gain, a.exposure_gain);
+    EXPECT_EQ(b.scene.ground.pattern, "terrain");
+    EXPECT_EQ(b.scene.sky.model, "daylight");
+    EXPECT_GE(b.scene.sky.haze_per_m, 0.001);
+    EXPECT_LE(b.scene.sky.haze_per_m, 0.004);
+    EXPECT_GE(b.scene.sky.cloud_cover, 0.1);
+    EXPECT_LE(b.scene.sky.cloud_cover, 0.5);
+    EXPECT_EQ(b.scene.msaa_samples, 4);
+    EXPECT_NO_THROW(render::ValidateSceneConfig(b.scene));
+    // Boxes: the same pose and balloon (drawn before the distractors), every distractor a box
+    // (or a sign's post), valid, standing on the ground; red ones in the balloon's hue band.
+    EXPECT_EQ(c.world.p_WB_W, a.world.p_WB_W);
+    EXPECT_EQ(c.world.p_WT_W, a.world.p_WT_W);
+    EXPECT_NO_THROW(render::ValidateSceneConfig(c.scene));
+    // The scenario's own distractors come first; the drawn ones follow.
+    for (std::size_t k = file.scenario.scene.distractors.size(); k < c.scene.distractors.size(); ++k) {
+      const auto& d = c.scene.distractors[k];
+      if (static_cast<int>(k) == c.occluder) continue;
+      EXPECT_TRUE(d.kind == "box" || d.kind == "pole") << d.kind;
+      EXPECT_DOUBLE_EQ(d.base_W_m.z(), c.scene.ground.ground_down_m);
+      if (d.kind == "pole") ++posts;
+      if (d.kind != "box") continue;
+      ++box_parts;
+      houses += d.size_m.z() < 1.0 && d.size_m.x() > 6.0;  // a roof
+      // OpenCV's HSV of the colour (float BGR in [0, 1]: H in degrees, S and V in [0, 1]).
+      cv::Mat px(1, 1, CV_32FC3, cv::Scalar(d.rgb.z(), d.rgb.y(), d.rgb.x())), hsv;
+      cv::cvtColor(px, hsv, cv::COLOR_BGR2HSV);
+      const cv::Vec3f h = hsv.at<cv::Vec3f>(0, 0);
+      if (h[1] >= 0.54 && (h[0] <= 12.1 || h[0] >= 347.9)) ++red_boxes;
+    }
+  }
+  EXPECT_GE(box_parts, 60);
+  EXPECT_GE(houses, 10);
+  EXPECT_GE(posts, 10);
+  EXPECT_GE(red_boxes, 40);
 }
 
 DatasetOptions Small(const std::string& out, std::uint64_t seed) {
@@ -245,6 +316,18 @@ TEST(Dataset, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("dataset.ambient"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+  // The new world's keys: out of range, reversed, not a sample count; file:line:col and key.
+  for (const auto& [line, message] : std::vector<std::pair<std::string, std::string>>{
+           {"  box_fraction: 1.5", ":22:17: key 'dataset.box_fraction': value 1.5 is out of range [0, 1]"},
+           {"  turbidity: [6, 2]", ": key 'dataset.turbidity': lo must not exceed hi"},
+           {"  cloud_cover: [0, 2]", ":22:20: key 'dataset.cloud_cover[1]': value 2 is out of range [0, 1]"},
+           {"  msaa_samples: 3", ": key 'dataset.msaa_samples': expected 1, 2, 4 or 8, got 3"}}) {
+    with(line);
+    r = RunCommand(cli, "dataset " + bad + " --frames 2 --out " + out);
+    EXPECT_EQ(r.code, 2) << line << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << line << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << line;
+  }
   r = RunCommand(cli, "dataset " + kScenario + " --frames 0 --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_FALSE(fs::exists(out));

@@ -38,7 +38,7 @@ if(_isim_torch_inc)
 endif()
 target_compile_definitions(test_policy_torchscript PRIVATE ${_isim_plugin_defs})
 add_dependencies(test_policy_torchscript isim_example_plugin)
-gtest_discover_tests(test_policy_torchscript PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_policy_torchscript DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Benchmark (not registered with ctest): bin/bench_policy_plugins.
 if(TARGET benchmark::benchmark)

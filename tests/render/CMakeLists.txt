@@ -21,4 +21,5 @@ add_executable(test_render_gl render_gl_test.cpp onnx_detector_gl_test.cpp outdo
 target_link_libraries(test_render_gl PRIVATE isim_render isim_render_onnx opencv_imgcodecs GTest::gtest_main)
 # The shipped detector model, render/models/balloon_detector.onnx, is looked for in the source tree.
 target_compile_definitions(test_render_gl PRIVATE ISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_render_gl PROPERTIES LABELS unit)
+# Listing its tests (the binary run at build time) took over the default 5 s on a loaded machine.
+gtest_discover_tests(test_render_gl DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)

@@ -26,6 +26,14 @@
 //     exposure_gain: [0.6, 1.5]    #   exposure (gain) range
 //     read_noise_e: [1, 12]        #   read noise range, electrons
 //     min_visible_fraction: 0.3    # a balloon less visible than this is not labelled
+//     box_fraction: 0              # of the distractors, boxes: a house (its roof red when
+//                                  #   reddish), a vehicle or a sign board on a post
+//     outdoor_fraction: 0          # frames with the outdoor scene (docs/rendering.md): terrain
+//                                  #   of a random seed, the daylight sky, with:
+//     turbidity: [2, 6]            #   its turbidity range
+//     cloud_cover: [0, 0.6]        #   its cloud cover range
+//     haze_per_m: [0, 0]           # haze range on every frame, 1/m (0: none)
+//     msaa_samples: 1              # samples per pixel of every frame
 //     contact_sheet_frames: 24     # frames on DIR/contact_sheet.png
 #pragma once
 
@@ -58,6 +66,13 @@ struct DatasetConfig {
   std::vector<double> read_noise_e = {1.0, 12.0};      // electrons
   double min_visible_fraction = 0.3;
   int contact_sheet_frames = 24;
+  // The new world's parameters: off by default (a dataset without them is drawn as before).
+  double box_fraction = 0.0;
+  double outdoor_fraction = 0.0;
+  std::vector<double> turbidity = {2.0, 6.0};
+  std::vector<double> cloud_cover = {0.0, 0.6};
+  std::vector<double> haze_per_m = {0.0, 0.0};        // 1/m
+  int msaa_samples = 1;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -83,6 +98,12 @@ struct DatasetConfig {
     a->Visit("read_noise_e", &read_noise_e, Bounds::Closed(0.0, 1000.0));
     a->Visit("min_visible_fraction", &min_visible_fraction, Bounds::Closed(0.0, 1.0));
     a->Visit("contact_sheet_frames", &contact_sheet_frames, Bounds::Closed(0, 400));
+    a->Visit("box_fraction", &box_fraction, Bounds::Closed(0.0, 1.0));
+    a->Visit("outdoor_fraction", &outdoor_fraction, Bounds::Closed(0.0, 1.0));
+    a->Visit("turbidity", &turbidity, Bounds::Closed(1.7, 10.0));
+    a->Visit("cloud_cover", &cloud_cover, Bounds::Closed(0.0, 1.0));
+    a->Visit("haze_per_m", &haze_per_m, Bounds::Closed(0.0, 1.0));
+    a->Visit("msaa_samples", &msaa_samples, Bounds::Closed(1, 8));
   }
 };
 
