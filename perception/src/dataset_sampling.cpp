@@ -241,9 +241,19 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
     if (t < 4.0 || t > 150.0) continue;
     Eigen::Vector3d foot = p_C + t * ray;
     foot.z() = ground;
-    if (cfg.box_fraction > 0.0 && Uniform01(&rng) < cfg.box_fraction)
-      AppendRandomBox(&rng, foot, reddish, sight, &f.scene.distractors);
-    else
+    if (cfg.box_fraction > 0.0 && Uniform01(&rng) < cfg.box_fraction) {
+      // A box around the camera would fill the frame with its walls: leave that one out.
+      std::vector<render::DistractorConfig> parts;
+      AppendRandomBox(&rng, foot, reddish, sight, &parts);
+      const auto around_camera = [&](const render::DistractorConfig& d) {
+        const Eigen::Vector3d half(0.5 * d.size_m.x() + 0.5, 0.5 * d.size_m.y() + 0.5, 0.0);
+        const double top = ground - d.height_m - 0.5;
+        return d.kind == "box" && std::abs(p_C.x() - d.base_W_m.x()) < half.x() &&
+               std::abs(p_C.y() - d.base_W_m.y()) < half.y() && p_C.z() > top;
+      };
+      if (std::none_of(parts.begin(), parts.end(), around_camera))
+        f.scene.distractors.insert(f.scene.distractors.end(), parts.begin(), parts.end());
+    } else
       f.scene.distractors.push_back(RandomDistractor(&rng, foot, reddish));
   }
 

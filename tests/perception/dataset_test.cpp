@@ -219,6 +219,21 @@ TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
       if (h[1] >= 0.54 && (h[0] <= 12.1 || h[0] >= 347.9)) ++red_boxes;
     }
   }
+  // Never a box around the camera (its walls would fill the frame), over many frames.
+  int checked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const DatasetFrameSpec c = SampleDatasetFrame(boxes, file.campaign, 5, i, 3000);
+    const Eigen::Vector3d p_C = c.world.p_WB_W;  // the camera sits at the body (no mount offset)
+    for (const auto& d : c.scene.distractors) {
+      if (d.kind != "box") continue;
+      ++checked;
+      EXPECT_FALSE(std::abs(p_C.x() - d.base_W_m.x()) < 0.5 * d.size_m.x() &&
+                   std::abs(p_C.y() - d.base_W_m.y()) < 0.5 * d.size_m.y() &&
+                   p_C.z() > d.base_W_m.z() - d.height_m)
+          << "frame " << i;
+    }
+  }
+  EXPECT_GE(checked, 5000);
   EXPECT_GE(box_parts, 60);
   EXPECT_GE(houses, 10);
   EXPECT_GE(posts, 10);

@@ -108,6 +108,9 @@ TEST(Labels, RayCastsMeetEachShapeWhereTheGeometrySays) {
   EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 0, -3.1}, {1, 0, 0}, &which)));  // over its top
   EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 0, -1.4}, {1, 0, 0}, nullptr)));  // under it
   EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 1.1, -2}, {1, 0, 0}, nullptr)));  // east of it
+  // From inside (the renderer draws the walls from both sides): the exit face, 2 m north.
+  EXPECT_NEAR(FirstSceneHit(s, {10, 0, -2}, {1, 0, 0}, &which), 2.0, 1e-12);
+  EXPECT_EQ(which, 0);
   // Down onto the roof from 10 m up: 7 m; diagonally (3-4-5 in the N-down plane) onto the face.
   EXPECT_NEAR(FirstSceneHit(s, {10, 0, -10}, {0, 0, 1}, &which), 7.0, 1e-12);
   EXPECT_NEAR(FirstSceneHit(s, {0, 0, -8}, Eigen::Vector3d(0.8, 0, 0.6), &which), 10.0, 1e-12);

@@ -61,7 +61,8 @@ double RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   return std::min(side, RayHorizontalDisc(o, d, cx, cy, z_top, r));
 }
 
-// Axis-aligned box [lo, hi] (slab method): the first positive entry, or kInf (also from inside).
+// Axis-aligned box [lo, hi] (slab method): the first positive entry; from inside, the exit (the
+// renderer draws the faces from both sides, so a camera inside sees the walls); else kInf.
 double RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
               const Eigen::Vector3d& hi) {
   double t0 = -kInf, t1 = kInf;
@@ -75,7 +76,8 @@ double RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::V
     t0 = std::max(t0, a);
     t1 = std::min(t1, b);
   }
-  return t0 <= t1 && t0 > 0.0 ? t0 : kInf;
+  if (!(t0 <= t1) || !(t1 > 0.0)) return kInf;
+  return t0 > 0.0 ? t0 : t1;
 }
 
 // Upright cone: base radius R at z_base, apex at z_apex < z_base (NED: the apex is higher), with
