@@ -176,22 +176,16 @@ def table_md(arms):
 def write_outputs(out_dir, arms):
     os.makedirs(out_dir, exist_ok=True)
     doc = {name: a for name, a in arms}
-    tmp = os.path.join(out_dir, ".benchmark.json.tmp")
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(doc, f, indent=2)
-    os.replace(tmp, os.path.join(out_dir, "benchmark.json"))
-    tmp = os.path.join(out_dir, ".table.md.tmp")
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(table_md(arms))
-    os.replace(tmp, os.path.join(out_dir, "table.md"))
-    tmp = os.path.join(out_dir, ".recall.csv.tmp")
-    with open(tmp, "w", encoding="utf-8", newline="") as f:
+    results.write_atomic(os.path.join(out_dir, "benchmark.json"), lambda f: json.dump(doc, f, indent=2))
+    results.write_atomic(os.path.join(out_dir, "table.md"), lambda f: f.write(table_md(arms)))
+
+    def recall_csv(f):
         w = csv.writer(f)
         w.writerow(["sensor", "band_lo_m", "band_hi_m", "frames", "correct", "recall"])
         for name, a in arms:
             for (lo, hi), n, k in zip(a["bands_m"], a["band_frames"], a["band_correct"]):
                 w.writerow([name, lo, hi, n, k, "%.4f" % (k / n) if n else ""])
-    os.replace(tmp, os.path.join(out_dir, "recall_by_distance.csv"))
+    results.write_atomic(os.path.join(out_dir, "recall_by_distance.csv"), recall_csv)
 
     import matplotlib
     matplotlib.use("Agg")

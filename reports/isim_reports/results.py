@@ -45,15 +45,22 @@ def grid_from_table(table, x_name, y_name, value_name):
     return x, y, v.reshape(y.size, x.size)
 
 
-def save_figure(fig, path, dpi=130):
-    """Writes a figure through a temporary file in the same folder and a rename."""
+def write_atomic(path, write, binary=False):
+    """Writes `path` whole or not at all: write(f) fills a temporary file in the same folder,
+    which then replaces `path` by a rename (readable by all, like any other output file)."""
     folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".png", dir=folder)
-    os.close(fd)
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
     try:
-        fig.savefig(tmp, dpi=dpi)
+        with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8", newline="")) as f:
+            write(f)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+
+
+def save_figure(fig, path, dpi=130):
+    """Writes a figure atomically (write_atomic) as PNG."""
+    write_atomic(path, lambda f: fig.savefig(f, dpi=dpi, format="png"), binary=True)

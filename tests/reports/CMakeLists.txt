@@ -66,3 +66,16 @@ foreach(case counts_match_the_construction:CountsMatchTheConstruction heading_ma
                    ${CMAKE_CURRENT_SOURCE_DIR}/perception_benchmark_test.py::test_${fn})
   set_tests_properties(reports.PerceptionBenchmark.${name} PROPERTIES LABELS reports TIMEOUT 60)
 endforeach()
+
+# isim_reports.results.write_atomic / save_figure: whole or nothing, no temporary left, 0644.
+foreach(case replaces_whole_and_is_world_readable:ReplacesWholeWorldReadable
+             failed_write_keeps_the_previous_file:FailedWriteKeepsPreviousFile
+             save_figure_writes_a_png_readable_by_all:SaveFigurePngReadableByAll)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 fn)
+  list(GET parts 1 name)
+  add_test(NAME reports.WriteAtomic.${name}
+           COMMAND ${ISIM_VENV_RUN} -m pytest -q -rs -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/write_atomic_test.py::test_${fn})
+  set_tests_properties(reports.WriteAtomic.${name} PROPERTIES LABELS reports TIMEOUT 60)
+endforeach()
