@@ -10,6 +10,7 @@ import sys
 import pytest
 
 import onnx_wire
+import synthetic
 from conftest import SMALL
 from isim_detect.data import load_split
 from isim_detect.model import DecodedDetector, Detector, parameter_count
@@ -77,6 +78,26 @@ def test_cli_trains_exports_and_evaluates(easy_data, tmp_path):
     assert r.returncode == 0, r.stderr
     ev = json.loads(r.stdout)
     assert ev["images"] == 32 and ev["ground_truth"] > 0
+
+
+def test_cli_mixes_several_folders_and_records_each(easy_data, tmp_path):
+    other = synthetic.write_dataset(tmp_path / "other", 8, 6, SMALL, seed=9, diameter_px=(12.0, 36.0))
+    out = tmp_path / "mix.onnx"
+    r = _cli("train", "--data", str(easy_data), str(other), "--out", str(out), "--epochs", "1",
+             "--input-size", *map(str, SMALL), "--crop", "96", "64", "--threads", "1", "--limit", "10", "--quiet")
+    assert r.returncode == 0, r.stderr
+    report = json.loads((tmp_path / "mix.onnx.json").read_text())
+    assert report["train_images"] == 10 + 8 and report["val_images"] == 10 + 6
+    assert report["dataset"] == [str(easy_data), str(other)]
+    assert [(d["path"], d["train_images"], d["val_images"]) for d in report["datasets"]] == \
+        [(str(easy_data), 10, 10), (str(other), 8, 6)]
+    # The whole val set's counts are the sum of the folders' (the same model, the same threshold)
+    for key in ("ground_truth", "true_positives", "false_positives", "images"):
+        assert report["val"][key] == sum(d["val"][key] for d in report["datasets"])
+    wrong = synthetic.write_dataset(tmp_path / "wrong", 2, 2, (192, 96), seed=9)
+    r = _cli("train", "--data", str(easy_data), str(wrong), "--out", str(tmp_path / "x.onnx"), "--epochs", "1",
+             "--input-size", *map(str, SMALL), "--threads", "1", "--quiet")
+    assert r.returncode == 2 and "one frame size" in r.stderr and not (tmp_path / "x.onnx").exists()
 
 
 def test_cli_rejects_bad_input_with_status_2(easy_data, tmp_path):

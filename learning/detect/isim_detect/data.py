@@ -102,3 +102,21 @@ def load_split(root, split, w_in, h_in, limit=None):
             raise DataError(f"{label}: label file missing for {f}")
         boxes.append(lb.boxes_to_input(read_labels(label, *size)))
     return Split(images, boxes, [str(f) for f in files], size, lb)
+
+
+def concat_splits(roots, parts):
+    """The splits `parts` (read from the folders `roots`) as one, in that order. Every folder's
+    frames must have the size of the first's, so that one letterbox maps them all; otherwise
+    DataError names both folders and sizes."""
+    if not parts:
+        raise DataError("no dataset folder given")
+    first = parts[0]
+    for root, p in zip(roots[1:], parts[1:]):
+        if p.image_size != first.image_size:
+            raise DataError(f"{root}: frames are {p.image_size[0]}x{p.image_size[1]} px, "
+                            f"{roots[0]}'s are {first.image_size[0]}x{first.image_size[1]}; "
+                            "mixed datasets must have one frame size")
+    if len(parts) == 1:
+        return first
+    return Split(np.concatenate([p.images for p in parts]), [b for p in parts for b in p.boxes],
+                 [f for p in parts for f in p.files], first.image_size, first.lb)
