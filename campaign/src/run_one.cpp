@@ -20,7 +20,7 @@ RunRecord FlyRun(const Scenario& base, const CampaignSpec& c, const RunSpec& spe
     record.intercept = &rec.intercept;
     if (with_trace && s.policy.present()) record.policy_trace = &trace;
     const sim::RunResult r = flight::FlyScenario(s, spec.seed, record);
-    if (record.policy_trace) rec.trace_csv = flight::PolicyTraceCsv(trace);
+    if (record.policy_trace) rec.trace_csv = flight::PolicyTraceCsv(trace, s.sensor.tracker.enabled);
     rec.termination = r.termination;
     rec.message = r.message;
     rec.t_end_s = r.t_end_s;

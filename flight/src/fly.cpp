@@ -116,7 +116,7 @@ void WriteFlyOutputs(const std::string& dir, const Scenario& s, const sim::RunRe
   EnsureDirectory(dir);
   WriteFileAtomic(dir + "/scenario.resolved.yaml", ResolvedScenarioYaml(s));
   WriteFileAtomic(dir + "/trajectory.csv", TrajectoryCsv(samples));
-  if (trace) WriteFileAtomic(dir + "/trace.csv", PolicyTraceCsv(*trace));
+  if (trace) WriteFileAtomic(dir + "/trace.csv", PolicyTraceCsv(*trace, s.sensor.tracker.enabled));
   WriteFileAtomic(dir + "/result.json", FlyResultJson(s, r, intercept).dump(2) + "\n");
 }
 

@@ -46,6 +46,7 @@ policy::Observation PolicyCommandSource::Observe(const sim::TickContext& ctx) {
   o.t_s = ctx.t_s;
   obs_p_W_m_ = x.p_W_m;
   o.target_valid = out.has_frame && out.detected;
+  obs_coasted_ = o.target_valid && out.coasted;
   o.target_age_s = out.has_frame ? ctx.t_s - out.capture_time_s : std::numeric_limits<double>::infinity();
   o.p_bar = out.p_bar_g;
   o.p_px = out.p_g_px;
@@ -121,7 +122,7 @@ control::OffboardSetpoint PolicyCommandSource::Command(const sim::TickContext& c
   act_ = a;
   const Eigen::Vector3d target_W = world_.target.Position(ctx.t_s);
   trace_.push_back({obs_, a, policy::NedToGimbal(obs_.yaw_rad, target_W - ctx.truth->p_W_m).z(),
-                    ctx.truth->p_W_m, target_W});
+                    ctx.truth->p_W_m, target_W, obs_coasted_});
   // The paper's step: gimbal-frame velocity to NED with the current yaw.
   sp.v_W_mps = policy::GimbalToNed(obs_.yaw_rad, a.v_G_mps);
   sp.yaw_rate_radps = a.yaw_rate_radps;

@@ -19,11 +19,12 @@ double YawRate(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& w_B) {
 
 }  // namespace
 
-std::string PolicyTraceCsv(const PolicyTrace& trace) {
+std::string PolicyTraceCsv(const PolicyTrace& trace, bool coasted_column) {
   std::string out =
       "t_s,target_valid,p_bar_x,p_bar_y,p_x_px,p_y_px,box_w_px,box_h_px,"
       "cmd_v_x_mps,cmd_v_y_mps,cmd_v_z_mps,cmd_yaw_rate_radps,v_x_mps,v_y_mps,v_z_mps,yaw_rate_radps,"
-      "p_n_m,p_e_m,p_d_m,target_n_m,target_e_m,target_d_m,speed_mps,distance_m,c_z_true_m\n";
+      "p_n_m,p_e_m,p_d_m,target_n_m,target_e_m,target_d_m,speed_mps,distance_m,c_z_true_m";
+  out += coasted_column ? ",target_coasted\n" : "\n";
   out.reserve(out.size() + trace.size() * 260);
   char buf[40];
   auto num = [&](double v, char end = ',') {
@@ -46,7 +47,8 @@ std::string PolicyTraceCsv(const PolicyTrace& trace) {
     for (int i = 0; i < 3; ++i) num(e.target_W_m[i]);
     num(o.v_W_mps.norm());
     num((e.target_W_m - e.p_W_m).norm());
-    num(e.c_z_true_m, '\n');
+    num(e.c_z_true_m, coasted_column ? ',' : '\n');
+    if (coasted_column) out += e.coasted ? "1\n" : "0\n";
   }
   return out;
 }

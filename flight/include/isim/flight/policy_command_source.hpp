@@ -52,6 +52,7 @@ class PolicyCommandSource final : public sim::CommandSource {
   bool pause_for_agent_ = false;
   std::int64_t observed_tick_ = -1;  // the tick obs_ was observed at by PauseBeforeCommand
   policy::Observation obs_;
+  bool obs_coasted_ = false;  // obs_'s report is the tracker's prediction
   Eigen::Vector3d obs_p_W_m_ = Eigen::Vector3d::Zero();
   policy::Action act_;
   bool have_valid_ = false;
