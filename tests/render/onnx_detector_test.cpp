@@ -11,6 +11,7 @@
 
 #include "isim/base/data_dir.hpp"
 #include "isim/base/errors.hpp"
+#include "isim/render/detect_regions.hpp"
 #include "isim/render/hsv_detector.hpp"
 #include "isim/render/onnx_detector.hpp"
 #include "isim/render/target_detector.hpp"
@@ -213,11 +214,50 @@ TEST(OnnxDetector, Yolov8BestAnchorOnAWideFrame) {
   EXPECT_NEAR(d.confidence, 0.9, 1e-6);
 }
 
+// DetectAll lists the NMS survivors best first; its first is Detect's; max_count cuts the list.
+// tiny_boxes keeps rows 0 (0.7) and 3 (0.3); at input size the letterbox is the identity, so a
+// box's frame pixels are its input pixels - 0.5 (pixel centres), shifted by a window's origin.
+TEST(OnnxDetector, DetectAllListsTheSurvivorsBestFirst) {
+  OnnxDetector det(kBoxes, OnnxConfig(kBoxes, 320, 192, "boxes"));
+  const cv::Mat frame(192, 320, CV_8UC3, cv::Scalar(60, 90, 120));
+  const std::vector<Detection> all = det.DetectAll(frame, 5);
+  ASSERT_EQ(all.size(), 2u);
+  ExpectBox(all[0].bbox_px, 9.5, 19.5, 49.5, 59.5);
+  ExpectBox(all[1].bbox_px, 199.5, 49.5, 219.5, 89.5);
+  EXPECT_NEAR(all[0].confidence, 0.7, 1e-6);
+  EXPECT_NEAR(all[1].confidence, 0.3, 1e-6);
+  const Detection best = det.Detect(frame);
+  EXPECT_EQ(best.bbox_px, all[0].bbox_px);
+  EXPECT_EQ(best.confidence, all[0].confidence);
+  ASSERT_EQ(det.DetectAll(frame, 1).size(), 1u);
+  EXPECT_EQ(det.DetectAll(frame, 1)[0].bbox_px, all[0].bbox_px);
+}
+
+TEST(OnnxDetector, DetectAllInWindowAndTilesMapEveryBoxToTheFrame) {
+  OnnxDetector det(kBoxes, OnnxConfig(kBoxes, 320, 192, "boxes"));
+  const cv::Mat frame(384, 640, CV_8UC3, cv::Scalar(60, 90, 120));
+  const std::vector<Detection> win = DetectAllInWindow(&det, frame, cv::Rect(100, 40, 320, 192), 5);
+  ASSERT_EQ(win.size(), 2u);
+  ExpectBox(win[0].bbox_px, 109.5, 59.5, 149.5, 99.5);
+  ExpectBox(win[1].bbox_px, 299.5, 89.5, 319.5, 129.5);
+  EXPECT_NEAR(win[1].centre_px.x(), 309.5, 1e-4);
+  // Four tiles without overlap: each tile's two boxes, none overlapping another tile's.
+  const std::vector<cv::Rect> tiles = TileGrid(640, 384, 320, 192, 0.0);
+  ASSERT_EQ(tiles.size(), 4u);
+  const std::vector<Detection> tiled = DetectAllTiled(&det, frame, tiles, 0.45, 100);
+  ASSERT_EQ(tiled.size(), 8u);
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(tiled[i].confidence, i < 4 ? 0.7 : 0.3, 1e-6) << i;
+  ASSERT_EQ(DetectAllTiled(&det, frame, tiles, 0.45, 3).size(), 3u);
+  const Detection one = DetectTiled(&det, frame, tiles, 0.45);
+  EXPECT_EQ(DetectAllTiled(&det, frame, tiles, 0.45, 1).at(0).bbox_px, one.bbox_px);
+}
+
 TEST(OnnxDetector, ConfAboveEveryScoreDetectsNothing) {
   DetectorConfig c = OnnxConfig(kBoxes, 320, 192, "boxes");
   c.conf = 0.8;
   OnnxDetector det(kBoxes, c);
   EXPECT_FALSE(det.Detect(cv::Mat(720, 1280, CV_8UC3, cv::Scalar(0, 0, 255))).detected);
+  EXPECT_TRUE(det.DetectAll(cv::Mat(720, 1280, CV_8UC3, cv::Scalar(0, 0, 255)), 5).empty());
 }
 
 TEST(OnnxDetector, LayoutMismatchAtRunTimeNamesTheFile) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "isim/base/errors.hpp"
 
@@ -50,16 +51,35 @@ std::vector<cv::Rect> TileGrid(int frame_w, int frame_h, int w, int h, double ov
   return tiles;
 }
 
-Detection DetectInWindow(TargetDetector* detector, const cv::Mat& frame, const cv::Rect& window) {
+namespace {
+
+void CheckWindow(const cv::Mat& frame, const cv::Rect& window, const char* who) {
   if ((window & cv::Rect(0, 0, frame.cols, frame.rows)) != window || window.empty())
-    throw InvariantError("DetectInWindow: the window must lie inside the frame");
+    throw InvariantError(std::string(who) + ": the window must lie inside the frame");
+}
+
+void ShiftToFrame(const cv::Rect& window, Detection* d) {
+  const Eigen::Vector2d shift(window.x, window.y);
+  d->centre_px += shift;
+  d->bbox_px += Eigen::Vector4d(shift.x(), shift.y(), shift.x(), shift.y());
+}
+
+}  // namespace
+
+Detection DetectInWindow(TargetDetector* detector, const cv::Mat& frame, const cv::Rect& window) {
+  CheckWindow(frame, window, "DetectInWindow");
   // A copy: detectors may assume continuous images.
   Detection d = detector->Detect(frame(window).clone());
-  if (!d.detected) return d;
-  const Eigen::Vector2d shift(window.x, window.y);
-  d.centre_px += shift;
-  d.bbox_px += Eigen::Vector4d(shift.x(), shift.y(), shift.x(), shift.y());
+  if (d.detected) ShiftToFrame(window, &d);
   return d;
+}
+
+std::vector<Detection> DetectAllInWindow(TargetDetector* detector, const cv::Mat& frame,
+                                         const cv::Rect& window, int max_count) {
+  CheckWindow(frame, window, "DetectAllInWindow");
+  std::vector<Detection> ds = detector->DetectAll(frame(window).clone(), max_count);
+  for (Detection& d : ds) ShiftToFrame(window, &d);
+  return ds;
 }
 
 std::vector<Detection> SuppressDetections(std::vector<Detection> ds, double nms_iou) {
@@ -83,6 +103,17 @@ Detection DetectTiled(TargetDetector* detector, const cv::Mat& frame,
   for (const cv::Rect& t : tiles) found.push_back(DetectInWindow(detector, frame, t));
   const std::vector<Detection> kept = SuppressDetections(std::move(found), nms_iou);
   return kept.empty() ? Detection{} : kept.front();
+}
+
+std::vector<Detection> DetectAllTiled(TargetDetector* detector, const cv::Mat& frame,
+                                      const std::vector<cv::Rect>& tiles, double nms_iou,
+                                      int max_count) {
+  std::vector<Detection> found;
+  for (const cv::Rect& t : tiles)
+    for (const Detection& d : DetectAllInWindow(detector, frame, t, max_count)) found.push_back(d);
+  std::vector<Detection> kept = SuppressDetections(std::move(found), nms_iou);
+  if (static_cast<int>(kept.size()) > max_count) kept.resize(max_count);
+  return kept;
 }
 
 }  // namespace isim::render

@@ -202,21 +202,29 @@ Eigen::Vector4d InputBoxToFrame(const Eigen::Vector4d& b, const LetterboxGeometr
   return {u(b(0)), v(b(1)), u(b(2)), v(b(3))};
 }
 
-Detection BestDetection(const std::vector<ScoredBox>& survivors, const LetterboxGeometry& g) {
-  Detection d;
+std::vector<Detection> FrameDetections(const std::vector<ScoredBox>& survivors,
+                                       const LetterboxGeometry& g, int max_count) {
+  std::vector<Detection> out;
   for (const ScoredBox& b : survivors) {
+    if (static_cast<int>(out.size()) >= max_count) break;
     // A box wholly in the padding has no area left in the frame: not a detection.
     const Eigen::Vector4d box = InputBoxToFrame(b.box_in_px, g);
     const double area = (box(2) - box(0)) * (box(3) - box(1));
     if (!(box(2) > box(0) && box(3) > box(1))) continue;
+    Detection d;
     d.detected = true;
     d.bbox_px = box;
     d.centre_px = {0.5 * (box(0) + box(2)), 0.5 * (box(1) + box(3))};
     d.area_px2 = area;
     d.confidence = std::clamp(b.score, 0.0, 1.0);
-    break;
+    out.push_back(d);
   }
-  return d;
+  return out;
+}
+
+Detection BestDetection(const std::vector<ScoredBox>& survivors, const LetterboxGeometry& g) {
+  const std::vector<Detection> best = FrameDetections(survivors, g, 1);
+  return best.empty() ? Detection{} : best.front();
 }
 
 void CheckOnnxModel(const std::string& path, int w, int h, const std::string& layout) {
@@ -255,12 +263,23 @@ OnnxDetector::OnnxDetector(const std::string& model_path, const DetectorConfig& 
   net_ = LoadNet(path_);
 }
 
-Detection OnnxDetector::Detect(const cv::Mat& image) {
-  LetterboxGeometry g;
-  const cv::Mat input = LetterboxImage(image, config_.input_size[0], config_.input_size[1], &g);
+std::vector<ScoredBox> OnnxDetector::Survivors(const cv::Mat& image, LetterboxGeometry* g) {
+  const cv::Mat input = LetterboxImage(image, config_.input_size[0], config_.input_size[1], g);
   cv::dnn::blobFromImage(input, blob_, 1.0 / 255.0, cv::Size(), cv::Scalar(), /*swapRB=*/true,
                          /*crop=*/false, CV_32F);
-  return BestDetection(DecodeOf(Forward(&net_, blob_, path_), config_, path_), g);
+  return DecodeOf(Forward(&net_, blob_, path_), config_, path_);
+}
+
+Detection OnnxDetector::Detect(const cv::Mat& image) {
+  LetterboxGeometry g;
+  const std::vector<ScoredBox> survivors = Survivors(image, &g);
+  return BestDetection(survivors, g);
+}
+
+std::vector<Detection> OnnxDetector::DetectAll(const cv::Mat& image, int max_count) {
+  LetterboxGeometry g;
+  const std::vector<ScoredBox> survivors = Survivors(image, &g);
+  return FrameDetections(survivors, g, max_count);
 }
 
 }  // namespace isim::render

@@ -91,29 +91,32 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
   const SceneState state = SceneStateOf(sample);
 
   SensorOutput out;
+  std::vector<Detection> candidates;  // the tracker's choice; without one, the frame's best
   out.has_frame = true;
   out.frame_index = frames_++;
   out.capture_time_s = sample.t_s;
   out.available_time_s = sample.t_s + camera_.latency_s;
   if (config_.source == "oracle") {
-    out.strapdown = OracleDetect(config_.oracle, K_, pose, state, rng);
+    candidates = {OracleDetect(config_.oracle, K_, pose, state, rng)};
   } else {
     if (effects_) {
       effects_->Render(renderer_.get(), sample, rng, &frame_);
     } else {
       renderer_->RenderBgra(state, pose, &frame_);
     }
-    out.strapdown = DetectRendered();
+    candidates = DetectRendered();
     // A calibrated camera measures in the pinhole model.
     const DistortionConfig& distortion = config_.effects.distortion;
     if (effects_ && distortion.enabled() && distortion.undistort_detections)
-      out.strapdown = UndistortDetection(K_, distortion, out.strapdown);
+      for (Detection& d : candidates) d = UndistortDetection(K_, distortion, d);
     if (config_.keep_frames) cv::cvtColor(frame_, last_frame_, cv::COLOR_BGRA2BGR);
   }
   if (tracker_) {
-    const TrackerFrame f = tracker_->Step(1.0 / camera_.rate_hz, {out.strapdown});
+    const TrackerFrame f = tracker_->Step(1.0 / camera_.rate_hz, candidates);
     out.strapdown = f.detection;
     out.coasted = f.coasted;
+  } else {
+    out.strapdown = candidates.front();
   }
   out.p_bar_s = PixelToNormalised(K_, out.strapdown.centre_px);
   // Ground truth in the gimbal frame at capture time.
@@ -131,24 +134,27 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
   next_capture_time_s_ = sample.t_s + 1.0 / camera_.rate_hz;
 }
 
-// The detector on the rendered frame_: the whole frame without a tracker; with one, a window
-// around the track's prediction for this frame, or tiles when there is no track (as configured).
-Detection CameraSensor::DetectRendered() {
-  if (!tracker_) return detector_->Detect(frame_);
+// The detector on the rendered frame_: without a tracker, the whole frame's best detection
+// (detected or not: one entry). With one, up to tracker.candidates detections (none when nothing
+// is found) in a window around the track's prediction for this frame, or in tiles when there is
+// no track, or in the whole frame (as configured).
+std::vector<Detection> CameraSensor::DetectRendered() {
+  if (!tracker_) return {detector_->Detect(frame_)};
   const TrackerSearchConfig& s = config_.tracker.search;
+  const int n = config_.tracker.candidates;
   const int in_w = config_.detector.input_size.at(0), in_h = config_.detector.input_size.at(1);
   if (tracker_->HasTrack() && s.crop) {
     const int w = std::max(1, static_cast<int>(std::lround(in_w * s.crop_scale)));
     const int h = std::max(1, static_cast<int>(std::lround(in_h * s.crop_scale)));
     const cv::Rect window = WindowAround(tracker_->PredictedCentre(1.0 / camera_.rate_hz), w, h,
                                          frame_.cols, frame_.rows);
-    return DetectInWindow(detector_.get(), frame_, window);
+    return DetectAllInWindow(detector_.get(), frame_, window, n);
   }
   if (!tracker_->HasTrack() && s.acquire == "tiles")
-    return DetectTiled(detector_.get(), frame_,
-                       TileGrid(frame_.cols, frame_.rows, in_w, in_h, s.tile_overlap),
-                       config_.detector.nms_iou);
-  return detector_->Detect(frame_);
+    return DetectAllTiled(detector_.get(), frame_,
+                          TileGrid(frame_.cols, frame_.rows, in_w, in_h, s.tile_overlap),
+                          config_.detector.nms_iou, n);
+  return detector_->DetectAll(frame_, n);
 }
 
 void CameraSensor::Finish(SensorOutput* out) const {

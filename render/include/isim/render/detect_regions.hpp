@@ -27,6 +27,9 @@ std::vector<cv::Rect> TileGrid(int frame_w, int frame_h, int w, int h, double ov
 // The detector's best detection in `window` of the frame, mapped back to frame pixels
 // (detected = false if none). The window must lie inside the frame (InvariantError otherwise).
 Detection DetectInWindow(TargetDetector* detector, const cv::Mat& frame, const cv::Rect& window);
+// The detector's DetectAll (up to max_count, best first) in `window`, mapped back to frame pixels.
+std::vector<Detection> DetectAllInWindow(TargetDetector* detector, const cv::Mat& frame,
+                                         const cv::Rect& window, int max_count);
 
 // Greedy NMS over detections (best confidence first, a box overlapping a kept one by IoU above
 // nms_iou dropped): the survivors, best first. Undetected entries are ignored.
@@ -35,5 +38,10 @@ std::vector<Detection> SuppressDetections(std::vector<Detection> detections, dou
 // Each tile's best detection (DetectInWindow), merged by SuppressDetections: the best survivor.
 Detection DetectTiled(TargetDetector* detector, const cv::Mat& frame,
                       const std::vector<cv::Rect>& tiles, double nms_iou);
+// Each tile's DetectAll (up to max_count), merged by SuppressDetections: the first max_count
+// survivors. With max_count = 1 the first is DetectTiled's.
+std::vector<Detection> DetectAllTiled(TargetDetector* detector, const cv::Mat& frame,
+                                      const std::vector<cv::Rect>& tiles, double nms_iou,
+                                      int max_count);
 
 }  // namespace isim::render

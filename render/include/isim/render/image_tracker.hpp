@@ -63,6 +63,9 @@ struct TrackerConfig {
   int confirm_hits = 2;                // N: associated detections needed ...
   int confirm_window = 3;              // ... within the first M frames of a track (N <= M)
   int max_coast_frames = 5;            // K: consecutive misses a confirmed track survives
+  // Detections per frame the tracker chooses from (best first; the learned detector lists its
+  // NMS survivors, the colour detector has one): 1 = the frame's best only.
+  int candidates = 1;
   TrackerSearchConfig search;
 
   template <class Archive>
@@ -75,6 +78,7 @@ struct TrackerConfig {
     a->Visit("confirm_hits", &confirm_hits, Bounds::Closed(1, 100));
     a->Visit("confirm_window", &confirm_window, Bounds::Closed(1, 100));
     a->Visit("max_coast_frames", &max_coast_frames, Bounds::Closed(0, 1000));
+    a->Visit("candidates", &candidates, Bounds::Closed(1, 100));
     a->Visit("search", &search);
   }
 };

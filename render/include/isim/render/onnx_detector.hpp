@@ -97,6 +97,9 @@ Eigen::Vector4d InputBoxToFrame(const Eigen::Vector4d& box_in_px, const Letterbo
 // The Detection of the best survivor (the first of `survivors` whose clipped box keeps some
 // area in the frame); detected = false if there is none.
 Detection BestDetection(const std::vector<ScoredBox>& survivors, const LetterboxGeometry& g);
+// The Detections of the first max_count survivors that keep some area in the frame, in order.
+std::vector<Detection> FrameDetections(const std::vector<ScoredBox>& survivors,
+                                       const LetterboxGeometry& g, int max_count);
 
 // Loads `model_path` with cv::dnn, runs it once on a W x H input and checks that the output
 // fits `layout`. Each distinct (path, W, H, layout) is checked once per process (thread-safe
@@ -114,8 +117,12 @@ class OnnxDetector : public TargetDetector {
   // Letterbox, forward, decode, NMS, best box. InputError "<model_path>: ..." if the network
   // rejects the input or its output does not fit the layout.
   Detection Detect(const cv::Mat& bgr_or_bgra) override;
+  // The same pass; the NMS survivors with area in the frame, best first, at most max_count.
+  std::vector<Detection> DetectAll(const cv::Mat& bgr_or_bgra, int max_count) override;
 
  private:
+  std::vector<ScoredBox> Survivors(const cv::Mat& bgr_or_bgra, LetterboxGeometry* g);
+
   std::string path_;
   DetectorConfig config_;
   cv::dnn::Net net_;

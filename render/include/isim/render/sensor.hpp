@@ -7,10 +7,11 @@
 //     while (sensor.NextCaptureTime() <= t + 1e-9)    // camera ticks
 //       sensor.Capture(world_sample_at(sensor.NextCaptureTime()), &rng);
 //     SensorOutput out = sensor.Latest(t);            // newest frame with available <= t
-// With sensor.tracker on (image_tracker.hpp), each capture's detection goes through the tracker
+// With sensor.tracker on (image_tracker.hpp), each capture's detections go through the tracker
 // (frame time 1 / camera.rate_hz): the detector of a rendered frame looks in a window around
 // the track's prediction (search.crop) or, without a track, in tiles (search.acquire), see
-// detect_regions.hpp; what is reported is the tracker's output, coasted frames flagged.
+// detect_regions.hpp, and hands the tracker up to tracker.candidates of what it finds, best
+// first; what is reported is the tracker's output, coasted frames flagged.
 // Capture() renders (with sensor.effects, camera_effects.hpp, when any is on: the frame is then
 // exposed around the capture time; source "render" only) and detects at once (so the world state is the one at capture time);
 // the conversion into gimbal coordinates uses the attitude at capture + attitude_time_offset_s,
@@ -125,7 +126,7 @@ class CameraSensor {
 
  private:
   Eigen::Quaterniond AttitudeAt(double t_s) const;
-  Detection DetectRendered();
+  std::vector<Detection> DetectRendered();
   void Finish(SensorOutput* out) const;
 
   CameraConfig camera_;

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -22,6 +23,15 @@ class TargetDetector {
   // Returns the best target in STRAPDOWN pixels (camera.hpp's convention), detected = false if
   // none.
   virtual Detection Detect(const cv::Mat& bgr_or_bgra) = 0;
+  // Up to max_count (>= 1) distinct targets, best first, each detected; the first is Detect's.
+  // Empty when Detect finds nothing. This default is Detect's one target (the colour detector);
+  // the learned one lists its NMS survivors.
+  virtual std::vector<Detection> DetectAll(const cv::Mat& bgr_or_bgra, int max_count) {
+    (void)max_count;
+    Detection d = Detect(bgr_or_bgra);
+    if (!d.detected) return {};
+    return {d};
+  }
 };
 
 // The ONNX file of a type "onnx" config: `model` as given if it exists (absolute, or relative to
