@@ -67,13 +67,14 @@ def camera_rate_hz(folder):
 
 
 def frames_of(trace, yaw0_rad, radius_m, rate_hz, tol_px=8.0, f_px=640.0):
-    """Per camera frame of one trace: (t, distance, reported, correct) arrays.
+    """Per camera frame of one trace: (t, distance, reported, correct, coasted) arrays; coasted
+    (the report was the tracker's prediction) is all False in a trace without target_coasted.
 
     The policy ticks faster than the camera: a frame starts at every tick whose time crosses a
     multiple of the camera period (the loop's frames are at k / rate_hz)."""
     t = trace["t_s"]
     if t.size == 0:
-        return (np.zeros(0),) * 4
+        return (np.zeros(0),) * 5
     # Heading: yaw rate integrated over the ticks (trapezoid), from the initial yaw.
     wy = trace["yaw_rate_radps"]
     yaw = yaw0_rad + np.concatenate([[0.0], np.cumsum(0.5 * (wy[1:] + wy[:-1]) * np.diff(t))])
@@ -93,7 +94,8 @@ def frames_of(trace, yaw0_rad, radius_m, rate_hz, tol_px=8.0, f_px=640.0):
         err = np.hypot(trace["p_bar_x"][idx] - g_x / g_z, trace["p_bar_y"][idx] - g_y / g_z)
         tol = np.maximum(tol_px / f_px, 1.5 * radius_m / dist)
     correct = reported & (g_z > 0) & (err <= tol)
-    return t[idx], dist, reported, correct
+    coasted = reported & (trace["target_coasted"][idx] == 1) if "target_coasted" in trace else np.zeros(idx.size, bool)
+    return t[idx], dist, reported, correct, coasted
 
 
 def arm_figures(folder, tol_px=8.0):
@@ -105,7 +107,7 @@ def arm_figures(folder, tol_px=8.0):
     yaw0 = initial_yaw_rad(folder)
     rate = camera_rate_hz(folder)
     nb = len(BANDS_M) - 1
-    frames, hits, reports, correct_total = np.zeros(nb, int), np.zeros(nb, int), 0, 0
+    frames, hits, reports, correct_total, coasted_total = np.zeros(nb, int), np.zeros(nb, int), 0, 0, 0
     first_t, first_d, traced = [], [], 0
     for r in runs:
         if campaign_stats.is_run_error(r["termination"]):
@@ -117,7 +119,7 @@ def arm_figures(folder, tol_px=8.0):
         radius = r["vary"].get("target.radius_m", math.nan)
         if not math.isfinite(radius):
             radius = 0.15
-        t, dist, rep, cor = frames_of(tr, yaw0, radius, rate, tol_px)
+        t, dist, rep, cor, coast = frames_of(tr, yaw0, radius, rate, tol_px)
         traced += 1
         band = np.searchsorted(BANDS_M, dist, side="right") - 1
         ok = (band >= 0) & (band < nb)
@@ -125,6 +127,7 @@ def arm_figures(folder, tol_px=8.0):
         np.add.at(hits, band[ok], cor[ok].astype(int))
         reports += int(rep.sum())
         correct_total += int(cor.sum())
+        coasted_total += int(coast.sum())
         if cor.any():
             k = int(np.argmax(cor))
             first_t.append(float(t[k]))
@@ -138,7 +141,7 @@ def arm_figures(folder, tol_px=8.0):
         "first_correct_report_t_s": campaign_stats.describe(first_t),
         "first_correct_report_distance_m": campaign_stats.describe(first_d),
         "precision": correct_total / reports if reports else None,
-        "reports": reports,
+        "reports": reports, "coasted_reports": coasted_total,
         "bands_m": [[BANDS_M[i], BANDS_M[i + 1]] for i in range(nb)],
         "band_frames": frames.tolist(), "band_correct": hits.tolist(),
         "band_recall": [h / n if n else None for h, n in zip(hits.tolist(), frames.tolist())],
@@ -163,6 +166,10 @@ def table_md(arms):
             _fmt(a["cep_m"], "%.3f"), _fmt(drops.get("median"), "%.0f"),
             _fmt(first_t.get("median"), "%.1f"), _fmt(first_d.get("median"), "%.0f"),
             a["runs_with_a_correct_report"], _fmt(a["precision"])))
+    coasting = ["%s %d of %d" % (name, a["coasted_reports"], a["reports"]) for name, a in arms
+                if a.get("coasted_reports")]
+    if coasting:
+        lines += ["", "Reports that were the tracker's prediction (coasted): " + "; ".join(coasting) + "."]
     bands = arms[0][1]["bands_m"]
     lines += ["", "Recall by true distance (correct reports / camera frames in the band):", "",
               "| sensor | " + " | ".join(_band_name(lo, hi) for lo, hi in bands) + " |",

@@ -57,6 +57,7 @@ endif()
 # The perception benchmark's table (reports/isim_reports/perception_benchmark.py) against
 # synthetic arms with known counts, and its refusal of a campaign without traces.
 foreach(case counts_match_the_construction:CountsMatchTheConstruction heading_matters:HeadingMatters
+             coasted_reports_are_counted:CoastedReportsAreCounted
              cli_writes_table_and_refuses_missing_traces:CliWritesTableRefusesMissingTraces)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 fn)

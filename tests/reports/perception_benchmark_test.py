@@ -32,7 +32,7 @@ def _geometry(t):
     return p, yaw, (gx / gz, rd / gz), math.sqrt(rn * rn + re * re + rd * rd)
 
 
-def _write_arm(folder, runs=2, hits=1, radius=0.2, traces=True):
+def _write_arm(folder, runs=2, hits=1, radius=0.2, traces=True, coasted=False):
     os.makedirs(os.path.join(folder, "traces"), exist_ok=True)
     with open(os.path.join(folder, "scenario.resolved.yaml"), "w") as f:
         f.write("name: t\ninitial:\n  position_ned_m: [0, 0, -10]\n  attitude_rpy_deg: [0, 0, %g]\n"
@@ -44,10 +44,10 @@ def _write_arm(folder, runs=2, hits=1, radius=0.2, traces=True):
         for r in range(runs):
             w.writerow([r, 0, "hit" if r < hits else "passed", int(r < hits), 0.05 if r < hits else 3.0,
                         0.03, 0.04, 20, radius])
-    expected = {"frames": {}, "correct": {}, "reported": 0, "first": None}
+    expected = {"frames": {}, "correct": {}, "reported": 0, "first": None, "coasted": 0}
     if not traces:
         return expected
-    cols = list(pb.campaign_data.TRACE_COLUMNS)
+    cols = list(pb.campaign_data.TRACE_COLUMNS) + (["target_coasted"] if coasted else [])
     for r in range(runs):
         with open(os.path.join(folder, "traces", "run_%05d.csv" % r), "w", newline="") as f:
             w = csv.writer(f)
@@ -62,6 +62,8 @@ def _write_arm(folder, runs=2, hits=1, radius=0.2, traces=True):
                 row.update(t_s=t, target_valid=int(valid), p_bar_x=pbar[0] + off, p_bar_y=pbar[1],
                            yaw_rate_radps=OMEGA, p_n_m=p[0], p_e_m=p[1], p_d_m=p[2],
                            target_n_m=TARGET[0], target_e_m=TARGET[1], target_d_m=TARGET[2])
+                if coasted:
+                    row["target_coasted"] = int(j % 5 == 2)
                 w.writerow(["%.12g" % row[c] for c in cols])
                 if k == 0 or math.floor((t - TICK) * RATE + 1e-9) != j:  # the frame's first tick
                     band = max(i for i in range(len(pb.BANDS_M) - 1) if pb.BANDS_M[i] <= dist)
@@ -69,6 +71,7 @@ def _write_arm(folder, runs=2, hits=1, radius=0.2, traces=True):
                     ok = valid and off == 0.0
                     expected["correct"][band] = expected["correct"].get(band, 0) + int(ok)
                     expected["reported"] += int(valid)
+                    expected["coasted"] += int(coasted and j % 5 == 2)
                     if ok and expected["first"] is None:
                         expected["first"] = (t, dist)
     return expected
@@ -89,6 +92,22 @@ def test_counts_match_the_construction(tmp_path):
     assert a["first_correct_report_t_s"]["median"] == pytest.approx(exp["first"][0])
     assert a["first_correct_report_distance_m"]["median"] == pytest.approx(exp["first"][1])
     assert a["runs_with_a_correct_report"] == 2
+
+
+def test_coasted_reports_are_counted(tmp_path):
+    """A tracker arm's target_coasted frames are counted and named in the table; without the
+    column there are none and the table says nothing of them."""
+    exp = _write_arm(str(tmp_path / "track"), coasted=True)
+    a = pb.arm_figures(str(tmp_path / "track"))
+    assert exp["coasted"] > 0 and a["coasted_reports"] == exp["coasted"]
+    _write_arm(str(tmp_path / "plain"))
+    b = pb.arm_figures(str(tmp_path / "plain"))
+    # The column changes nothing else: the same frames are reported and correct.
+    assert b["coasted_reports"] == 0 and b["band_correct"] == a["band_correct"]
+    assert b["reports"] == a["reports"] and b["precision"] == a["precision"]
+    table = pb.table_md([("track", a), ("plain", b)])
+    assert "track %d of %d" % (exp["coasted"], exp["reported"]) in table and "plain 0" not in table
+    assert "coasted" not in pb.table_md([("plain", b)])
 
 
 def test_heading_matters(tmp_path):
