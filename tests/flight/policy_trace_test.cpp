@@ -77,7 +77,9 @@ TEST(PolicyTraceCsv, TargetCoastedMarksTheTrackersPredictions) {
     ASSERT_EQ(csv[i].size(), 26u) << i;
     ASSERT_TRUE(csv[i][25] == "0" || csv[i][25] == "1") << i;
     coasted_in_csv += csv[i][25] == "1";
-    if (csv[i][25] == "1") EXPECT_EQ(csv[i][1], "1") << "a coasted report is a report, row " << i;
+    if (csv[i][25] == "1") {
+      EXPECT_EQ(csv[i][1], "1") << "a coasted report is a report, row " << i;
+    }
   }
   EXPECT_EQ(coasted_in_csv, c.coasted);
   EXPECT_EQ(c.coasted_invalid, 0);
