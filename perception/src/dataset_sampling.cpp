@@ -285,7 +285,8 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
   }
 
   // The new world's parameters, drawn last and only when asked for (datasets without them are
-  // drawn as before): haze, the outdoor scene (terrain and the daylight sky), multisampling.
+  // drawn as before): haze, the outdoor scene (terrain and the daylight sky), multisampling,
+  // sun shadows.
   if (cfg.haze_per_m[1] > 0.0) sky.haze_per_m = U(&rng, cfg.haze_per_m);
   if (cfg.outdoor_fraction > 0.0 && Uniform01(&rng) < cfg.outdoor_fraction) {
     g.pattern = "terrain";
@@ -297,6 +298,7 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
     sky.cloud_cover = U(&rng, cfg.cloud_cover);
   }
   if (cfg.msaa_samples != 1) f.scene.msaa_samples = cfg.msaa_samples;
+  if (cfg.shadow_fraction > 0.0 && Uniform01(&rng) < cfg.shadow_fraction) f.scene.shadows.enabled = true;
   return f;
 }
 

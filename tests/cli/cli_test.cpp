@@ -85,6 +85,9 @@ TEST(Cli, BadOutdoorSceneKeysExitTwoNamingFileLineAndKey) {
       {"sky: {haze_per_m: -1}", ":5:21: key 'scene.sky.haze_per_m': value -1 is out of range [0, 1]"},
       {"distractors: [{kind: box, size_m: [1, 0, 1]}]", ":5:41: key 'scene.distractors[0].size_m[1]': value 0 is out of range (0, 100]"},
       {"distractors: [{kind: box, size_m: [1, 1, 3], height_m: 2}]", ":5:58: key 'scene.distractors[0].height_m': a box needs height_m >= size_m[2]"},
+      {"shadows: {map_px: 100}", ":5:21: key 'scene.shadows.map_px': value 100 is out of range [256, 8192]"},
+      {"shadows: {extent_m: 5}", ":5:23: key 'scene.shadows.extent_m': value 5 is out of range [10, 2000]"},
+      {"shadows: {enable: true}", ":5:13: key 'scene.shadows.enable': unknown key (did you mean 'enabled'?"},
       {"distractors: [{kind: boxx}]", ":5:24: key 'scene.distractors[0].kind': 'boxx' is not one of: pole, tree, sphere, box"},
       {"distractors: [{kind: box, sizem: [1, 1, 1]}]", ":5:29: key 'scene.distractors[0].sizem': unknown key (did you mean 'size_m'?"},
   };

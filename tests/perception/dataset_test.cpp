@@ -53,6 +53,7 @@ void TurnOutdoorFeaturesOn(render::SceneConfig* scene) {
   scene->sky.cloud_cover = 0.4;
   scene->sky.haze_per_m = 0.003;
   scene->msaa_samples = 4;
+  scene->shadows.enabled = true;
 }
 
 void CheckLabelsAgainstDrawnPixels(bool outdoor) {
@@ -118,7 +119,8 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
   CheckLabelsAgainstDrawnPixels(false);
 }
 
-// The same over terrain, daylight sky, clouds, haze and 4x MSAA, half the distractors boxes.
+// The same over terrain, daylight sky, clouds, haze, sun shadows and 4x MSAA, half the
+// distractors boxes: the shadows and the haze change no label.
 TEST(Dataset, LabelsMatchTheDrawnBalloonOnTheOutdoorScene) { CheckLabelsAgainstDrawnPixels(true); }
 
 // Relative luminance of an 8-bit sRGB grey level.
@@ -157,7 +159,8 @@ TEST(Dataset, ContactSheetCaptionsReadOnAnySky) {
   }
 }
 
-// The new world's keys (dataset.box_fraction, outdoor_fraction, haze_per_m, msaa_samples) draw
+// The new world's keys (dataset.box_fraction, outdoor_fraction, haze_per_m, msaa_samples,
+// shadow_fraction) draw
 // after everything else: with them on, a frame keeps its pose, balloon and look, and only what
 // they name changes; off (the defaults), nothing of the old draw changes.
 TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
@@ -167,6 +170,8 @@ TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
   world.dataset.haze_per_m = {0.001, 0.004};
   world.dataset.cloud_cover = {0.1, 0.5};
   world.dataset.msaa_samples = 4;
+  world.dataset.shadow_fraction = 0.5;
+  int shadowed = 0;
   scenarios::Scenario boxes = file.scenario;
   boxes.dataset.box_fraction = 1.0;
   boxes.dataset.reddish_fraction = 1.0;
@@ -181,6 +186,7 @@ TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
     EXPECT_EQ(a.scene.sky.model, "gradient");
     EXPECT_EQ(a.scene.sky.haze_per_m, 0.0);
     EXPECT_EQ(a.scene.msaa_samples, 1);
+    EXPECT_FALSE(a.scene.shadows.enabled);
     for (const auto& d : a.scene.distractors) EXPECT_NE(d.kind, "box");
     // Outdoor: the same frame under the new sky and ground.
     EXPECT_EQ(b.world.p_WB_W, a.world.p_WB_W);
@@ -196,6 +202,7 @@ TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
     EXPECT_GE(b.scene.sky.cloud_cover, 0.1);
     EXPECT_LE(b.scene.sky.cloud_cover, 0.5);
     EXPECT_EQ(b.scene.msaa_samples, 4);
+    shadowed += b.scene.shadows.enabled;
     EXPECT_NO_THROW(render::ValidateSceneConfig(b.scene));
     // Boxes: the same pose and balloon (drawn before the distractors), every distractor a box
     // (or a sign's post), valid, standing on the ground; red ones in the balloon's hue band.
@@ -233,6 +240,8 @@ TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
           << "frame " << i;
     }
   }
+  EXPECT_GE(shadowed, 10);  // about half of the 40
+  EXPECT_LE(shadowed, 30);
   EXPECT_GE(checked, 5000);
   EXPECT_GE(box_parts, 60);
   EXPECT_GE(houses, 10);
@@ -334,6 +343,7 @@ TEST(Dataset, BadInputExitsTwoAndWritesNothing) {
   // The new world's keys: out of range, reversed, not a sample count; file:line:col and key.
   for (const auto& [line, message] : std::vector<std::pair<std::string, std::string>>{
            {"  box_fraction: 1.5", ":22:17: key 'dataset.box_fraction': value 1.5 is out of range [0, 1]"},
+           {"  shadow_fraction: 2", ":22:20: key 'dataset.shadow_fraction': value 2 is out of range [0, 1]"},
            {"  turbidity: [6, 2]", ": key 'dataset.turbidity': lo must not exceed hi"},
            {"  cloud_cover: [0, 2]", ":22:20: key 'dataset.cloud_cover[1]': value 2 is out of range [0, 1]"},
            {"  msaa_samples: 3", ": key 'dataset.msaa_samples': expected 1, 2, 4 or 8, got 3"}}) {

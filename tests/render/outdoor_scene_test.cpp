@@ -1,6 +1,7 @@
-// The outdoor scene features (terrain, daylight sky and clouds, haze, MSAA; docs/rendering.md)
-// on every GL back-end that initialises here: determinism, no invalid pixels, unchanged labels,
-// and MSAA's partial coverage at the balloon's edge.
+// The outdoor scene features (terrain, daylight sky and clouds, haze, sun shadows, MSAA;
+// docs/rendering.md) on every GL back-end that initialises here: determinism, no invalid pixels,
+// unchanged labels, MSAA's partial coverage at the balloon's edge, boxes and shadows where the
+// ray casts put them.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -22,6 +23,7 @@ SceneConfig Outdoor(int msaa = 4) {
   s.sky.model = "daylight";
   s.sky.cloud_cover = 0.4;
   s.sky.haze_per_m = 0.003;
+  s.shadows.enabled = true;
   s.msaa_samples = msaa;
   return s;
 }
@@ -232,6 +234,84 @@ TEST_P(OutdoorBackend, BoxIsDrawnWhereTheRayCastMeetsIt) {
   EXPECT_GT(hits[1], 80);
   EXPECT_EQ(agree + rim, total) << "pixels off the rim where drawing and ray cast disagree";
   EXPECT_LT(rim, 0.1 * (hits[0] + hits[1]));
+}
+
+// Sun shadows on a plain field: a ground pixel is darkened to the sky light's share exactly where
+// the ray from its ground point towards the sun meets a distractor (the labels' ray cast), and
+// is untouched elsewhere. Judged: the ground pixels whose verdict is the same 2 map texels
+// around (the map's filtered edge is a texel wide). Expected shadow colour: the lit colour times
+// ambient / (ambient + (1 - ambient) sin(elevation)), the gradient sky's lighting of flat ground.
+TEST_P(OutdoorBackend, ShadowFallsWhereTheSunRayMeetsAnObject) {
+  CameraConfig cam;
+  cam.width_px = 320;
+  cam.height_px = 180;
+  cam.focal_px = 160.0;
+  const Intrinsics K = IntrinsicsOf(cam);
+  SceneConfig scene;
+  scene.ground.pattern = "plain";
+  scene.sky.sun_elevation_deg = 35.0;
+  scene.sky.sun_azimuth_deg = 80.0;  // from the east: shadows fall west, across the view
+  DistractorConfig house;
+  house.kind = "box";
+  house.base_W_m = {26, 4, 0};
+  house.size_m = {3.0, 2.5, 5.0};
+  house.height_m = 5.0;
+  DistractorConfig pole;
+  pole.base_W_m = {18, 2, 0};
+  pole.radius_m = 0.3;
+  pole.height_m = 7.0;
+  DistractorConfig tree;
+  tree.kind = "tree";
+  tree.base_W_m = {34, 9, 0};
+  tree.height_m = 8.0;
+  tree.canopy_radius_m = 2.0;
+  scene.distractors = {house, pole, tree};
+  SceneConfig lit = scene;
+  scene.shadows.enabled = true;
+  const CameraPose pose =
+      StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(0.0, -0.35, 0.0)), {0, 0, -8});
+  SceneState none;
+  none.target_present = false;
+  const cv::Mat on = CreateRenderer(RenderConfig{GetParam()}, cam, scene)->Render(none, pose);
+  const cv::Mat off = CreateRenderer(RenderConfig{GetParam()}, cam, lit)->Render(none, pose);
+  const double el = scene.sky.sun_elevation_deg * M_PI / 180.0, az = scene.sky.sun_azimuth_deg * M_PI / 180.0;
+  const Eigen::Vector3d to_sun(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
+  const double a = scene.sky.ambient, direct = (1.0 - a) * std::sin(el);
+  const double keep = a / (a + direct);
+  const double margin = 2.0 * scene.shadows.extent_m / scene.shadows.map_px;
+  auto in_shadow = [&](const Eigen::Vector3d& g) {
+    int which = -3;
+    FirstSceneHit(scene, g + Eigen::Vector3d(0, 0, -1e-4), to_sun, &which);
+    return which >= 0;
+  };
+  int shadow_ok = 0, shadow_bad = 0, lit_ok = 0, lit_bad = 0;
+  for (int v = 0; v < K.height_px; ++v)
+    for (int u = 0; u < K.width_px; ++u) {
+      const Eigen::Vector3d ray_C((u - K.cx_px) / K.focal_px, (v - K.cy_px) / K.focal_px, 1.0);
+      const Eigen::Vector3d dir = (pose.R_WC * ray_C).normalized();
+      int which = -3;
+      const double s = FirstSceneHit(scene, pose.p_WC_W, dir, &which);
+      if (which != -2) continue;  // not the ground
+      const Eigen::Vector3d g = pose.p_WC_W + s * dir;
+      const bool shade = in_shadow(g);
+      bool clear = true;
+      for (const auto& [dn, de] : {std::pair{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}})
+        clear = clear && in_shadow(g + margin * Eigen::Vector3d(dn, de, 0.0)) == shade;
+      if (!clear) continue;
+      const cv::Vec3b p_on = on.at<cv::Vec3b>(v, u), p_off = off.at<cv::Vec3b>(v, u);
+      bool ok = true;
+      for (int c = 0; c < 3; ++c)
+        ok = ok && std::abs(p_on[c] - (shade ? keep : 1.0) * p_off[c]) <= (shade ? 2.5 : 0.0);
+      if (shade) {
+        (ok ? shadow_ok : shadow_bad)++;
+      } else {
+        (ok ? lit_ok : lit_bad)++;
+      }
+    }
+  EXPECT_GT(shadow_ok, 300) << "the shadows of the house, pole and tree are in view";
+  EXPECT_GT(lit_ok, 10000);
+  EXPECT_EQ(shadow_bad, 0);
+  EXPECT_EQ(lit_bad, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, OutdoorBackend, ::testing::Values("osmesa", "egl"),

@@ -70,6 +70,9 @@ namespace isim::render::gl {
   X(void, DrawArrays, (GLenum, GLint, GLsizei))                                              \
   X(void, GetIntegerv, (GLenum, GLint*))                                                      \
   X(void, RenderbufferStorageMultisample, (GLenum, GLsizei, GLenum, GLsizei, GLsizei))        \
+  X(void, FramebufferTexture2D, (GLenum, GLenum, GLenum, GLuint, GLint))                     \
+  X(void, DrawBuffer, (GLenum))                                                               \
+  X(void, PolygonOffset, (GLfloat, GLfloat))                                                  \
   X(void, BlitFramebuffer, (GLint, GLint, GLint, GLint, GLint, GLint, GLint, GLint, GLbitfield, GLenum)) \
   X(void, GenTextures, (GLsizei, GLuint*))                                                    \
   X(void, DeleteTextures, (GLsizei, const GLuint*))                                           \

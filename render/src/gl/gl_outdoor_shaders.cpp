@@ -2,6 +2,20 @@
 
 namespace isim::render::gl {
 
+// Sun shadows (scene.shadows): the depth the sun sees, as a 2x2-filtered comparison.
+// SunVisible: 1 where the sun reaches the camera-centred NED point, 0 in shadow, between at
+// the edges; 1 outside the map and with the sun too low (u_shadow_on 0).
+const char* const kShadowCommon = R"(
+uniform sampler2DShadow u_shadow;
+uniform mat4 u_light;        // camera-centred NED -> the map's clip space (affine)
+uniform float u_shadow_on;
+float SunVisible(vec3 rel) {
+  vec3 s = (u_light * vec4(rel, 1.0)).xyz * 0.5 + 0.5;
+  if (u_shadow_on == 0.0 || s.x <= 0.0 || s.x >= 1.0 || s.y <= 0.0 || s.y >= 1.0 || s.z >= 1.0) return 1.0;
+  return texture(u_shadow, s);
+}
+)";
+
 const char* const kDaylightCommon = R"(
 uniform sampler2D u_horizon_lut;  // horizon RGB at azimuths 0..180 deg from the sun (texture x)
 uniform vec2 u_sun_h;             // towards the sun's azimuth, (north, east), unit
@@ -53,7 +67,11 @@ void main() {
   c = mix(c, u_path_rgb * (0.8 + 0.4 * n2.r), path);
   vec2 g = u_bump.x * (n1.gb - 0.5) + u_bump.y * (n2.gb - 0.5);
   vec3 nrm = normalize(vec3(-g, -1.0));
-  c *= u_amb_rgb + u_sun_rgb * max(dot(nrm, u_sun), 0.0);
+  float sun_vis = 1.0;
+#ifdef ISIM_SHADOWS
+  sun_vis = SunVisible(vec3(t * v_d.xy, u_cam.z));
+#endif
+  c *= u_amb_rgb + u_sun_rgb * (max(dot(nrm, u_sun), 0.0) * sun_vis);
 #ifdef ISIM_DAYLIGHT
   vec3 fogc = HorizonRgb(v_d);
 #else

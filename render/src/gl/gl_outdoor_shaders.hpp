@@ -17,4 +17,6 @@ extern const char* const kDaylightSkyFs;
 // vec3 HorizonRgb(vec3 dir_W), the sky's horizon colour (RGB) in the azimuth of dir_W.
 extern const char* const kDaylightCommon;
 
+extern const char* const kShadowCommon;
+
 }  // namespace isim::render::gl

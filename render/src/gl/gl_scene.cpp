@@ -36,6 +36,7 @@ GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
                              ")");
 
   if (scene_.msaa_samples > 1) CreateMultisampleFramebuffer();
+  if (scene_.shadows.enabled) CreateShadowMap();
 
   // Lighting: the daylight sky's sun and sky light, or white light split by `ambient`.
   const SkyConfig& sky = scene_.sky;
@@ -100,6 +101,131 @@ GlSceneDrawer::~GlSceneDrawer() {
   }
   if (noise_tex_ != 0) gl_->DeleteTextures(1, &noise_tex_);
   if (horizon_tex_ != 0) gl_->DeleteTextures(1, &horizon_tex_);
+  if (shadow_fbo_ != 0) {
+    gl_->DeleteProgram(prog_.shadow);
+    gl_->DeleteTextures(1, &shadow_tex_);
+    gl_->DeleteFramebuffers(1, &shadow_fbo_);
+  }
+}
+
+void GlSceneDrawer::CreateShadowMap() {
+  const int n = scene_.shadows.map_px;
+  GLint max_size = 0;
+  gl_->GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (n > max_size)
+    throw std::runtime_error("render: scene.shadows.map_px " + std::to_string(n) +
+                             " is more than this OpenGL's GL_MAX_TEXTURE_SIZE (" +
+                             std::to_string(max_size) + ")");
+  gl_->GenTextures(1, &shadow_tex_);
+  gl_->ActiveTexture(GL_TEXTURE2);
+  gl_->BindTexture(GL_TEXTURE_2D, shadow_tex_);
+  gl_->TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, n, n, 0, GL_DEPTH_COMPONENT,
+                  GL_UNSIGNED_INT, nullptr);
+  // Linear filtering of a comparison: the 2x2 texels' lit fraction (soft edges a texel wide).
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  gl_->ActiveTexture(GL_TEXTURE0);
+  gl_->GenFramebuffers(1, &shadow_fbo_);
+  gl_->BindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_);
+  gl_->FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_tex_, 0);
+  gl_->DrawBuffer(GL_NONE);
+  gl_->ReadBuffer(GL_NONE);
+  const GLenum status = gl_->CheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("render: shadow map framebuffer incomplete (status " +
+                             std::to_string(status) + ")");
+  gl_->BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+}
+
+// The map looks down the sun's rays (orthographic) at a square of extent_m a side in the map's
+// plane, centred on the ground 0.4 extent_m ahead of the camera (the horizontal part of its
+// optical axis), that centre snapped to whole texels in world coordinates so that the shadows'
+// edges do not crawl as the camera moves. Depth: +-600 m along the rays around that centre.
+void GlSceneDrawer::DrawShadowMap(const CameraPose& pose, const SceneState& state) {
+  const SkyConfig& sky = scene_.sky;
+  shadow_on_ = sky.sun_elevation_deg > 1.0;
+  if (!shadow_on_) return;
+  const double el = sky.sun_elevation_deg * M_PI / 180.0, az = sky.sun_azimuth_deg * M_PI / 180.0;
+  const Eigen::Vector3d to_sun(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
+  const Eigen::Vector3d z = -to_sun;  // along the rays
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitZ().cross(z).normalized();  // el > 1 deg: defined
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Vector3d fwd = pose.R_WC.col(2);
+  fwd.z() = 0.0;
+  fwd = fwd.norm() > 1e-6 ? fwd.normalized() : Eigen::Vector3d::UnitX();
+  const double extent = scene_.shadows.extent_m, half = 0.5 * extent, depth = 600.0;
+  const double texel = extent / scene_.shadows.map_px;
+  Eigen::Vector3d centre_W = pose.p_WC_W + 0.4 * extent * fwd;
+  centre_W.z() = scene_.ground.ground_down_m;
+  const double cx = texel * std::round(x.dot(centre_W) / texel);
+  const double cy = texel * std::round(y.dot(centre_W) / texel);
+  const double cz = z.dot(centre_W);
+  // clip = (x . (p_WC + rel) - cx) / half, ... for a camera-centred point rel.
+  Eigen::Matrix4d L = Eigen::Matrix4d::Identity();
+  L.block<1, 3>(0, 0) = x.transpose() / half;
+  L.block<1, 3>(1, 0) = y.transpose() / half;
+  L.block<1, 3>(2, 0) = z.transpose() / depth;
+  L(0, 3) = (x.dot(pose.p_WC_W) - cx) / half;
+  L(1, 3) = (y.dot(pose.p_WC_W) - cy) / half;
+  L(2, 3) = (z.dot(pose.p_WC_W) - cz) / depth;
+  light_ = L.cast<float>();
+
+  const int n = scene_.shadows.map_px;
+  gl_->BindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_);
+  gl_->Viewport(0, 0, n, n);
+  gl_->Disable(GL_SCISSOR_TEST);
+  gl_->Enable(GL_DEPTH_TEST);
+  gl_->DepthFunc(GL_LESS);
+  gl_->DepthMask(GL_TRUE);
+  gl_->ClearDepth(1.0);
+  gl_->Clear(GL_DEPTH_BUFFER_BIT);
+  gl_->Enable(GL_POLYGON_OFFSET_FILL);
+  gl_->PolygonOffset(2.0f, 4.0f);
+  const unsigned p = prog_.shadow;
+  gl_->UseProgram(p);
+  gl_->UniformMatrix4fv(gl_->GetUniformLocation(p, "u_vp"), 1, GL_FALSE, light_.data());
+  const GLint l_scale = gl_->GetUniformLocation(p, "u_scale");
+  const GLint l_offset = gl_->GetUniformLocation(p, "u_offset");
+  gl_->BindVertexArray(vao_mesh_);
+  // Every object: one out of view can shade the ground in view.
+  for (const gl::MeshObject& o : objects_) {
+    const Eigen::Vector3f off = gl::ToF(o.translation_W - pose.p_WC_W);
+    const Eigen::Vector3f sc = gl::ToF(o.scale);
+    gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
+    gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
+    gl_->DrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
+  }
+  for (const SceneMarker& m : state.markers) {
+    const bool disc = m.shape == SceneMarker::Shape::kDisc;
+    const Eigen::Vector3d base = disc ? m.centre_W_m + Eigen::Vector3d(0, 0, m.half_size_m.z()) : m.centre_W_m;
+    const Eigen::Vector3f off = gl::ToF(base - pose.p_WC_W);
+    const Eigen::Vector3f sc = gl::ToF(disc ? Eigen::Vector3d(m.half_size_m.x(), m.half_size_m.y(), 2 * m.half_size_m.z())
+                                        : m.half_size_m);
+    gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
+    gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
+    gl_->DrawArrays(GL_TRIANGLES, disc ? cyl_first_ : sph_first_, disc ? cyl_count_ : sph_count_);
+  }
+  gl_->Disable(GL_POLYGON_OFFSET_FILL);
+  gl_->ActiveTexture(GL_TEXTURE2);
+  gl_->BindTexture(GL_TEXTURE_2D, shadow_tex_);
+  gl_->ActiveTexture(GL_TEXTURE0);
+}
+
+void GlSceneDrawer::SetShadowUniforms(unsigned p) const {
+  if (shadow_fbo_ == 0) return;
+  auto loc = [this, p](const char* name) { return gl_->GetUniformLocation(p, name); };
+  gl_->Uniform1i(loc("u_shadow"), 2);
+  gl_->UniformMatrix4fv(loc("u_light"), 1, GL_FALSE, light_.data());
+  gl_->Uniform1f(loc("u_shadow_on"), shadow_on_ ? 1.f : 0.f);
+  // The flat field's colour is its lit colour: in shadow it keeps the sky light's share.
+  const double sun_up = std::max(0.0, std::sin(scene_.sky.sun_elevation_deg * M_PI / 180.0));
+  const double direct = sun_rgb_.cast<double>().mean() * sun_up, ambient = ambient_rgb_.cast<double>().mean();
+  gl_->Uniform1f(loc("u_shadow_dark"), float(direct + ambient > 0.0 ? direct / (direct + ambient) : 0.0));
+  gl_->Uniform1f(loc("u_grid_m"), float(scene_.ground.grid_spacing_m));
 }
 
 void GlSceneDrawer::CreateMultisampleFramebuffer() {
@@ -207,6 +333,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
   // The mesh and balloon programs take the outdoor lighting uniforms only when built with the
   // daylight sky or haze (the default scene's programs have none).
   const bool outdoor_light = sky.model == "daylight" || sky.haze_per_m > 0.0;
+  if (shadow_fbo_ != 0) DrawShadowMap(pose, state);
 
   gl_->BindFramebuffer(GL_FRAMEBUFFER, ms_fbo_ != 0 ? ms_fbo_ : fbo_);
   gl_->Viewport(0, 0, K_.width_px, K_.height_px);
@@ -331,6 +458,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       for (const unsigned p : {prog_.ground_fog, prog_.ground}) {
         common(p, terrain ? 1.0 : inv_grid);
         if (terrain || daylight || sky.haze_per_m > 0.0) SetOutdoorUniforms(p);
+        SetShadowUniforms(p);
         if (terrain) {
           const TerrainConfig& tc = g.terrain;
           // Noise tiles of 97, 13.3 and 1.9 m; relief amplitudes 0.35 m and 0.04 m (at bump 1)
@@ -400,6 +528,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       gl_->Uniform2f(loc(prog_.mesh, "u_fog"), float(sky.fog_start_m), float(sky.fog_end_m));
       gl_->Uniform3f(loc(prog_.mesh, "u_horizon"), horizon.x(), horizon.y(), horizon.z());
       if (outdoor_light) SetOutdoorUniforms(prog_.mesh);
+      SetShadowUniforms(prog_.mesh);
       const GLint l_scale = loc(prog_.mesh, "u_scale"), l_offset = loc(prog_.mesh, "u_offset"),
                   l_rgb = loc(prog_.mesh, "u_rgb");
       gl_->BindVertexArray(vao_mesh_);

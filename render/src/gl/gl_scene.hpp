@@ -43,6 +43,11 @@ class GlSceneDrawer {
   void CreateTextures();
   // Sets the lighting, haze and daylight uniforms program `p` declares (others are ignored).
   void SetOutdoorUniforms(unsigned p) const;
+  // scene.shadows: the depth texture and its framebuffer; the pass that fills it for a frame
+  // (light_ and shadow_on_ for the frame), and the uniforms that read it.
+  void CreateShadowMap();
+  void DrawShadowMap(const CameraPose& pose, const SceneState& state);
+  void SetShadowUniforms(unsigned p) const;
 
   const gl::Api* gl_;
   CameraConfig camera_;
@@ -53,6 +58,9 @@ class GlSceneDrawer {
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
   unsigned ms_fbo_ = 0, ms_colour_rb_ = 0, ms_depth_rb_ = 0;  // msaa_samples > 1
   unsigned noise_tex_ = 0, horizon_tex_ = 0;                  // 0: not used by the scene
+  unsigned shadow_fbo_ = 0, shadow_tex_ = 0;                  // scene.shadows
+  Eigen::Matrix4f light_ = Eigen::Matrix4f::Identity();       // camera-centred NED -> map clip
+  bool shadow_on_ = false;                                    // this frame has shadows
   double cloud_threshold_ = 1.0;
   gl::DaylightSky daylight_;  // sky.model daylight
   Eigen::Vector3f sun_rgb_, ambient_rgb_;  // direct and sky light (gradient: white, by ambient)

@@ -72,9 +72,12 @@ uniform vec3 u_grass;     // bgr
 uniform vec3 u_dstripe;   // (alternate - grass) bgr
 uniform vec3 u_dline;     // (line - grass) bgr
 uniform vec3 u_horizon;   // bgr
-#if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
+#if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE) || defined(ISIM_SHADOWS)
 uniform float u_haze;     // 1/m
 uniform float u_grid_m;   // grid spacing, m
+#endif
+#ifdef ISIM_SHADOWS
+uniform float u_shadow_dark;  // the share of the ground's light that is the sun's
 #endif
 noperspective in vec3 v_d;
 layout(location = 0) out vec4 o_colour;
@@ -96,6 +99,10 @@ void main() {
 #endif
   // mix(grass + dstripe * stripe, line, lines), with two multiply-adds per channel
   vec3 c = u_grass + u_dstripe * (stripe - stripe * lines) + u_dline * lines;
+#endif
+#ifdef ISIM_SHADOWS
+  // The ray's north/east are in grid periods; u_g.x is the ground's depth below the camera.
+  c *= 1.0 - u_shadow_dark * (1.0 - SunVisible(vec3(t * v_d.xy * u_grid_m, u_g.x)));
 #endif
 #if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
   // Fog and haze towards the sky's horizon colour in the ray's azimuth (daylight) or
@@ -143,13 +150,19 @@ uniform vec3 u_horizon;
 in vec3 v_normal;
 in vec3 v_rel;
 layout(location = 0) out vec4 o_colour;
+// Looked up a few centimetres off the surface (with the shadow pass's polygon offset: no acne).
+#ifdef ISIM_SHADOWS
+float MeshSunVisible(vec3 n) { return SunVisible(v_rel + 0.04 * n); }
+#else
+float MeshSunVisible(vec3 n) { return 1.0; }
+#endif
 #if defined(ISIM_DAYLIGHT) || defined(ISIM_HAZE)
 uniform vec3 u_sun_rgb;  // direct light
 uniform vec3 u_amb_rgb;  // sky light
 uniform float u_haze;    // 1/m
 void main() {
   vec3 n = normalize(v_normal);
-  vec3 c = u_rgb * (u_amb_rgb + u_sun_rgb * max(dot(n, u_sun), 0.0));
+  vec3 c = u_rgb * (u_amb_rgb + u_sun_rgb * (max(dot(n, u_sun), 0.0) * MeshSunVisible(n)));
 #ifdef ISIM_DAYLIGHT
   vec3 fogc = HorizonRgb(v_rel);
 #else
@@ -162,7 +175,7 @@ void main() {
 #else
 void main() {
   vec3 n = normalize(v_normal);
-  float diffuse = max(dot(n, u_sun), 0.0);
+  float diffuse = max(dot(n, u_sun), 0.0) * MeshSunVisible(n);
   vec3 c = u_rgb * (u_ambient + (1.0 - u_ambient) * diffuse);
   o_colour = vec4(mix(c, u_horizon, smoothstep(u_fog.x, u_fog.y, length(v_rel))).bgr, 1.0);
 }
@@ -279,24 +292,28 @@ ScenePrograms BuildScenePrograms(const Api* api, const SceneConfig& scene) {
   const GroundConfig& ground = scene.ground;
   const bool daylight = scene.sky.model == "daylight";
   const bool haze = scene.sky.haze_per_m > 0.0;
-  // `src` with a "#define NAME 1" line for each of `defines` (and, with ISIM_DAYLIGHT among
-  // them, the daylight snippet after them); `body` sources have no #version line of their own.
+  // `src` with a "#define NAME 1" line for each of `defines` (and, with ISIM_DAYLIGHT or
+  // ISIM_SHADOWS among them, the daylight or shadow snippet after them); `body` sources have no
+  // #version line of their own.
   auto with = [](const char* src, std::initializer_list<const char*> defines) {
     std::string out = src;
     std::string head;
-    bool day = false;
+    bool day = false, shadows = false;
     for (const char* d : defines) {
       if (*d == '\0') continue;
       head += std::string("#define ") + d + " 1\n";
       day = day || std::string(d) == "ISIM_DAYLIGHT";
+      shadows = shadows || std::string(d) == "ISIM_SHADOWS";
     }
     if (day) head += kDaylightCommon;
+    if (shadows) head += kShadowCommon;
     out.insert(out.find('\n') + 1, head);  // after the #version line
     return out;
   };
   auto body = [](const char* src) { return std::string("#version 330 core\n") + src; };
   const char* kDay = daylight ? "ISIM_DAYLIGHT" : "";
   const char* kHaze = haze ? "ISIM_HAZE" : "";
+  const char* kShadows = scene.shadows.enabled ? "ISIM_SHADOWS" : "";
   if (daylight) {
     const std::string fs = with(body(kDaylightSkyFs).c_str(),
                                 {"ISIM_DAYLIGHT", scene.sky.cloud_cover > 0.0 ? "ISIM_CLOUDS" : ""});
@@ -305,8 +322,8 @@ ScenePrograms BuildScenePrograms(const Api* api, const SceneConfig& scene) {
     programs.sky = BuildProgram(api, with(kBackgroundVs, {"ISIM_SKY"}).c_str(), kSkyFs, "sky");
   }
   if (ground.pattern == "terrain") {
-    const std::string near = with(body(kTerrainFs).c_str(), {kDay, kHaze});
-    const std::string far = with(body(kTerrainFs).c_str(), {kDay, kHaze, "ISIM_GROUND_FOG"});
+    const std::string near = with(body(kTerrainFs).c_str(), {kDay, kHaze, kShadows});
+    const std::string far = with(body(kTerrainFs).c_str(), {kDay, kHaze, kShadows, "ISIM_GROUND_FOG"});
     programs.ground = BuildProgram(api, kBackgroundVs, near.c_str(), "ground (terrain)");
     programs.ground_fog = BuildProgram(api, kBackgroundVs, far.c_str(), "ground (terrain, fog)");
   } else {
@@ -315,12 +332,15 @@ ScenePrograms BuildScenePrograms(const Api* api, const SceneConfig& scene) {
                           : ground.grid_spacing_m == 2.0 * ground.stripe_width_m
                               ? "ISIM_STRIPE_ON_GRID"
                               : "ISIM_FIELD_GROUND";
-    const std::string ground_near = with(kGroundFs, {pattern, kDay, kHaze});
-    const std::string ground_far = with(kGroundFs, {pattern, "ISIM_GROUND_FOG", kDay, kHaze});
+    const std::string ground_near = with(kGroundFs, {pattern, kDay, kHaze, kShadows});
+    const std::string ground_far = with(kGroundFs, {pattern, "ISIM_GROUND_FOG", kDay, kHaze, kShadows});
     programs.ground = BuildProgram(api, kBackgroundVs, ground_near.c_str(), "ground");
     programs.ground_fog = BuildProgram(api, kBackgroundVs, ground_far.c_str(), "ground (fog)");
   }
-  programs.mesh = BuildProgram(api, kMeshVs, with(kMeshFs, {kDay, kHaze}).c_str(), "mesh");
+  programs.mesh = BuildProgram(api, kMeshVs, with(kMeshFs, {kDay, kHaze, kShadows}).c_str(), "mesh");
+  // The shadow pass: the meshes' depth from the sun, no colour.
+  if (scene.shadows.enabled)
+    programs.shadow = BuildProgram(api, kMeshVs, "#version 330 core\nvoid main() {}\n", "shadow depth");
   std::string balloon_fs = with(kBalloonFs, {kDay, kHaze, scene.msaa_samples > 1 ? "ISIM_MSAA" : ""});
   if (scene.msaa_samples > 1)  // gl_SamplePosition: ARB_sample_shading (core in GL 4.0)
     balloon_fs.insert(balloon_fs.find('\n') + 1, "#extension GL_ARB_sample_shading : require\n");

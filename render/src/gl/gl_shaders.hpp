@@ -10,6 +10,7 @@ namespace isim::render::gl {
 // The program objects the scene drawer draws with.
 struct ScenePrograms {
   unsigned sky = 0, ground = 0, ground_fog = 0, mesh = 0, balloon = 0;
+  unsigned shadow = 0;  // scene.shadows: the depth pass from the sun (0: none)
 };
 
 // Compiles and links one program; throws std::runtime_error with the GL log, naming `name`.

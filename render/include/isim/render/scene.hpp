@@ -142,9 +142,28 @@ struct DistractorConfig {
 // the shipped campaigns put the balloon (35-50 m north, |east| <= 8 m): they are solid obstacles.
 std::vector<DistractorConfig> DefaultDistractors();
 
+// Sun shadows by shadow mapping: the distractors (and markers) are drawn into a depth map seen
+// from the sun, covering a square of extent_m on a side that reaches ahead of the camera, and the
+// ground and the distractors take only sky light where the map says the sun is hidden. The
+// balloon neither casts nor receives a shadow (its pixels and labels are those without shadows).
+// No shadows with the sun at or below 1 degree of elevation. Outside the square: no shadows.
+struct ShadowConfig {
+  bool enabled = false;
+  int map_px = 2048;          // the depth map's side, texels (256..8192)
+  double extent_m = 160.0;    // side of the square the map covers, m (10..2000)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("enabled", &enabled);
+    a->Visit("map_px", &map_px, Bounds::Closed(256.0, 8192.0));
+    a->Visit("extent_m", &extent_m, Bounds::Closed(10.0, 2000.0));
+  }
+};
+
 struct SceneConfig {
   GroundConfig ground;
   SkyConfig sky;
+  ShadowConfig shadows;
   BalloonLook balloon;
   std::vector<DistractorConfig> distractors = DefaultDistractors();
   // Samples per pixel of the off-screen framebuffer: 1 (no anti-aliasing), 2, 4 or 8; resolved
@@ -157,6 +176,7 @@ struct SceneConfig {
     a->Visit("msaa_samples", &msaa_samples, Bounds::Closed(1.0, 8.0));
     a->Visit("ground", &ground);
     a->Visit("sky", &sky);
+    a->Visit("shadows", &shadows);
     a->Visit("balloon", &balloon);
     a->Visit("distractors", &distractors);
   }

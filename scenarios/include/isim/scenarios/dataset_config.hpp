@@ -34,6 +34,7 @@
 //     cloud_cover: [0, 0.6]        #   its cloud cover range
 //     haze_per_m: [0, 0]           # haze range on every frame, 1/m (0: none)
 //     msaa_samples: 1              # samples per pixel of every frame
+//     shadow_fraction: 0           # frames with sun shadows (scene.shadows, docs/rendering.md)
 //     contact_sheet_frames: 24     # frames on DIR/contact_sheet.png
 #pragma once
 
@@ -73,6 +74,7 @@ struct DatasetConfig {
   std::vector<double> cloud_cover = {0.0, 0.6};
   std::vector<double> haze_per_m = {0.0, 0.0};        // 1/m
   int msaa_samples = 1;
+  double shadow_fraction = 0.0;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -104,6 +106,7 @@ struct DatasetConfig {
     a->Visit("cloud_cover", &cloud_cover, Bounds::Closed(0.0, 1.0));
     a->Visit("haze_per_m", &haze_per_m, Bounds::Closed(0.0, 1.0));
     a->Visit("msaa_samples", &msaa_samples, Bounds::Closed(1, 8));
+    a->Visit("shadow_fraction", &shadow_fraction, Bounds::Closed(0.0, 1.0));
   }
 };
 
