@@ -1,7 +1,8 @@
 # The perception benchmark (README "Perception benchmark"): the paper's policy flying at a small
 # balloon 80-150 m out, past clutter and red distractors, into or across the sun, with camera
 # effects on. The same flight, scene and campaign in every perception_far_clutter_*.yaml; only
-# the sensor differs (here: the rendered camera and the learned detector on the whole frame).
+# the sensor differs (here: the rendered camera and the learned detector trained on the new world,
+# render/models/balloon_detector_world.onnx, on the whole frame).
 name: perception_far_clutter_learned
 description: the perception benchmark (far balloon, clutter, red distractors, sun ahead), learned detector
 vehicle: vehicles/paper_quad.yaml
@@ -16,7 +17,7 @@ sensor:
     motion_blur: {exposure_s: 0.004, subframes: 4}
     distortion: {k1: -0.05, k2: 0.01}
     noise: {enabled: true}
-  detector: {type: onnx, model: render/models/balloon_detector.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
+  detector: {type: onnx, model: render/models/balloon_detector_world.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
 scene:
   sky: {sun_elevation_deg: 20, sun_azimuth_deg: 0, haze_per_m: 0.004}
   distractors:

@@ -1,7 +1,8 @@
 # The perception benchmark (README "Perception benchmark"): the paper's policy flying at a small
 # balloon 80-150 m out, past clutter and red distractors, into or across the sun, with camera
 # effects on. The same flight, scene and campaign in every perception_far_clutter_*.yaml; only
-# the sensor differs (here: the rendered camera, the learned detector and the image-space tracker).
+# the sensor differs (here: the rendered camera, the learned detector trained on the new world
+# (render/models/balloon_detector_world.onnx) and the image-space tracker).
 name: perception_far_clutter_learned_track
 description: the perception benchmark (far balloon, clutter, red distractors, sun ahead), learned detector with the image-space tracker
 vehicle: vehicles/paper_quad.yaml
@@ -16,12 +17,13 @@ sensor:
     motion_blur: {exposure_s: 0.004, subframes: 4}
     distortion: {k1: -0.05, k2: 0.01}
     noise: {enabled: true}
-  detector: {type: onnx, model: render/models/balloon_detector.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
+  detector: {type: onnx, model: render/models/balloon_detector_world.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
   tracker:
     enabled: true
     confirm_hits: 2
     confirm_window: 3
     max_coast_frames: 5
+    candidates: 5   # the gate chooses the balloon among the detector's survivors in the window
     search: {crop: true, crop_scale: 1.0, acquire: tiles}
 scene:
   sky: {sun_elevation_deg: 20, sun_azimuth_deg: 0, haze_per_m: 0.004}

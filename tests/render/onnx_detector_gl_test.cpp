@@ -1,7 +1,7 @@
 // A shipped ONNX balloon detector on rendered frames (OSMesa): the detected centre against the
 // exact ellipse centre of the balloon's image. Instantiated for each model file that exists:
-// render/models/balloon_detector.onnx (yolov5 layout, one class, input 512 x 288) once it is
-// trained and committed; add a row to kModels for another one.
+// render/models/balloon_detector.onnx and balloon_detector_world.onnx (trained on the new world
+// mixed with the old; yolov5 layout, one class, input 512 x 288); add a row to kModels for another.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -24,6 +24,7 @@ struct ShippedModel {
 std::vector<ShippedModel> ExistingModels() {
   const ShippedModel kModels[] = {
       {std::string(ISIM_SOURCE_DIR) + "/render/models/balloon_detector.onnx", 512, 288, "yolov5"},
+      {std::string(ISIM_SOURCE_DIR) + "/render/models/balloon_detector_world.onnx", 512, 288, "yolov5"},
   };
   std::vector<ShippedModel> found;
   for (const ShippedModel& m : kModels)
