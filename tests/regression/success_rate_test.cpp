@@ -152,5 +152,14 @@ TEST(SuccessRate, PerceptionBenchmarkDefeatsTheColourThreshold) {
   EXPECT_LE(f.hits, 1);
 }
 
+// The learned detector trained on the new world (render/models/balloon_detector_world.onnx) with
+// the tracker flies the benchmark where the colour threshold cannot: 37 of the 50 runs hit, and
+// the first 4 all do (the floor lets one of them change).
+TEST(SuccessRate, PerceptionBenchmarkLearnedTrackFlies) {
+  const Figures f = Campaign("perception_far_clutter_learned_track.yaml", 4, [](Scenario*) {});
+  EXPECT_GE(f.hits, 3);
+  EXPECT_GE(f.slowest_hit_mps, 14.5);
+}
+
 }  // namespace
 }  // namespace isim::campaign
