@@ -135,7 +135,10 @@ elseif(MODE STREQUAL "errors")
     message(FATAL_ERROR "existing --out on 2 ranks: exit ${exists_rc}, expected 2\n${exists_log}")
   endif()
   count_errors(n "${exists_log}")
-  if(NOT n EQUAL 1 OR NOT exists_log MATCHES "interceptsim: error: [^\n]*pass --resume")
+  # The ranks' and mpiexec's output share the log and may interleave mid-line (mpiexec's notice
+  # of the non-zero exit has been seen between "interceptsim: error:" and the reason), so the
+  # reason is looked for anywhere, the count of messages is what says "once".
+  if(NOT n EQUAL 1 OR NOT exists_log MATCHES "runs.csv: exists;[ \n]*pass --resume")
     message(FATAL_ERROR "existing --out on 2 ranks: ${n} error messages, expected 1:\n${exists_log}")
   endif()
   file(READ ${WORK}/ref/runs.csv after)
@@ -149,7 +152,7 @@ elseif(MODE STREQUAL "errors")
       message(FATAL_ERROR "bad distribution on 2 ranks: exit ${bad_rc}, expected 2\n${bad_log}")
     endif()
     count_errors(n "${bad_log}")
-    if(NOT n EQUAL 1 OR NOT bad_log MATCHES "interceptsim: error: [^\n]*uniform low 8 is above high -8"
+    if(NOT n EQUAL 1 OR NOT bad_log MATCHES "uniform low 8 is above high -8"
        OR EXISTS ${WORK}/bad)
       message(FATAL_ERROR "bad distribution on 2 ranks: ${n} messages (expected 1), or output written:\n${bad_log}")
     endif()
