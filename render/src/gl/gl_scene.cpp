@@ -192,27 +192,35 @@ void GlSceneDrawer::DrawShadowMap(const CameraPose& pose, const SceneState& stat
   const GLint l_offset = gl_->GetUniformLocation(p, "u_offset");
   gl_->BindVertexArray(vao_mesh_);
   // Every object: one out of view can shade the ground in view.
-  for (const gl::MeshObject& o : objects_) {
-    const Eigen::Vector3f off = gl::ToF(o.translation_W - pose.p_WC_W);
-    const Eigen::Vector3f sc = gl::ToF(o.scale);
-    gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
-    gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
-    gl_->DrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
-  }
-  for (const SceneMarker& m : state.markers) {
-    const bool disc = m.shape == SceneMarker::Shape::kDisc;
-    const Eigen::Vector3d base = disc ? m.centre_W_m + Eigen::Vector3d(0, 0, m.half_size_m.z()) : m.centre_W_m;
-    const Eigen::Vector3f off = gl::ToF(base - pose.p_WC_W);
-    const Eigen::Vector3f sc = gl::ToF(disc ? Eigen::Vector3d(m.half_size_m.x(), m.half_size_m.y(), 2 * m.half_size_m.z())
-                                        : m.half_size_m);
-    gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
-    gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
-    gl_->DrawArrays(GL_TRIANGLES, disc ? cyl_first_ : sph_first_, disc ? cyl_count_ : sph_count_);
-  }
+  for (const gl::MeshObject& o : objects_) DrawMeshObject(o, pose, l_scale, l_offset, -1);
+  for (const SceneMarker& m : state.markers) DrawMeshObject(MarkerObject(m), pose, l_scale, l_offset, -1);
   gl_->Disable(GL_POLYGON_OFFSET_FILL);
   gl_->ActiveTexture(GL_TEXTURE2);
   gl_->BindTexture(GL_TEXTURE_2D, shadow_tex_);
   gl_->ActiveTexture(GL_TEXTURE0);
+}
+
+gl::MeshObject GlSceneDrawer::MarkerObject(const SceneMarker& m) const {
+  gl::MeshObject o;
+  const bool disc = m.shape == SceneMarker::Shape::kDisc;
+  // The cylinder mesh stands on its base; the sphere mesh is centred.
+  o.first_vertex = disc ? cyl_first_ : sph_first_;
+  o.vertex_count = disc ? cyl_count_ : sph_count_;
+  o.translation_W = disc ? m.centre_W_m + Eigen::Vector3d(0, 0, m.half_size_m.z()) : m.centre_W_m;
+  o.scale = disc ? Eigen::Vector3d(m.half_size_m.x(), m.half_size_m.y(), 2 * m.half_size_m.z())
+                 : m.half_size_m;
+  o.rgb = gl::ToF(m.rgb);
+  return o;
+}
+
+void GlSceneDrawer::DrawMeshObject(const gl::MeshObject& o, const CameraPose& pose, int l_scale,
+                                   int l_offset, int l_rgb) const {
+  const Eigen::Vector3f off = gl::ToF(o.translation_W - pose.p_WC_W);
+  const Eigen::Vector3f sc = gl::ToF(o.scale);
+  gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
+  gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
+  if (l_rgb >= 0) gl_->Uniform3f(l_rgb, o.rgb.x(), o.rgb.y(), o.rgb.z());
+  gl_->DrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
 }
 
 void GlSceneDrawer::SetShadowUniforms(unsigned p) const {
@@ -532,29 +540,10 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
       const GLint l_scale = loc(prog_.mesh, "u_scale"), l_offset = loc(prog_.mesh, "u_offset"),
                   l_rgb = loc(prog_.mesh, "u_rgb");
       gl_->BindVertexArray(vao_mesh_);
-      for (std::size_t i = 0; i < objects_.size(); ++i) {
-        if (!object_visible[i]) continue;
-        const gl::MeshObject& o = objects_[i];
-        const Eigen::Vector3f off = gl::ToF(o.translation_W - pose.p_WC_W);
-        const Eigen::Vector3f sc = gl::ToF(o.scale);
-        gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
-        gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
-        gl_->Uniform3f(l_rgb, o.rgb.x(), o.rgb.y(), o.rgb.z());
-        gl_->DrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
-      }
-      for (const SceneMarker& m : state.markers) {
-        const bool disc = m.shape == SceneMarker::Shape::kDisc;
-        // The cylinder mesh stands on its base; the sphere mesh is centred.
-        const Eigen::Vector3d base = disc ? m.centre_W_m + Eigen::Vector3d(0, 0, m.half_size_m.z()) : m.centre_W_m;
-        const Eigen::Vector3f off = gl::ToF(base - pose.p_WC_W);
-        const Eigen::Vector3f sc = gl::ToF(disc ? Eigen::Vector3d(m.half_size_m.x(), m.half_size_m.y(), 2 * m.half_size_m.z())
-                                            : m.half_size_m);
-        const Eigen::Vector3f rgb = gl::ToF(m.rgb);
-        gl_->Uniform3f(l_scale, sc.x(), sc.y(), sc.z());
-        gl_->Uniform3f(l_offset, off.x(), off.y(), off.z());
-        gl_->Uniform3f(l_rgb, rgb.x(), rgb.y(), rgb.z());
-        gl_->DrawArrays(GL_TRIANGLES, disc ? cyl_first_ : sph_first_, disc ? cyl_count_ : sph_count_);
-      }
+      for (std::size_t i = 0; i < objects_.size(); ++i)
+        if (object_visible[i]) DrawMeshObject(objects_[i], pose, l_scale, l_offset, l_rgb);
+      for (const SceneMarker& m : state.markers)
+        DrawMeshObject(MarkerObject(m), pose, l_scale, l_offset, l_rgb);
     }
 
     // Balloon: ray-cast inside balloon_px (the whole image if it reaches the camera plane);

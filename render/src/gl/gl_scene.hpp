@@ -48,6 +48,12 @@ class GlSceneDrawer {
   void CreateShadowMap();
   void DrawShadowMap(const CameraPose& pose, const SceneState& state);
   void SetShadowUniforms(unsigned p) const;
+  // A marker as a placed unit mesh (a disc: the cylinder, standing on its base; an ellipsoid: the
+  // centred sphere), and the draw of a placed mesh with the current program's scale, offset and
+  // (l_rgb >= 0) colour uniforms.
+  gl::MeshObject MarkerObject(const SceneMarker& m) const;
+  void DrawMeshObject(const gl::MeshObject& o, const CameraPose& pose, int l_scale, int l_offset,
+                      int l_rgb) const;
 
   const gl::Api* gl_;
   CameraConfig camera_;
