@@ -24,8 +24,10 @@ void WilsonInterval(int k, int n, double* lo, double* hi) {
   const double den = 1 + z * z / n;
   const double centre = (p + z * z / (2.0 * n)) / den;
   const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / den;
-  *lo = std::max(0.0, centre - half);
-  *hi = std::min(1.0, centre + half);
+  // At k = 0 (k = n) the bound is exactly 0 (1); the formula leaves a rounding residue there
+  // (6.9e-18 for 0 of 50).
+  *lo = k == 0 ? 0.0 : std::max(0.0, centre - half);
+  *hi = k == n ? 1.0 : std::min(1.0, centre + half);
 }
 
 }  // namespace isim::campaign

@@ -55,6 +55,17 @@ TEST(Wilson, MatchesKnownIntervals) {
   WilsonInterval(50, 100, &lo, &hi);
   EXPECT_NEAR(lo, 0.40383, 1e-4);
   EXPECT_NEAR(hi, 0.59617, 1e-4);
+  // No successes: the lower bound is exactly 0 (it printed as 6.93889e-18 for 0/50), the upper
+  // z^2 / (n + z^2).
+  for (int n : {1, 7, 50, 1000}) {
+    WilsonInterval(0, n, &lo, &hi);
+    EXPECT_EQ(lo, 0.0) << n;
+    const double z2 = 1.959963984540054 * 1.959963984540054;
+    EXPECT_NEAR(hi, z2 / (n + z2), 1e-12) << n;
+    WilsonInterval(n, n, &lo, &hi);
+    EXPECT_EQ(hi, 1.0) << n;
+    EXPECT_NEAR(lo, n / (n + z2), 1e-12) << n;
+  }
 }
 
 TEST(Campaign, SamplingDependsOnlyOnSeedAndIndex) {
