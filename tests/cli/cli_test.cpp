@@ -88,6 +88,8 @@ TEST(Cli, BadOutdoorSceneKeysExitTwoNamingFileLineAndKey) {
       {"shadows: {map_px: 100}", ":5:21: key 'scene.shadows.map_px': value 100 is out of range [256, 8192]"},
       {"shadows: {extent_m: 5}", ":5:23: key 'scene.shadows.extent_m': value 5 is out of range [10, 2000]"},
       {"shadows: {enable: true}", ":5:13: key 'scene.shadows.enable': unknown key (did you mean 'enabled'?"},
+      {"quality: ultra", ":5:12: key 'scene.quality': 'ultra' is not one of: high, medium, low"},
+      {"qualty: low", ":5:3: key 'scene.qualty': unknown key (did you mean 'quality'?"},
       {"distractors: [{kind: boxx}]", ":5:24: key 'scene.distractors[0].kind': 'boxx' is not one of: pole, tree, sphere, box"},
       {"distractors: [{kind: box, sizem: [1, 1, 1]}]", ":5:29: key 'scene.distractors[0].sizem': unknown key (did you mean 'size_m'?"},
   };

@@ -83,6 +83,59 @@ TEST_P(OutdoorBackend, SameSeedSameFrameBytes) {
   EXPECT_FALSE(SameBytes(a->Render(s, level), c->Render(s, level)));
 }
 
+// scene.quality is exactly its caps: "medium" draws the bytes of the scene with msaa_samples 2 and
+// a 1024-texel shadow map, "low" those of the scene without MSAA, shadows and clouds; both differ
+// from "high" (this scene has 4x MSAA, shadows and clouds). The unit-level caps: DrawnScene.
+TEST_P(OutdoorBackend, QualityPresetDrawsTheSceneWithItsCaps) {
+  const CameraConfig cam;
+  SceneConfig medium = Outdoor(), low = Outdoor();
+  medium.quality = "medium";
+  low.quality = "low";
+  SceneConfig as_medium = Outdoor(2), as_low = Outdoor(1);
+  as_medium.shadows.map_px = 1024;
+  as_low.shadows.enabled = false;
+  as_low.sky.cloud_cover = 0.0;
+  auto high = CreateRenderer(RenderConfig{GetParam()}, cam, Outdoor());
+  auto rm = CreateRenderer(RenderConfig{GetParam()}, cam, medium);
+  auto rl = CreateRenderer(RenderConfig{GetParam()}, cam, low);
+  auto em = CreateRenderer(RenderConfig{GetParam()}, cam, as_medium);
+  auto el = CreateRenderer(RenderConfig{GetParam()}, cam, as_low);
+  const SceneState s = BalloonAt({30, 1, -10.5});
+  int view = 0;
+  for (const CameraPose& pose : Views(cam)) {
+    const cv::Mat fh = high->Render(s, pose), fm = rm->Render(s, pose), fl = rl->Render(s, pose);
+    EXPECT_TRUE(SameBytes(fm, em->Render(s, pose))) << "view " << view;
+    EXPECT_TRUE(SameBytes(fl, el->Render(s, pose))) << "view " << view;
+    EXPECT_FALSE(SameBytes(fh, fl)) << "view " << view;
+    ++view;
+  }
+}
+
+TEST(OutdoorScene, DrawnSceneAppliesTheQualityCaps) {
+  SceneConfig s = Outdoor(8);
+  s.shadows.map_px = 4096;
+  const SceneConfig high = DrawnScene(s);
+  EXPECT_EQ(high.msaa_samples, 8);
+  EXPECT_EQ(high.shadows.map_px, 4096);
+  s.quality = "medium";
+  const SceneConfig medium = DrawnScene(s);
+  EXPECT_EQ(medium.msaa_samples, 2);
+  EXPECT_EQ(medium.shadows.map_px, 1024);
+  EXPECT_TRUE(medium.shadows.enabled);
+  EXPECT_DOUBLE_EQ(medium.sky.cloud_cover, 0.4);
+  EXPECT_EQ(medium.quality, "high");
+  s.msaa_samples = 1;
+  s.shadows.map_px = 512;
+  EXPECT_EQ(DrawnScene(s).msaa_samples, 1);      // caps, not settings
+  EXPECT_EQ(DrawnScene(s).shadows.map_px, 512);
+  s.quality = "low";
+  const SceneConfig low = DrawnScene(s);
+  EXPECT_FALSE(low.shadows.enabled);
+  EXPECT_DOUBLE_EQ(low.sky.cloud_cover, 0.0);
+  EXPECT_EQ(low.ground.pattern, "terrain");
+  EXPECT_DOUBLE_EQ(low.sky.haze_per_m, 0.003);
+}
+
 // No black (NaN or overflowed) pixels and no pixel outside the scene's colours: every view of
 // the outdoor scene is lit sky, cloud or ground, nothing darker than the darkest lit material.
 TEST_P(OutdoorBackend, NoBlackPixelsInAnyView) {

@@ -17,8 +17,8 @@ namespace isim::render {
 
 GlSceneDrawer::GlSceneDrawer(const gl::Api* api, const CameraConfig& camera,
                              const SceneConfig& scene)
-    : gl_(api), camera_(camera), K_(IntrinsicsOf(camera)), scene_(scene) {
-  ValidateSceneConfig(scene_);
+    : gl_(api), camera_(camera), K_(IntrinsicsOf(camera)), scene_(DrawnScene(scene)) {
+  ValidateSceneConfig(scene);
   // Framebuffer object: RGBA8 colour + 24-bit depth.
   gl_->GenFramebuffers(1, &fbo_);
   gl_->BindFramebuffer(GL_FRAMEBUFFER, fbo_);

@@ -1,5 +1,6 @@
 #include "isim/render/scene.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "isim/base/errors.hpp"
@@ -29,7 +30,23 @@ std::vector<DistractorConfig> DefaultDistractors() {
   return d;
 }
 
+SceneConfig DrawnScene(const SceneConfig& scene) {
+  SceneConfig s = scene;
+  if (s.quality == "medium") {
+    s.msaa_samples = std::min(s.msaa_samples, 2);
+    s.shadows.map_px = std::min(s.shadows.map_px, 1024);
+  } else if (s.quality == "low") {
+    s.msaa_samples = 1;
+    s.shadows.enabled = false;
+    s.sky.cloud_cover = 0.0;
+  }
+  s.quality = "high";
+  return s;
+}
+
 void ValidateSceneConfig(const SceneConfig& s) {
+  if (s.quality != "high" && s.quality != "medium" && s.quality != "low")
+    throw FieldError("scene.quality", "expected high, medium or low, got '" + s.quality + "'");
   if (!(s.sky.fog_end_m > s.sky.fog_start_m))
     throw FieldError("scene.sky.fog_end_m", "must be greater than fog_start_m");
   if (s.ground.pattern != "field" && s.ground.pattern != "plain" && s.ground.pattern != "terrain")

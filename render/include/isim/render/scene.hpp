@@ -170,9 +170,14 @@ struct SceneConfig {
   // before the read-back. With more than one the balloon is ray-cast per sample, so its edge
   // pixels take the covered fraction of its colour.
   int msaa_samples = 1;
+  // What the renderer draws of the features above, for speed (see DrawnScene): "high" all of
+  // them as set; "medium" at most 2x MSAA and a 1024-texel shadow map; "low" no MSAA, no
+  // shadows and no clouds. The geometry, hence every label and collision, is the same.
+  std::string quality = "high";
 
   template <class Archive>
   void Serialize(Archive* a) {
+    a->VisitChoice("quality", &quality, {"high", "medium", "low"});
     a->Visit("msaa_samples", &msaa_samples, Bounds::Closed(1.0, 8.0));
     a->Visit("ground", &ground);
     a->Visit("sky", &sky);
@@ -181,6 +186,10 @@ struct SceneConfig {
     a->Visit("distractors", &distractors);
   }
 };
+
+// The scene the renderer draws for `scene.quality`: `scene` with the quality's caps applied
+// (msaa_samples, shadows, sky.cloud_cover) and quality "high" (for "high": `scene` itself).
+SceneConfig DrawnScene(const SceneConfig& scene);
 
 // Throws InputError for inconsistent values (fog_end <= fog_start, canopy taller than tree...).
 void ValidateSceneConfig(const SceneConfig& scene);
