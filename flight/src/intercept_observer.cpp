@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
+
+#include "isim/render/scene.hpp"
 
 namespace isim::flight {
 
@@ -24,6 +27,9 @@ InterceptObserver::InterceptObserver(const Scenario& s, const RunWorld& world)
       collision_.AddCone(name, d.base_W_m + 0.3 * d.height_m * up, d.canopy_radius_m, 0.7 * d.height_m);
     } else if (d.kind == "box") {
       collision_.AddBox(name, d.base_W_m + (d.height_m - 0.5 * d.size_m.z()) * up, d.size_m);
+    } else if (d.kind == "wire") {
+      const std::vector<Eigen::Vector3d> p = render::WirePoints(d);
+      for (std::size_t k = 0; k + 1 < p.size(); ++k) collision_.AddCapsule(name, p[k], p[k + 1], d.radius_m);
     } else {
       collision_.AddSphere(name, d.base_W_m + (d.height_m - d.radius_m) * up, d.radius_m);
     }

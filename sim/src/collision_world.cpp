@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <btBulletCollisionCommon.h>
 
 namespace isim::sim {
@@ -190,6 +191,21 @@ void CollisionWorld::AddBox(const std::string& name, const Eigen::Vector3d& cent
   impl_->obstacles.Add(name, std::make_unique<btBoxShape>(btVector3(half.x(), half.y(), half.z())),
                        At(centre_W_m));
   impl_->bounds.emplace_back(centre_W_m, half.norm());
+  impl_->clear_radius = -1.0;
+}
+
+void CollisionWorld::AddCapsule(const std::string& name, const Eigen::Vector3d& a_W_m, const Eigen::Vector3d& b_W_m,
+                                double radius_m) {
+  // btCapsuleShapeZ: the segment along the local z, centred; turn local z onto a -> b.
+  const Eigen::Vector3d axis = b_W_m - a_W_m, centre = 0.5 * (a_W_m + b_W_m);
+  const double len = axis.norm();
+  btTransform pose = At(centre);
+  if (len > 0.0) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / len);
+    pose.setRotation(btQuaternion(q.x(), q.y(), q.z(), q.w()));
+  }
+  impl_->obstacles.Add(name, std::make_unique<btCapsuleShapeZ>(radius_m, len), pose);
+  impl_->bounds.emplace_back(centre, 0.5 * len + radius_m);
   impl_->clear_radius = -1.0;
 }
 

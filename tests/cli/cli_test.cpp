@@ -88,9 +88,13 @@ TEST(Cli, BadOutdoorSceneKeysExitTwoNamingFileLineAndKey) {
       {"shadows: {map_px: 100}", ":5:21: key 'scene.shadows.map_px': value 100 is out of range [256, 8192]"},
       {"shadows: {extent_m: 5}", ":5:23: key 'scene.shadows.extent_m': value 5 is out of range [10, 2000]"},
       {"shadows: {enable: true}", ":5:13: key 'scene.shadows.enable': unknown key (did you mean 'enabled'?"},
+      {"distractors: [{kind: wire, end_W_m: [0, 0, 0]}]", ":5:39: key 'scene.distractors[0].end_W_m': a wire needs its ends at least 0.1 m apart"},
+      {"distractors: [{kind: wire, end_W_m: [0, 9, 0], sag_m: 7}]", ":5:57: key 'scene.distractors[0].sag_m': a wire needs sag_m < height_m"},
+      {"distractors: [{kind: wire, end_W_m: [0, 9, 0], sag_m: -1}]", ":5:57: key 'scene.distractors[0].sag_m': value -1 is out of range [0, 1000]"},
+      {"distractors: [{kind: wire, endW_m: [0, 9, 0]}]", ":5:30: key 'scene.distractors[0].endW_m': unknown key (did you mean 'end_W_m'?"},
       {"quality: ultra", ":5:12: key 'scene.quality': 'ultra' is not one of: high, medium, low"},
       {"qualty: low", ":5:3: key 'scene.qualty': unknown key (did you mean 'quality'?"},
-      {"distractors: [{kind: boxx}]", ":5:24: key 'scene.distractors[0].kind': 'boxx' is not one of: pole, tree, sphere, box"},
+      {"distractors: [{kind: boxx}]", ":5:24: key 'scene.distractors[0].kind': 'boxx' is not one of: pole, tree, sphere, box, wire"},
       {"distractors: [{kind: box, sizem: [1, 1, 1]}]", ":5:29: key 'scene.distractors[0].sizem': unknown key (did you mean 'size_m'?"},
   };
   const std::string dir = FreshDir("bad_outdoor_scene");

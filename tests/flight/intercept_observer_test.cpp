@@ -1,6 +1,7 @@
 // The interception observer on analytic motion: the continuous closest approach against the
 // closed form of a straight-line pass, contact found between two samples, the impact offset,
 // and obstacle contact in a full flight.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -133,6 +134,39 @@ TEST(InterceptFlight, PoleOnTheWayIsACollision) {
   EXPECT_FALSE(icpt.hit);
   // It happened near the pole: about 20 m along the approach.
   EXPECT_NEAR(r.final_state.p_W_m.x(), 20.0, 1.5);
+}
+
+// A power line strung across the approach at the vehicle's height (its sagging middle where the
+// free flight passes x = 20 m) is a collision; the same line strung 3 m higher, clear of the
+// flight by more than the vehicle's radius, is not.
+TEST(InterceptFlight, WireAcrossTheWayIsACollision) {
+  Scenario s = LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml");
+  TrajectoryRecorder free;
+  FlyScenario(s, &free, nullptr, 1);
+  Eigen::Vector3d at20 = Eigen::Vector3d::Zero();
+  double highest = 0.0;  // the free flight's highest point (most negative down) after 20 m
+  for (const auto& smp : free.samples) {
+    if (smp.state.p_W_m.x() >= 20.0 && at20.x() == 0.0) at20 = smp.state.p_W_m;
+    if (smp.state.p_W_m.x() >= 15.0 && smp.state.p_W_m.x() <= 25.0) highest = std::min(highest, smp.state.p_W_m.z());
+  }
+  ASSERT_GE(at20.x(), 20.0);
+  render::DistractorConfig wire;
+  wire.kind = "wire";
+  wire.base_W_m = {at20.x(), at20.y() - 30.0, 0};
+  wire.end_W_m = {at20.x(), at20.y() + 30.0, 0};
+  wire.sag_m = 2.0;
+  wire.height_m = -at20.z() + wire.sag_m;  // the middle at the flight's height
+  wire.radius_m = 0.01;
+  s.scene.distractors = {wire};
+  InterceptSummary icpt;
+  const sim::RunResult r = FlyScenario(s, nullptr, &icpt, 1);
+  EXPECT_EQ(r.termination, sim::TerminationReason::kCollision);
+  EXPECT_NE(r.message.find("scene.distractors[0] (wire)"), std::string::npos) << r.message;
+  EXPECT_NEAR(r.final_state.p_W_m.x(), 20.0, 1.5);
+  // Raised so that its lowest point is 3 m above the flight's highest point near it: no contact.
+  s.scene.distractors[0].height_m = -highest + wire.sag_m + 3.0;
+  const sim::RunResult clear = FlyScenario(s, nullptr, &icpt, 1);
+  EXPECT_NE(clear.termination, sim::TerminationReason::kCollision) << clear.message;
 }
 
 }  // namespace

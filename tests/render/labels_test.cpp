@@ -139,6 +139,47 @@ TEST(Labels, APoleInFrontHidesTheBalloonOrHalfOfIt) {
   EXPECT_LT(l.bbox_px(2) - l.bbox_px(0), 0.6 * (l.ellipse_bbox_px(2) - l.ellipse_bbox_px(0)));
 }
 
+// A wire: each piece is a cylinder about the parabola's chord; a ray at the middle's height meets
+// the middle piece (whose axis is horizontal there) r before the axis, one just under the middle
+// passes below it. A horizontal wire across the line of sight hides a band of the balloon: with
+// the band's half-width w (the wire's radius seen at the balloon's distance) and the balloon's
+// image radius R, the hidden fraction of the disc is (2/pi)(asin(w/R) + (w/R) sqrt(1 - (w/R)^2)).
+TEST(Labels, AWireIsRayCastOnItsParabolaAndHidesABandOfTheBalloon) {
+  SceneConfig s = Empty();
+  s.ground.ground_down_m = 0.0;
+  DistractorConfig wire = Distractor("wire", {10, -20, 0}, 8.0, 0.05);
+  wire.end_W_m = {10, 20, 0};
+  wire.sag_m = 2.0;
+  s.distractors = {wire};
+  int which = -3;
+  // The middle is 6 m up; the middle two pieces lie within 4 sag / 16² = 7.8 mm of it there.
+  EXPECT_NEAR(FirstSceneHit(s, {0, 0, -6.0}, {1, 0, 0}, &which), 10.0 - 0.05, 2e-3);
+  EXPECT_EQ(which, 0);
+  EXPECT_TRUE(std::isinf(FirstSceneHit(s, {0, 0, -5.9}, {1, 0, 0}, nullptr)));
+  // 10 m east (s = 0.75): height 8 - 4 * 2 * 0.75 * 0.25 = 6.5 m.
+  EXPECT_NEAR(FirstSceneHit(s, {0, 10, -6.5}, {1, 0, 0}, &which), 9.95, 5e-3);
+  // Straight: no sag, exactly r before the axis anywhere along it.
+  s.distractors[0].sag_m = 0.0;
+  EXPECT_NEAR(FirstSceneHit(s, {0, 13.0, -8.0}, {1, 0, 0}, &which), 9.95, 1e-9);
+
+  // Band across a balloon 20 m ahead at 10 m up, by a wire 10 m ahead through the line of sight.
+  const Intrinsics K = K640();
+  const SceneState b = Balloon({20, 0, -10}, 1.0);  // 32 px across: 64 samples per axis
+  DistractorConfig cable = Distractor("wire", {10, -30, 0}, 10.0, 0.2);
+  cable.end_W_m = {10, 30, 0};
+  cable.sag_m = 0.0;
+  s.distractors = {cable};
+  TargetLabelConfig fine;
+  fine.max_samples_per_axis = 256;
+  const TargetLabel l = LabelTarget(K, LookingNorth(), b, s, fine);
+  ASSERT_TRUE(l.labelled);
+  EXPECT_EQ(l.occluder, 0);
+  const double R = std::asin(1.0 / 20.0), w = std::asin(0.2 / 10.0);  // angular radii
+  const double x = w / R;
+  const double hidden = 2.0 / M_PI * (std::asin(x) + x * std::sqrt(1.0 - x * x));
+  EXPECT_NEAR(l.unoccluded_fraction, 1.0 - hidden, 0.02);
+}
+
 TEST(Labels, BalloonBehindTheCameraHasNoLabel) {
   const TargetLabel l = LabelTarget(K640(), LookingNorth(), Balloon({-20, 0, -10}, 0.3), Empty());
   EXPECT_FALSE(l.in_front);

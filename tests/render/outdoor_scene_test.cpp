@@ -224,14 +224,65 @@ TEST_P(OutdoorBackend, MsaaGivesPartialCoverageAtTheBalloonEdge) {
   }
 }
 
-// A box distractor (a red sign board and a grey van) is drawn where the labels' ray cast meets
-// it: of the pixels whose centre ray hits the box, and those whose ray misses it, all but the
-// one-pixel rim agree with the rendered colour.
-TEST_P(OutdoorBackend, BoxIsDrawnWhereTheRayCastMeetsIt) {
+// A 320x180 camera of focal 160 px: objects tens of metres away are many pixels across.
+CameraConfig SmallCamera() {
   CameraConfig cam;
   cam.width_px = 320;
   cam.height_px = 180;
   cam.focal_px = 160.0;
+  return cam;
+}
+
+// How a drawn frame of unlit objects (ambient 1: each drawn in exactly its rgb) agrees with the
+// labels' ray cast through each pixel centre: `hits[i]` pixels whose ray meets scene.distractors[i]
+// first, `agree` pixels where the colour drawn is that of the object the ray meets (or of none),
+// `rim` disagreeing pixels next to one whose ray meets something else.
+struct DrawnVsCast {
+  std::vector<int> hits;
+  int agree = 0, rim = 0, total = 0;
+};
+DrawnVsCast CompareDrawnToRayCast(const cv::Mat& img, const SceneConfig& scene, const CameraPose& pose,
+                                  const Intrinsics& K) {
+  DrawnVsCast out;
+  out.hits.assign(scene.distractors.size(), 0);
+  auto cast_at = [&](int u, int v) {
+    const Eigen::Vector3d ray_C((u - K.cx_px) / K.focal_px, (v - K.cy_px) / K.focal_px, 1.0);
+    int which = -3;
+    FirstSceneHit(scene, pose.p_WC_W, (pose.R_WC * ray_C).normalized(), &which);
+    return which >= 0 ? which : -1;
+  };
+  for (int v = 0; v < K.height_px; ++v)
+    for (int u = 0; u < K.width_px; ++u) {
+      const cv::Vec3b px = img.at<cv::Vec3b>(v, u);
+      int drawn = -1;
+      for (std::size_t i = 0; i < scene.distractors.size() && drawn < 0; ++i) {
+        const Eigen::Vector3d& c = scene.distractors[i].rgb;
+        if (std::abs(px[2] - 255.0 * c.x()) <= 3 && std::abs(px[1] - 255.0 * c.y()) <= 3 &&
+            std::abs(px[0] - 255.0 * c.z()) <= 3)
+          drawn = static_cast<int>(i);
+      }
+      const int cast = cast_at(u, v);
+      if (cast >= 0) ++out.hits[cast];
+      ++out.total;
+      if (drawn == cast) {
+        ++out.agree;
+        continue;
+      }
+      bool near_edge = false;
+      for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int uu = std::clamp(u + du, 0, K.width_px - 1), vv = std::clamp(v + dv, 0, K.height_px - 1);
+        if (cast_at(uu, vv) != cast) near_edge = true;
+      }
+      if (near_edge) ++out.rim;
+    }
+  return out;
+}
+
+// A box distractor (a red sign board and a grey van) is drawn where the labels' ray cast meets
+// it: of the pixels whose centre ray hits the box, and those whose ray misses it, all but the
+// one-pixel rim agree with the rendered colour.
+TEST_P(OutdoorBackend, BoxIsDrawnWhereTheRayCastMeetsIt) {
+  const CameraConfig cam = SmallCamera();
   const Intrinsics K = IntrinsicsOf(cam);
   SceneConfig scene;
   scene.sky.ambient = 1.0;  // unlit: every face of a box is its colour
@@ -252,41 +303,61 @@ TEST_P(OutdoorBackend, BoxIsDrawnWhereTheRayCastMeetsIt) {
   auto r = CreateRenderer(RenderConfig{GetParam()}, cam, scene);
   SceneState none;
   none.target_present = false;
+  const DrawnVsCast c = CompareDrawnToRayCast(r->Render(none, pose), scene, pose, K);
+  EXPECT_GT(c.hits[0], 150);  // both boxes are in view and many pixels across (204 and 112)
+  EXPECT_GT(c.hits[1], 80);
+  EXPECT_EQ(c.agree + c.rim, c.total) << "pixels off the rim where drawing and ray cast disagree";
+  EXPECT_LT(c.rim, 0.1 * (c.hits[0] + c.hits[1]));
+}
+
+// Wires (a power line sagging across the view between two poles, and a slanted stay wire) are
+// drawn where the labels' ray cast meets their sixteen pieces: off the one-pixel rim, drawing and
+// ray cast agree; the line's lowest pixel row is where the parabola's middle projects.
+TEST_P(OutdoorBackend, WireIsDrawnWhereTheRayCastMeetsIt) {
+  const CameraConfig cam = SmallCamera();
+  const Intrinsics K = IntrinsicsOf(cam);
+  SceneConfig scene;
+  scene.sky.ambient = 1.0;
+  DistractorConfig line;
+  line.kind = "wire";
+  line.base_W_m = {25, -20, 0};
+  line.end_W_m = {25, 20, 0};
+  line.height_m = 9.0;
+  line.sag_m = 2.5;
+  line.radius_m = 0.25;
+  line.rgb = {0.1, 0.1, 0.1};
+  DistractorConfig stay = line;
+  stay.base_W_m = {18, 4, 0};
+  stay.end_W_m = {30, 12, 0};
+  stay.height_m = 5.0;
+  stay.sag_m = 0.3;
+  stay.rgb = {0.9, 0.9, 0.2};
+  scene.distractors = {line, stay};
+  const CameraPose pose =
+      StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(0.0, 0.05, 0.0)), {0, 0, -6});
+  auto r = CreateRenderer(RenderConfig{GetParam()}, cam, scene);
+  SceneState none;
+  none.target_present = false;
   const cv::Mat img = r->Render(none, pose);
-  int hits[2] = {0, 0}, agree = 0, rim = 0, total = 0;
-  for (int v = 0; v < K.height_px; ++v)
-    for (int u = 0; u < K.width_px; ++u) {
-      const Eigen::Vector3d ray_C((u - K.cx_px) / K.focal_px, (v - K.cy_px) / K.focal_px, 1.0);
-      int which = -3;
-      FirstSceneHit(scene, pose.p_WC_W, (pose.R_WC * ray_C).normalized(), &which);
-      // Rendered colour of a box: exactly its rgb (BGR bytes), within rounding.
-      const cv::Vec3b px = img.at<cv::Vec3b>(v, u);
-      auto is = [&](const DistractorConfig& d) {
-        return std::abs(px[2] - 255.0 * d.rgb.x()) <= 3 && std::abs(px[1] - 255.0 * d.rgb.y()) <= 3 &&
-               std::abs(px[0] - 255.0 * d.rgb.z()) <= 3;
-      };
-      const int drawn = is(sign) ? 0 : is(van) ? 1 : -1;
-      const int cast = which >= 0 ? which : -1;
-      if (cast >= 0) ++hits[cast];
-      ++total;
-      if (drawn == cast) {
-        ++agree;
-      } else {
-        // Disagreement only on the rim: a neighbour's ray tells the other story.
-        bool near_edge = false;
-        for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-          const Eigen::Vector3d n_C((u + du - K.cx_px) / K.focal_px, (v + dv - K.cy_px) / K.focal_px, 1.0);
-          int w2 = -3;
-          FirstSceneHit(scene, pose.p_WC_W, (pose.R_WC * n_C).normalized(), &w2);
-          if ((w2 >= 0 ? w2 : -1) != cast) near_edge = true;
-        }
-        if (near_edge) ++rim;
-      }
+  const DrawnVsCast c = CompareDrawnToRayCast(img, scene, pose, K);
+  EXPECT_GT(c.hits[0], 400);  // about 2.9 px thick across the whole width
+  EXPECT_GT(c.hits[1], 100);
+  EXPECT_EQ(c.agree + c.rim, c.total) << "pixels off the rim where drawing and ray cast disagree";
+  EXPECT_LT(c.rim, 0.2 * (c.hits[0] + c.hits[1]));
+  // The middle of the line, (25, 0, -(9 - 2.5)), projects on the image's centre column.
+  const Eigen::Vector3d mid_C = pose.R_WC.transpose() * (Eigen::Vector3d(25, 0, -6.5) - pose.p_WC_W);
+  const double v_mid = K.cy_px + K.focal_px * mid_C.y() / mid_C.z();
+  const int u_mid = static_cast<int>(std::lround(K.cx_px + K.focal_px * mid_C.x() / mid_C.z()));
+  double sum = 0.0, n = 0.0;
+  for (int v = 0; v < K.height_px; ++v) {
+    const cv::Vec3b px = img.at<cv::Vec3b>(v, u_mid);
+    if (std::abs(px[0] - 25.5) <= 3 && std::abs(px[1] - 25.5) <= 3 && std::abs(px[2] - 25.5) <= 3) {
+      sum += v;
+      n += 1.0;
     }
-  EXPECT_GT(hits[0], 150);  // both boxes are in view and many pixels across (204 and 112)
-  EXPECT_GT(hits[1], 80);
-  EXPECT_EQ(agree + rim, total) << "pixels off the rim where drawing and ray cast disagree";
-  EXPECT_LT(rim, 0.1 * (hits[0] + hits[1]));
+  }
+  ASSERT_GT(n, 0.0);
+  EXPECT_NEAR(sum / n, v_mid, 1.0);
 }
 
 // Sun shadows on a plain field: a ground pixel is darkened to the sky light's share exactly where
@@ -295,10 +366,7 @@ TEST_P(OutdoorBackend, BoxIsDrawnWhereTheRayCastMeetsIt) {
 // around (the map's filtered edge is a texel wide). Expected shadow colour: the lit colour times
 // ambient / (ambient + (1 - ambient) sin(elevation)), the gradient sky's lighting of flat ground.
 TEST_P(OutdoorBackend, ShadowFallsWhereTheSunRayMeetsAnObject) {
-  CameraConfig cam;
-  cam.width_px = 320;
-  cam.height_px = 180;
-  cam.focal_px = 160.0;
+  const CameraConfig cam = SmallCamera();
   const Intrinsics K = IntrinsicsOf(cam);
   SceneConfig scene;
   scene.ground.pattern = "plain";

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 namespace isim::sim {
@@ -124,6 +125,31 @@ TEST(CollisionWorld, BoxFaceAndEdge) {
   EXPECT_NEAR(std::hypot(dn, 2.0 - e), kRv, 3 * kMarginTol);  // the west face is at e = 2
   // Over the roof with a clearance of 1.1 kRv: clear.
   EXPECT_FALSE(w.SweepObstacles({50, 3, -2.75 - 1.1 * kRv}, {70, 3, -2.75 - 1.1 * kRv}));
+}
+
+TEST(CollisionWorld, SlantedCapsuleSideAndEnd) {
+  // A wire piece from (20, -3, -6) to (20, 5, -8): slanted in the east-down plane, radius 2 cm.
+  CollisionWorld w(kRv);
+  const Eigen::Vector3d a(20, -3, -6), b(20, 5, -8);
+  w.AddCapsule("wire", a, b, 0.02);
+  // Along north through the point a quarter of the way along: contact when the centre is
+  // kRv + r from it (the pass is perpendicular to the segment).
+  const Eigen::Vector3d q = a + 0.25 * (b - a);
+  const auto hit = w.SweepObstacles(q + Eigen::Vector3d(-5, 0, 0), q + Eigen::Vector3d(5, 0, 0));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->object, "wire");
+  EXPECT_NEAR(-5.0 + 10.0 * hit->fraction, -(kRv + 0.02), kMarginTol);
+  // Passing along north offset from the segment's line by 1.05 (kRv + r) perpendicular to it
+  // (in the east-down plane): clear; by 0.95: contact.
+  const Eigen::Vector3d e = (b - a).normalized(), side = Eigen::Vector3d::UnitX().cross(e).normalized();
+  for (const double k : {1.05, 0.95}) {
+    const Eigen::Vector3d p = q + k * (kRv + 0.02) * side;
+    EXPECT_EQ(w.SweepObstacles(p + Eigen::Vector3d(-5, 0, 0), p + Eigen::Vector3d(5, 0, 0)).has_value(), k < 1.0) << k;
+  }
+  // Beyond the end b along the axis by more than kRv + r: clear; the rounded end reaches kRv + r.
+  const Eigen::Vector3d past = b + 1.05 * (kRv + 0.02) * e, touch = b + 0.95 * (kRv + 0.02) * e;
+  EXPECT_FALSE(w.OverlapObstacles(past).has_value());
+  EXPECT_TRUE(w.OverlapObstacles(touch).has_value());
 }
 
 TEST(CollisionWorld, OverlapAtRest) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace isim::render::gl {
 
 namespace {
@@ -86,6 +88,25 @@ void Box(std::vector<Vertex>* v) {
   }
 }
 
+// A wire's tube: `sides` faces around each straight piece between consecutive centre-line
+// points, radius r, positions relative to points[0], smooth normals around each piece.
+void WireTube(std::vector<Vertex>* v, const std::vector<Eigen::Vector3d>& points, double r, int sides) {
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    const Eigen::Vector3d a = points[k] - points[0], b = points[k + 1] - points[0];
+    const Eigen::Vector3d axis = (b - a).normalized();
+    const Eigen::Vector3d any = std::abs(axis.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d u = axis.cross(any).normalized(), w = axis.cross(u);
+    for (int i = 0; i < sides; ++i) {
+      const double t0 = 2.0 * M_PI * i / sides, t1 = 2.0 * M_PI * (i + 1) / sides;
+      const Eigen::Vector3d n0 = std::cos(t0) * u + std::sin(t0) * w, n1 = std::cos(t1) * u + std::sin(t1) * w;
+      const Eigen::Vector3f fn0 = ToF(n0), fn1 = ToF(n1);
+      const Eigen::Vector3f a0 = ToF(a + r * n0), a1 = ToF(a + r * n1), b0 = ToF(b + r * n0), b1 = ToF(b + r * n1);
+      AddTri(v, a0, fn0, a1, fn1, b1, fn1);
+      AddTri(v, a0, fn0, b1, fn1, b0, fn0);
+    }
+  }
+}
+
 }  // namespace
 
 SceneMeshes BuildSceneMeshes(const std::vector<DistractorConfig>& distractors) {
@@ -149,6 +170,19 @@ SceneMeshes BuildSceneMeshes(const std::vector<DistractorConfig>& distractors) {
       o.rgb = ToF(d.rgb);
       o.bound_centre_W = o.translation_W - Eigen::Vector3d(0, 0, 0.5 * d.size_m.z());
       o.bound_radius_m = 0.5 * d.size_m.norm();
+      meshes.objects.push_back(o);
+    }
+    if (d.kind == "wire") {
+      // Its own vertices, after the unit meshes, placed at the wire's first point.
+      const std::vector<Eigen::Vector3d> p = WirePoints(d);
+      o.first_vertex = static_cast<int>(all.size());
+      WireTube(&all, p, d.radius_m, 8);
+      o.vertex_count = static_cast<int>(all.size()) - o.first_vertex;
+      o.translation_W = p.front();
+      o.scale = Eigen::Vector3d::Ones();
+      o.rgb = ToF(d.rgb);
+      o.bound_centre_W = 0.5 * (p.front() + p.back());
+      o.bound_radius_m = 0.5 * (p.back() - p.front()).norm() + d.sag_m + d.radius_m;
       meshes.objects.push_back(o);
     }
   }

@@ -37,7 +37,8 @@ struct SceneMeshes {
 };
 
 // Builds the unit meshes and one object per part of each distractor ("pole": a cylinder;
-// "tree": a cylinder trunk and a cone canopy; "sphere": a sphere; "box": a box).
+// "tree": a cylinder trunk and a cone canopy; "sphere": a sphere; "box": a box; "wire": its own
+// tube mesh, appended after the unit meshes, drawn at scale 1).
 SceneMeshes BuildSceneMeshes(const std::vector<DistractorConfig>& distractors);
 
 }  // namespace isim::render::gl

@@ -97,6 +97,23 @@ double RayCone(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double cx, do
   return std::min(side, RayHorizontalDisc(o, d, cx, cy, z_base, R));
 }
 
+// Finite cylinder of radius r about the segment a-b (its side only: a wire's pieces meet end to
+// end); kInf if missed.
+double RaySegmentCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& b, double r) {
+  const Eigen::Vector3d axis = b - a;
+  const double len = axis.norm();
+  if (!(len > 0.0)) return kInf;
+  const Eigen::Vector3d e = axis / len;
+  // Components perpendicular to the axis: |(o - a)_perp + s d_perp|² = r².
+  const Eigen::Vector3d oa = o - a;
+  const Eigen::Vector3d dp = d - d.dot(e) * e, op = oa - oa.dot(e) * e;
+  return SmallestPositiveRoot(dp.squaredNorm(), 2.0 * op.dot(dp), op.squaredNorm() - r * r, [&](double s) {
+    const double h = (oa + s * d).dot(e);
+    return h >= 0.0 && h <= len;
+  });
+}
+
 }  // namespace
 
 double FirstSceneHit(const SceneConfig& scene, const Eigen::Vector3d& o,
@@ -127,6 +144,10 @@ double FirstSceneHit(const SceneConfig& scene, const Eigen::Vector3d& o,
     if (q.kind == "sphere")
       take(RaySphere(o, d, q.base_W_m - Eigen::Vector3d(0, 0, q.height_m - q.radius_m), q.radius_m),
            idx);
+    if (q.kind == "wire") {
+      const std::vector<Eigen::Vector3d> p = WirePoints(q);
+      for (std::size_t k = 0; k + 1 < p.size(); ++k) take(RaySegmentCylinder(o, d, p[k], p[k + 1], q.radius_m), idx);
+    }
   }
   if (which != nullptr) *which = hit;
   return best;

@@ -30,6 +30,17 @@ std::vector<DistractorConfig> DefaultDistractors() {
   return d;
 }
 
+std::vector<Eigen::Vector3d> WirePoints(const DistractorConfig& w) {
+  const Eigen::Vector3d up(0, 0, -w.height_m);
+  const Eigen::Vector3d a = w.base_W_m + up, b = w.end_W_m + up;
+  std::vector<Eigen::Vector3d> p(kWireSegments + 1);
+  for (int k = 0; k <= kWireSegments; ++k) {
+    const double t = static_cast<double>(k) / kWireSegments;
+    p[k] = (1.0 - t) * a + t * b + Eigen::Vector3d(0, 0, 4.0 * w.sag_m * t * (1.0 - t));
+  }
+  return p;
+}
+
 SceneConfig DrawnScene(const SceneConfig& scene) {
   SceneConfig s = scene;
   if (s.quality == "medium") {
@@ -62,8 +73,16 @@ void ValidateSceneConfig(const SceneConfig& s) {
   for (std::size_t i = 0; i < s.distractors.size(); ++i) {
     const DistractorConfig& d = s.distractors[i];
     const std::string key = "scene.distractors[" + std::to_string(i) + "]";
-    if (d.kind != "pole" && d.kind != "tree" && d.kind != "sphere" && d.kind != "box")
-      throw FieldError(key + ".kind", "expected pole, tree, sphere or box, got '" + d.kind + "'");
+    if (d.kind != "pole" && d.kind != "tree" && d.kind != "sphere" && d.kind != "box" && d.kind != "wire")
+      throw FieldError(key + ".kind", "expected pole, tree, sphere, box or wire, got '" + d.kind + "'");
+    if (d.kind == "wire") {
+      if (!d.end_W_m.allFinite()) throw FieldError(key + ".end_W_m", "must be finite");
+      if (!((d.end_W_m - d.base_W_m).norm() >= 0.1))
+        throw FieldError(key + ".end_W_m", "a wire needs its ends at least 0.1 m apart");
+      // Over level ground the middle, the lowest point, then stays above the ground.
+      if (!(d.sag_m < d.height_m))
+        throw FieldError(key + ".sag_m", "a wire needs sag_m < height_m (it would touch the ground)");
+    }
     if (!(d.height_m > 0.0) || !(d.radius_m > 0.0) || !(d.canopy_radius_m > 0.0))
       throw FieldError(key, "height_m, radius_m and canopy_radius_m must be > 0");
     if (d.kind == "sphere" && !(d.height_m >= 2.0 * d.radius_m))

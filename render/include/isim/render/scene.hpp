@@ -113,7 +113,9 @@ struct BalloonLook {
 // bottom is at height_m - 2 radius_m above the base; "box": an axis-aligned box of `size_m`
 // (north, east, vertical extents) centred over the base, its top height_m above the base (a
 // building, a roof, a vehicle, a sign board: a red one is what an HSV threshold takes for the
-// balloon).
+// balloon); "wire": a cable of radius_m hung height_m above base_W_m and above end_W_m, its middle
+// sag_m below the straight line between its ends (a parabola, drawn and ray-cast as
+// kWireSegments straight pieces; a power line between two poles).
 struct DistractorConfig {
   std::string kind = "pole";
   Eigen::Vector3d base_W_m = Eigen::Vector3d::Zero();  // foot point, NED, m
@@ -123,10 +125,12 @@ struct DistractorConfig {
   Eigen::Vector3d size_m = Eigen::Vector3d(4.0, 2.0, 1.5);  // box: N, E, vertical extents, m
   Eigen::Vector3d rgb = Eigen::Vector3d(0.6, 0.6, 0.6);
   Eigen::Vector3d trunk_rgb = Eigen::Vector3d(0.33, 0.27, 0.20);
+  Eigen::Vector3d end_W_m = Eigen::Vector3d::Zero();  // wire: the other foot point, NED, m
+  double sag_m = 0.5;                                  // wire: sag at mid-span, m
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->VisitChoice("kind", &kind, {"pole", "tree", "sphere", "box"});
+    a->VisitChoice("kind", &kind, {"pole", "tree", "sphere", "box", "wire"});
     a->Visit("base_W_m", &base_W_m, Bounds::Position());
     a->Visit("height_m", &height_m, Bounds{0.0, 1000.0, true, false});
     a->Visit("radius_m", &radius_m, Bounds::Size());
@@ -134,8 +138,15 @@ struct DistractorConfig {
     a->Visit("size_m", &size_m, Bounds::Size());
     a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("trunk_rgb", &trunk_rgb, Bounds::Closed(0.0, 1.0));
+    a->Visit("end_W_m", &end_W_m, Bounds::Position());
+    a->Visit("sag_m", &sag_m, Bounds::Closed(0.0, 1000.0));
   }
 };
+
+// A wire's centre line: kWireSegments + 1 points from its end over base_W_m to its end over
+// end_W_m, p(s) = (1 - s) a + s b + 4 sag_m s (1 - s) down, s = k / kWireSegments.
+constexpr int kWireSegments = 16;
+std::vector<Eigen::Vector3d> WirePoints(const DistractorConfig& wire);
 
 // The default distractors: two trees, a grey pole, a blue pole, a blue ball and one
 // reddish-brown pole (hue ≈ 16°), all 35-90 m north of the origin and clear of the volume where

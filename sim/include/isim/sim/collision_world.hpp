@@ -39,6 +39,9 @@ class CollisionWorld {
                double height_m);
   // An axis-aligned box of extents `size_m` (N, E, down) centred at `centre_W_m`.
   void AddBox(const std::string& name, const Eigen::Vector3d& centre_W_m, const Eigen::Vector3d& size_m);
+  // A capsule of `radius_m` about the segment a-b (a piece of a wire).
+  void AddCapsule(const std::string& name, const Eigen::Vector3d& a_W_m, const Eigen::Vector3d& b_W_m,
+                  double radius_m);
   // The moving target (one sphere).
   void SetTarget(double radius_m);
 
