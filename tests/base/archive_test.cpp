@@ -95,6 +95,18 @@ TEST(YamlArchive, WrongTypesAndRangesAreRejected) {
   EXPECT_NE(ErrorOf("inner: {gain: 1e400}\n").find("expected a number"), std::string::npos);
 }
 
+// A range reads as its decimal text: 0.1 and 0.0005 as written, not 0.10000000000000001 or
+// 5e-04, 10 not 1e+01; huge and tiny ends in the exponent form; a value outside is shown the same.
+TEST(Bounds, DescribeWritesTheShortestDecimals) {
+  EXPECT_EQ(Bounds::Closed(0.0005, 0.1).Describe(), "[0.0005, 0.1]");
+  EXPECT_EQ(Bounds::Closed(1.7, 10.0).Describe(), "[1.7, 10]");
+  EXPECT_EQ(Bounds::Closed(0.0, 2147483647.0).Describe(), "[0, 2147483647]");
+  EXPECT_EQ((Bounds{-1e300, 1e-9, true, false}).Describe(), "(-1e+300, 1e-09]");
+  EXPECT_EQ(Bounds::Closed(0.0, 1.0).Violation(1.0000000000000002, ""),
+            "value 1.0000000000000002 is out of range [0, 1]");  // as many digits as it takes
+  EXPECT_EQ(Bounds::Closed(0.0, 0.25).Violation(0.3, ""), "value 0.3 is out of range [0, 0.25]");
+}
+
 TEST(YamlArchive, RoundTripIsExact) {
   Outer o;
   o.count = 7;
