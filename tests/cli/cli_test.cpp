@@ -92,6 +92,8 @@ TEST(Cli, BadOutdoorSceneKeysExitTwoNamingFileLineAndKey) {
       {"distractors: [{kind: wire, end_W_m: [0, 9, 0], sag_m: 7}]", ":5:57: key 'scene.distractors[0].sag_m': a wire needs sag_m < height_m"},
       {"distractors: [{kind: wire, end_W_m: [0, 9, 0], sag_m: -1}]", ":5:57: key 'scene.distractors[0].sag_m': value -1 is out of range [0, 1000]"},
       {"distractors: [{kind: wire, endW_m: [0, 9, 0]}]", ":5:30: key 'scene.distractors[0].endW_m': unknown key (did you mean 'end_W_m'?"},
+      {"balloon: {tether: {radius_m: 0}}", ":5:32: key 'scene.balloon.tether.radius_m': value 0 is out of range [0.0005, 0.1]"},
+      {"balloon: {tether: {enable: true}}", ":5:22: key 'scene.balloon.tether.enable': unknown key (did you mean 'enabled'?"},
       {"quality: ultra", ":5:12: key 'scene.quality': 'ultra' is not one of: high, medium, low"},
       {"qualty: low", ":5:3: key 'scene.qualty': unknown key (did you mean 'quality'?"},
       {"distractors: [{kind: boxx}]", ":5:24: key 'scene.distractors[0].kind': 'boxx' is not one of: pole, tree, sphere, box, wire"},

@@ -180,6 +180,35 @@ TEST(Labels, AWireIsRayCastOnItsParabolaAndHidesABandOfTheBalloon) {
   EXPECT_NEAR(l.unoccluded_fraction, 1.0 - hidden, 0.02);
 }
 
+// The tether hangs from the balloon's lowest point to the ground: seen level it is below the
+// balloon and hides nothing; seen from under the balloon (looking up) it crosses the balloon's
+// image and hides a band of it, the tether named as the occluder (-3). Off, nothing is hidden.
+TEST(Labels, TheTetherHidesPartOfTheBalloonOnlyFromBelow) {
+  const Intrinsics K = K640();
+  SceneConfig s = Empty();
+  s.ground.ground_down_m = 0.0;
+  s.balloon.tether.enabled = true;
+  s.balloon.tether.radius_m = 0.05;
+  const SceneState b = Balloon({20, 0, -10}, 0.5);
+  TargetLabel l = LabelTarget(K, LookingNorth(), b, s);
+  ASSERT_TRUE(l.labelled);
+  EXPECT_DOUBLE_EQ(l.unoccluded_fraction, 1.0);
+  EXPECT_EQ(l.occluder, -1);
+  // Looking straight up (camera z up, x east, y north) from 2 m up, 0.6 m south of the tether.
+  CameraPose up;
+  up.R_WC << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  up.p_WC_W = Eigen::Vector3d(19.4, 0, -2);
+  l = LabelTarget(K, up, b, s);
+  ASSERT_TRUE(l.labelled);
+  EXPECT_EQ(l.occluder, -3);
+  EXPECT_GT(l.unoccluded_fraction, 0.6);
+  EXPECT_LT(l.unoccluded_fraction, 0.97);
+  s.balloon.tether.enabled = false;
+  l = LabelTarget(K, up, b, s);
+  EXPECT_DOUBLE_EQ(l.unoccluded_fraction, 1.0);
+  EXPECT_EQ(l.occluder, -1);
+}
+
 TEST(Labels, BalloonBehindTheCameraHasNoLabel) {
   const TargetLabel l = LabelTarget(K640(), LookingNorth(), Balloon({-20, 0, -10}, 0.3), Empty());
   EXPECT_FALSE(l.in_front);

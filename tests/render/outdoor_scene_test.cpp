@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -358,6 +359,63 @@ TEST_P(OutdoorBackend, WireIsDrawnWhereTheRayCastMeetsIt) {
   }
   ASSERT_GT(n, 0.0);
   EXPECT_NEAR(sum / n, v_mid, 1.0);
+}
+
+// The balloon's tether is drawn where a ray meets its vertical cylinder (radius r about the
+// balloon's vertical axis, from its lowest point down to the ground) before the balloon: a
+// cast written here, apart from the labels'. Off the one-pixel rim, every pixel is the tether's
+// colour exactly when that cast says so, and (the rasterisation being exact but for the
+// cylinder's 20 facets) few rim pixels disagree.
+TEST_P(OutdoorBackend, TetherIsDrawnUnderTheBalloonToTheGround) {
+  const CameraConfig cam = SmallCamera();
+  const Intrinsics K = IntrinsicsOf(cam);
+  SceneConfig scene;
+  scene.distractors.clear();
+  scene.sky.ambient = 1.0;
+  scene.balloon.tether.enabled = true;
+  scene.balloon.tether.radius_m = 0.08;
+  scene.balloon.tether.rgb = {0.2, 0.9, 0.9};
+  const SceneState s = BalloonAt({15, 0.5, -7}, 0.6);
+  for (const double pitch : {-0.4, 0.3}) {  // looking down at the ground, and up from below
+    const Eigen::Vector3d p_C = pitch < 0 ? Eigen::Vector3d(0, 0, -8) : Eigen::Vector3d(4, 0.4, -1);
+    const CameraPose pose = StrapdownPose(cam, Eigen::Quaterniond(RotationFromRpy(0.0, pitch, 0.0)), p_C);
+    const cv::Mat img = CreateRenderer(RenderConfig{GetParam()}, cam, scene)->Render(s, pose);
+    auto tether_first = [&](double u, double v) {
+      const Eigen::Vector3d d = (pose.R_WC * Eigen::Vector3d((u - K.cx_px) / K.focal_px, (v - K.cy_px) / K.focal_px, 1)).normalized();
+      const Eigen::Vector3d o = pose.p_WC_W - s.p_WT_W;  // balloon-centred
+      // Sphere: |o + t d|² = R²; cylinder: (o + t d)_xy² = r², down in [R, 7] (to the ground).
+      const double R = s.target_radius_m, r = scene.balloon.tether.radius_m;
+      double t_s = std::numeric_limits<double>::infinity(), t_c = t_s;
+      const double bs = o.dot(d), cs = o.squaredNorm() - R * R;
+      if (bs * bs - cs >= 0) t_s = -bs - std::sqrt(bs * bs - cs);
+      const double a = d.head<2>().squaredNorm(), bc = o.head<2>().dot(d.head<2>()), cc = o.head<2>().squaredNorm() - r * r;
+      if (a > 0 && bc * bc - a * cc >= 0) {
+        const double t = (-bc - std::sqrt(bc * bc - a * cc)) / a, z = o.z() + t * d.z();
+        if (t > 0 && z >= R && z <= 7.0) t_c = t;
+      }
+      return t_c < t_s;
+    };
+    int tether_px = 0, agree = 0, rim = 0, total = 0;
+    for (int v = 0; v < K.height_px; ++v)
+      for (int u = 0; u < K.width_px; ++u) {
+        const cv::Vec3b px = img.at<cv::Vec3b>(v, u);
+        const bool drawn = std::abs(px[2] - 51.0) <= 3 && std::abs(px[1] - 229.5) <= 3 && std::abs(px[0] - 229.5) <= 3;
+        const bool cast = tether_first(u, v);
+        tether_px += cast;
+        ++total;
+        if (drawn == cast) {
+          ++agree;
+        } else if (tether_first(u + 1, v) != cast || tether_first(u - 1, v) != cast ||
+                   tether_first(u, v + 1) != cast || tether_first(u, v - 1) != cast) {
+          ++rim;
+        }
+      }
+    SCOPED_TRACE("pitch " + std::to_string(pitch) + ": " + std::to_string(tether_px) + " tether pixels, " +
+                 std::to_string(rim) + " on the rim");
+    EXPECT_GT(tether_px, 40);
+    EXPECT_EQ(agree + rim, total);
+    EXPECT_LE(rim, tether_px / 20);  // measured: 0 of 128 and of 204
+  }
 }
 
 // Sun shadows on a plain field: a ground pixel is darkened to the sky light's share exactly where

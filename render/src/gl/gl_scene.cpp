@@ -365,6 +365,12 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
   for (std::size_t i = 0; i < objects_.size(); ++i)
     object_visible[i] = bounds.Add(objects_[i].bound_centre_W, objects_[i].bound_radius_m);
   for (const SceneMarker& m : state.markers) bounds.Add(m.centre_W_m, m.half_size_m.norm());
+  TetherSpan tether;
+  const bool has_tether = TetherOf(scene_, state, &tether);
+  if (has_tether) {
+    const double half = 0.5 * (tether.bottom_m - tether.top_m);
+    bounds.Add(Eigen::Vector3d(tether.ne_m.x(), tether.ne_m.y(), tether.top_m + half), half + tether.radius_m);
+  }
   PixelRect balloon_px;
   if (state.target_present && state.target_radius_m > 0.0) {
     balloon_px = SphereScreenBounds(K_, pose, state.p_WT_W, state.target_radius_m, camera_.near_m);
@@ -527,7 +533,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
     gl_->Clear(GL_DEPTH_BUFFER_BIT);
     gl_->Enable(GL_DEPTH_TEST);
     gl_->DepthFunc(GL_LESS);
-    if (!objects_.empty() || !state.markers.empty()) {
+    if (!objects_.empty() || !state.markers.empty() || has_tether) {
       gl_->UseProgram(prog_.mesh);
       gl_->UniformMatrix4fv(loc(prog_.mesh, "u_vp"), 1, GL_FALSE, VP.data());
       const Eigen::Vector3f sun = gl::ToF(sun_W);
@@ -544,6 +550,16 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
         if (object_visible[i]) DrawMeshObject(objects_[i], pose, l_scale, l_offset, l_rgb);
       for (const SceneMarker& m : state.markers)
         DrawMeshObject(MarkerObject(m), pose, l_scale, l_offset, l_rgb);
+      if (has_tether) {
+        // The unit cylinder standing on the ground under the balloon, up to its lowest point.
+        gl::MeshObject o;
+        o.first_vertex = cyl_first_;
+        o.vertex_count = cyl_count_;
+        o.translation_W = Eigen::Vector3d(tether.ne_m.x(), tether.ne_m.y(), tether.bottom_m);
+        o.scale = Eigen::Vector3d(tether.radius_m, tether.radius_m, tether.bottom_m - tether.top_m);
+        o.rgb = gl::ToF(scene_.balloon.tether.rgb);
+        DrawMeshObject(o, pose, l_scale, l_offset, l_rgb);
+      }
     }
 
     // Balloon: ray-cast inside balloon_px (the whole image if it reaches the camera plane);

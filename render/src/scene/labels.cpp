@@ -190,7 +190,10 @@ TargetLabel LabelTarget(const Intrinsics& K, const CameraPose& pose, const Scene
   const double du = w / nu, dv = h / nv;
   const Eigen::Vector3d o = pose.p_WC_W;
   int total = 0, inside = 0, visible = 0;
+  // Hidden by: distractor i, then the ground, then the tether.
   std::vector<int> hidden_by(scene.distractors.size() + 2, 0);
+  TetherSpan tether;
+  const bool has_tether = TetherOf(scene, state, &tether);
   Eigen::Vector4d vis_box(kInf, kInf, -kInf, -kInf);
   for (int j = 0; j < nv; ++j) {
     for (int i = 0; i < nu; ++i) {
@@ -208,6 +211,11 @@ TargetLabel LabelTarget(const Intrinsics& K, const CameraPose& pose, const Scene
         ++hidden_by[which == -2 ? scene.distractors.size() : static_cast<std::size_t>(which)];
         continue;
       }
+      if (has_tether && RayVerticalCylinder(o, dir, tether.ne_m.x(), tether.ne_m.y(), tether.top_m,
+                                            tether.bottom_m, tether.radius_m) < s_balloon) {
+        ++hidden_by[scene.distractors.size() + 1];
+        continue;
+      }
       ++visible;
       vis_box.head<2>() = vis_box.head<2>().cwiseMin(px);
       vis_box.tail<2>() = vis_box.tail<2>().cwiseMax(px);
@@ -220,7 +228,7 @@ TargetLabel LabelTarget(const Intrinsics& K, const CameraPose& pose, const Scene
   const auto most = std::max_element(hidden_by.begin(), hidden_by.end());
   if (*most > 0) {
     const std::size_t k = static_cast<std::size_t>(most - hidden_by.begin());
-    out.occluder = k == scene.distractors.size() ? -2 : static_cast<int>(k);
+    out.occluder = k == scene.distractors.size() ? -2 : k == scene.distractors.size() + 1 ? -3 : static_cast<int>(k);
   }
   if (visible == 0 || out.visible_fraction < config.min_visible_fraction) return out;
   out.labelled = true;

@@ -41,6 +41,18 @@ std::vector<Eigen::Vector3d> WirePoints(const DistractorConfig& w) {
   return p;
 }
 
+bool TetherOf(const SceneConfig& scene, const SceneState& state, TetherSpan* span) {
+  const TetherConfig& t = scene.balloon.tether;
+  if (!t.enabled || !state.target_present || !(state.target_radius_m > 0.0)) return false;
+  const double top = state.p_WT_W.z() + state.target_radius_m, bottom = scene.ground.ground_down_m;
+  if (!(bottom > top)) return false;
+  span->ne_m = state.p_WT_W.head<2>();
+  span->top_m = top;
+  span->bottom_m = bottom;
+  span->radius_m = t.radius_m;
+  return true;
+}
+
 SceneConfig DrawnScene(const SceneConfig& scene) {
   SceneConfig s = scene;
   if (s.quality == "medium") {

@@ -96,14 +96,32 @@ struct SkyConfig {
   }
 };
 
+// The balloon's tether: a string of radius_m from the balloon's lowest point straight down to the
+// ground, drawn with the objects' shading (it takes their shadows, casts none), ray-cast by the
+// labels as an occluder. Not an obstacle: the collision check has the balloon alone.
+struct TetherConfig {
+  bool enabled = false;
+  double radius_m = 0.004;
+  Eigen::Vector3d rgb = Eigen::Vector3d(0.90, 0.90, 0.86);
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("enabled", &enabled);
+    a->Visit("radius_m", &radius_m, Bounds::Closed(0.0005, 0.1));
+    a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
+  }
+};
+
 struct BalloonLook {
   Eigen::Vector3d rgb = Eigen::Vector3d(0.86, 0.06, 0.05);
   double specular = 0.25;         // strength of the white highlight, 0..1
+  TetherConfig tether;
 
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
     a->Visit("specular", &specular, Bounds::Closed(0.0, 1.0));
+    a->Visit("tether", &tether);
   }
 };
 
@@ -222,5 +240,13 @@ struct SceneState {
   double target_radius_m = 0.15;                     // m
   std::vector<SceneMarker> markers;                  // extra bodies (none for the onboard camera)
 };
+
+// The tether's extent for a frame, when drawn (enabled, a balloon, its bottom above the ground):
+// a vertical string of radius_m at (north, east) from down top_m to down bottom_m.
+struct TetherSpan {
+  Eigen::Vector2d ne_m = Eigen::Vector2d::Zero();
+  double top_m = 0.0, bottom_m = 0.0, radius_m = 0.0;
+};
+bool TetherOf(const SceneConfig& scene, const SceneState& state, TetherSpan* span);
 
 }  // namespace isim::render
