@@ -152,6 +152,48 @@ void AppendRandomBox(Rng* rng, const Eigen::Vector3d& foot, bool red, const Eige
   }
 }
 
+// A power line (dataset.wire_fraction) across the line of sight from p_C to p_T: two poles 30-80 m
+// apart either side of a point 20-90 % of the way, the line turned 50-130 degrees from the sight,
+// with 1-3 parallel wires 0.5-1.2 m apart below the poles' tops, each sagging 0.3-3 m. The wires
+// may pass in front of the balloon: the labels ray-cast them.
+void AppendPowerLine(Rng* rng, const Eigen::Vector3d& p_C, const Eigen::Vector3d& p_T, double ground,
+                     std::vector<render::DistractorConfig>* out) {
+  Eigen::Vector3d q = p_C + UniformReal(rng, 0.2, 0.9) * (p_T - p_C);
+  q.z() = ground;
+  Eigen::Vector2d sight = (p_T - p_C).head<2>();
+  sight = sight.norm() > 1e-6 ? sight.normalized() : Eigen::Vector2d(1.0, 0.0);
+  const double turn = UniformReal(rng, 50.0, 130.0) * M_PI / 180.0;
+  const Eigen::Vector2d along = Eigen::Rotation2Dd(turn) * sight;
+  const double half = 0.5 * UniformReal(rng, 30.0, 80.0), shift = UniformReal(rng, -0.4, 0.4) * half;
+  const Eigen::Vector3d a = q + Eigen::Vector3d(along.x(), along.y(), 0.0) * (shift - half);
+  const Eigen::Vector3d b = q + Eigen::Vector3d(along.x(), along.y(), 0.0) * (shift + half);
+  const double top = UniformReal(rng, 6.0, 14.0);
+  const Eigen::Vector3d grey = HsvToRgb(UniformReal(rng, 20.0, 40.0), UniformReal(rng, 0.0, 0.3), UniformReal(rng, 0.25, 0.6));
+  for (const Eigen::Vector3d& foot : {a, b}) {
+    render::DistractorConfig pole;
+    pole.kind = "pole";
+    pole.base_W_m = foot;
+    pole.height_m = top;
+    pole.radius_m = UniformReal(rng, 0.1, 0.2);
+    pole.rgb = grey;
+    out->push_back(pole);
+  }
+  const int wires = static_cast<int>(UniformIndex(rng, 3)) + 1;
+  const double spacing = UniformReal(rng, 0.5, 1.2);
+  const Eigen::Vector3d dark = HsvToRgb(0.0, 0.0, UniformReal(rng, 0.05, 0.35));
+  for (int k = 0; k < wires; ++k) {
+    render::DistractorConfig w;
+    w.kind = "wire";
+    w.base_W_m = a;
+    w.end_W_m = b;
+    w.height_m = top - 0.3 - k * spacing;
+    w.sag_m = std::min(UniformReal(rng, 0.3, 3.0), 0.5 * w.height_m);
+    w.radius_m = UniformReal(rng, 0.006, 0.02);
+    w.rgb = dark;
+    out->push_back(w);
+  }
+}
+
 }  // namespace
 
 DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
@@ -299,6 +341,14 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
   }
   if (cfg.msaa_samples != 1) f.scene.msaa_samples = cfg.msaa_samples;
   if (cfg.shadow_fraction > 0.0 && Uniform01(&rng) < cfg.shadow_fraction) f.scene.shadows.enabled = true;
+  if (cfg.wire_fraction > 0.0 && Uniform01(&rng) < cfg.wire_fraction)
+    AppendPowerLine(&rng, p_C, p_T, ground, &f.scene.distractors);
+  if (cfg.tether_fraction > 0.0 && Uniform01(&rng) < cfg.tether_fraction) {
+    f.scene.balloon.tether.enabled = true;
+    f.scene.balloon.tether.radius_m = UniformReal(&rng, 0.002, 0.008);
+    f.scene.balloon.tether.rgb = HsvToRgb(UniformReal(&rng, 0.0, 360.0), UniformReal(&rng, 0.0, 0.3),
+                                          UniformReal(&rng, 0.5, 0.95));
+  }
   return f;
 }
 

@@ -62,6 +62,7 @@ void CheckLabelsAgainstDrawnPixels(bool outdoor) {
   scenarios::ScenarioFile file = scenarios::LoadScenarioFile(kScenario);
   file.scenario.dataset.occluder_probability = 0.5;  // more occluded balloons to check
   if (outdoor) file.scenario.dataset.box_fraction = 0.5;  // houses, vehicles, signs in front too
+  if (outdoor) file.scenario.dataset.wire_fraction = 0.5;  // and power lines across the sight
   render::RenderConfig rc;
   rc.backend = backends.front();
   const render::Intrinsics K = render::IntrinsicsOf(file.scenario.camera);
@@ -120,7 +121,7 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
 }
 
 // The same over terrain, daylight sky, clouds, haze, sun shadows and 4x MSAA, half the
-// distractors boxes: the shadows and the haze change no label.
+// distractors boxes, half the frames with a power line: the shadows and the haze change no label.
 TEST(Dataset, LabelsMatchTheDrawnBalloonOnTheOutdoorScene) { CheckLabelsAgainstDrawnPixels(true); }
 
 // Relative luminance of an 8-bit sRGB grey level.
@@ -249,6 +250,55 @@ TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
   EXPECT_GE(red_boxes, 40);
 }
 
+// dataset.wire_fraction and tether_fraction draw last: the frame keeps its pose, balloon and
+// distractors, and gains two poles with 1-3 wires between them, strung across the line of sight
+// (the line's ground track crosses the camera-to-balloon track), or the balloon's tether.
+TEST(Dataset, PowerLinesCrossTheSightAndTethersAreDrawnLast) {
+  scenarios::ScenarioFile file = scenarios::LoadScenarioFile(kScenario);
+  scenarios::Scenario lines = file.scenario;
+  lines.dataset.wire_fraction = 1.0;
+  lines.dataset.tether_fraction = 0.5;
+  int tethered = 0, wires = 0;
+  for (int i = 0; i < 40; ++i) {
+    const DatasetFrameSpec a = SampleDatasetFrame(file.scenario, file.campaign, 3, i, 40);
+    const DatasetFrameSpec b = SampleDatasetFrame(lines, file.campaign, 3, i, 40);
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_FALSE(a.scene.balloon.tether.enabled);
+    EXPECT_EQ(b.world.p_WB_W, a.world.p_WB_W);
+    EXPECT_EQ(b.world.p_WT_W, a.world.p_WT_W);
+    EXPECT_EQ(b.scene.balloon.rgb, a.scene.balloon.rgb);
+    ASSERT_GE(b.scene.distractors.size(), a.scene.distractors.size() + 3);
+    for (std::size_t k = 0; k < a.scene.distractors.size(); ++k)
+      EXPECT_EQ(b.scene.distractors[k].base_W_m, a.scene.distractors[k].base_W_m);
+    EXPECT_NO_THROW(render::ValidateSceneConfig(b.scene));
+    const auto& pole_a = b.scene.distractors[a.scene.distractors.size()];
+    const auto& pole_b = b.scene.distractors[a.scene.distractors.size() + 1];
+    EXPECT_EQ(pole_a.kind, "pole");
+    EXPECT_EQ(pole_b.kind, "pole");
+    const Eigen::Vector2d c = b.world.p_WB_W.head<2>(), t = b.world.p_WT_W.head<2>();
+    const Eigen::Vector2d p = pole_a.base_W_m.head<2>(), q = pole_b.base_W_m.head<2>();
+    auto side = [](const Eigen::Vector2d& o, const Eigen::Vector2d& u, const Eigen::Vector2d& x) {
+      const Eigen::Vector2d d = u - o, e = x - o;
+      return d.x() * e.y() - d.y() * e.x();
+    };
+    EXPECT_LT(side(p, q, c) * side(p, q, t), 0.0) << "camera and balloon on either side of the line";
+    EXPECT_LT(side(c, t, p) * side(c, t, q), 0.0) << "the poles either side of the sight";
+    for (std::size_t k = a.scene.distractors.size() + 2; k < b.scene.distractors.size(); ++k) {
+      const auto& w = b.scene.distractors[k];
+      EXPECT_EQ(w.kind, "wire");
+      EXPECT_EQ(w.base_W_m, pole_a.base_W_m);
+      EXPECT_EQ(w.end_W_m, pole_b.base_W_m);
+      EXPECT_LT(w.height_m, pole_a.height_m);
+      ++wires;
+    }
+    tethered += b.scene.balloon.tether.enabled;
+  }
+  EXPECT_GE(wires, 60);  // 1-3 a frame, 2 on average
+  EXPECT_LE(wires, 100);
+  EXPECT_GE(tethered, 10);
+  EXPECT_LE(tethered, 30);
+}
+
 DatasetOptions Small(const std::string& out, std::uint64_t seed) {
   DatasetOptions o;
   o.scenario_path = kScenario;
@@ -344,6 +394,8 @@ TEST(Dataset, BadInputExitsTwoAndWritesNothing) {
   for (const auto& [line, message] : std::vector<std::pair<std::string, std::string>>{
            {"  box_fraction: 1.5", ":22:17: key 'dataset.box_fraction': value 1.5 is out of range [0, 1]"},
            {"  shadow_fraction: 2", ":22:20: key 'dataset.shadow_fraction': value 2 is out of range [0, 1]"},
+           {"  wire_fraction: -0.1", ":22:18: key 'dataset.wire_fraction': value -0.1 is out of range [0, 1]"},
+           {"  tether_fraction: 3", ":22:20: key 'dataset.tether_fraction': value 3 is out of range [0, 1]"},
            {"  turbidity: [6, 2]", ": key 'dataset.turbidity': lo must not exceed hi"},
            {"  cloud_cover: [0, 2]", ":22:20: key 'dataset.cloud_cover[1]': value 2 is out of range [0, 1]"},
            {"  msaa_samples: 3", ": key 'dataset.msaa_samples': expected 1, 2, 4 or 8, got 3"}}) {

@@ -35,6 +35,9 @@
 //     haze_per_m: [0, 0]           # haze range on every frame, 1/m (0: none)
 //     msaa_samples: 1              # samples per pixel of every frame
 //     shadow_fraction: 0           # frames with sun shadows (scene.shadows, docs/rendering.md)
+//     wire_fraction: 0             # frames with a power line in view: two poles either side of
+//                                  #   the line of sight, 1-3 sagging wires between them
+//     tether_fraction: 0           # frames whose balloon has its tether (scene.balloon.tether)
 //     contact_sheet_frames: 24     # frames on DIR/contact_sheet.png
 #pragma once
 
@@ -75,6 +78,8 @@ struct DatasetConfig {
   std::vector<double> haze_per_m = {0.0, 0.0};        // 1/m
   int msaa_samples = 1;
   double shadow_fraction = 0.0;
+  double wire_fraction = 0.0;
+  double tether_fraction = 0.0;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -107,6 +112,8 @@ struct DatasetConfig {
     a->Visit("haze_per_m", &haze_per_m, Bounds::Closed(0.0, 1.0));
     a->Visit("msaa_samples", &msaa_samples, Bounds::Closed(1, 8));
     a->Visit("shadow_fraction", &shadow_fraction, Bounds::Closed(0.0, 1.0));
+    a->Visit("wire_fraction", &wire_fraction, Bounds::Closed(0.0, 1.0));
+    a->Visit("tether_fraction", &tether_fraction, Bounds::Closed(0.0, 1.0));
   }
 };
 
