@@ -4,7 +4,7 @@
 # east-south-east. Not one of the benchmark's arms (their scene is the default field, for speed:
 # this one costs about 15x the CPU per frame); it shows the new world in the loop.
 name: perception_far_clutter_hsv_outdoor
-description: the perception benchmark flight and clutter over the outdoor scene (terrain, daylight sky, clouds, sun shadows, MSAA), HSV colour detector
+description: the perception benchmark flight and clutter over the outdoor scene (terrain, daylight sky, clouds, sun shadows, MSAA, a power line, the balloon's tether), HSV colour detector
 vehicle: vehicles/paper_quad.yaml
 duration_s: 16
 initial: {position_ned_m: [0, 0, -10]}
@@ -20,6 +20,7 @@ sensor:
 scene:
   msaa_samples: 4
   shadows: {enabled: true}
+  balloon: {tether: {enabled: true}}
   ground: {pattern: terrain}
   sky: {model: daylight, turbidity: 3, cloud_cover: 0.3, sun_elevation_deg: 25, sun_azimuth_deg: 120, haze_per_m: 0.002}
   distractors:
@@ -49,6 +50,11 @@ scene:
     - {kind: tree, base_W_m: [150, 12, 0], height_m: 13, radius_m: 0.3, canopy_radius_m: 4.0, rgb: [0.17, 0.35, 0.12]}
     - {kind: pole, base_W_m: [40, 14, 0], height_m: 9, radius_m: 0.15, rgb: [0.45, 0.45, 0.48]}
     - {kind: pole, base_W_m: [95, -6, 0], height_m: 8, radius_m: 0.12, rgb: [0.40, 0.30, 0.22]}
+    # A power line across the approach, its two wires 16-19 m up (over the flight), and its poles.
+    - {kind: pole, base_W_m: [75, -40, 0], height_m: 19, radius_m: 0.2, rgb: [0.42, 0.36, 0.30]}
+    - {kind: pole, base_W_m: [75, 40, 0], height_m: 19, radius_m: 0.2, rgb: [0.42, 0.36, 0.30]}
+    - {kind: wire, base_W_m: [75, -40, 0], end_W_m: [75, 40, 0], height_m: 18.7, sag_m: 2.0, radius_m: 0.012, rgb: [0.12, 0.12, 0.12]}
+    - {kind: wire, base_W_m: [75, -40, 0], end_W_m: [75, 40, 0], height_m: 17.9, sag_m: 2.0, radius_m: 0.012, rgb: [0.12, 0.12, 0.12]}
 # Far out the balloon is under a pixel: until the first detection the vehicle flies on north at
 # 10 m/s (lost.search_forward_speed_mps), and a run ends as target_lost only after 14 s without one.
 termination: {target_lost_s: 14}

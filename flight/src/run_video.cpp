@@ -119,6 +119,7 @@ VideoResult WriteRunVideos(const Scenario& s, std::uint64_t seed,
     st.target_present = s.target.present;
     st.p_WT_W = world.target.Position(t);
     st.target_radius_m = s.target.radius_m;
+    st.t_s = t;
     onboard->Render(st, render::StrapdownPose(s.camera, q, p), &img_on);
 
     render::HudInfo hud;

@@ -209,6 +209,78 @@ TEST(Labels, TheTetherHidesPartOfTheBalloonOnlyFromBelow) {
   EXPECT_EQ(l.occluder, -1);
 }
 
+// Birds glide on horizontal circles: from three positions a second apart, the circle through
+// them has a radius of 5-30 m and its centre in the configured box, the height is constant and in
+// range, the speed (chord over time, corrected to the arc) 8-15 m/s. Bird i is the same whatever
+// the count; another seed moves it.
+TEST(Birds, GlideOnHorizontalCirclesInTheirBox) {
+  SceneConfig s = Empty();
+  s.ground.ground_down_m = 2.0;
+  s.birds.count = 20;
+  s.birds.north_m = {50, 150};
+  s.birds.east_m = {-40, 10};
+  s.birds.height_m = {10, 30};
+  const std::vector<SceneMarker> m0 = BirdMarkers(s, 0.0), m1 = BirdMarkers(s, 1.0), m2 = BirdMarkers(s, 2.0);
+  ASSERT_EQ(m0.size(), 40u);
+  for (int i = 0; i < 20; ++i) {
+    SCOPED_TRACE("bird " + std::to_string(i));
+    const Eigen::Vector3d a = m0[2 * i].centre_W_m, b = m1[2 * i].centre_W_m, c = m2[2 * i].centre_W_m;
+    EXPECT_EQ(m0[2 * i + 1].centre_W_m, a);  // the wings on the body
+    EXPECT_DOUBLE_EQ(a.z(), b.z());
+    EXPECT_DOUBLE_EQ(a.z(), c.z());
+    EXPECT_GE(2.0 - a.z(), 10.0);
+    EXPECT_LE(2.0 - a.z(), 30.0);
+    // Circumcircle of a, b, c in the horizontal plane.
+    const Eigen::Vector2d A = a.head<2>(), B = b.head<2>(), C = c.head<2>();
+    const double ab = (A - B).norm(), bc = (B - C).norm(), ca = (C - A).norm();
+    const double cross = (B - A).x() * (C - A).y() - (B - A).y() * (C - A).x();
+    const double R = ab * bc * ca / (2.0 * std::abs(cross));
+    EXPECT_GE(R, 5.0 - 1e-6);
+    EXPECT_LE(R, 30.0 + 1e-6);
+    const double d = 2.0 * cross;
+    const Eigen::Vector2d centre(((A.squaredNorm()) * (B.y() - C.y()) + B.squaredNorm() * (C.y() - A.y()) + C.squaredNorm() * (A.y() - B.y())) / d,
+                                 ((A.squaredNorm()) * (C.x() - B.x()) + B.squaredNorm() * (A.x() - C.x()) + C.squaredNorm() * (B.x() - A.x())) / d);
+    EXPECT_GE(centre.x(), 50.0 - 1e-6);
+    EXPECT_LE(centre.x(), 150.0 + 1e-6);
+    EXPECT_GE(centre.y(), -40.0 - 1e-6);
+    EXPECT_LE(centre.y(), 10.0 + 1e-6);
+    const double speed = 2.0 * R * std::asin(std::min(1.0, ab / (2.0 * R)));  // arc of 1 s
+    EXPECT_GE(speed, 8.0 - 1e-6);
+    EXPECT_LE(speed, 15.0 + 1e-6);
+    EXPECT_NEAR(bc, ab, 1e-9);  // constant speed
+  }
+  SceneConfig few = s;
+  few.birds.count = 3;
+  const std::vector<SceneMarker> f = BirdMarkers(few, 1.0);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(f[k].centre_W_m, m1[k].centre_W_m);
+  few.birds.seed = 2;
+  EXPECT_NE(BirdMarkers(few, 1.0)[0].centre_W_m, m1[0].centre_W_m);
+}
+
+// A bird between a camera looking straight down and the balloon under it hides the balloon
+// (occluder -4, not labelled); three seconds later it has flown on (at least 24 m) and hides
+// nothing.
+TEST(Labels, ABirdOverTheBalloonHidesItUntilItFliesOn) {
+  const Intrinsics K = K640();
+  SceneConfig s = Empty();
+  s.ground.ground_down_m = 0.0;
+  s.birds.count = 1;
+  const Eigen::Vector3d bird = BirdMarkers(s, 0.0)[0].centre_W_m;
+  SceneState b = Balloon(bird + Eigen::Vector3d(0, 0, 4.0), 0.2);
+  CameraPose down;  // camera z down, x east, y south
+  down.R_WC << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  down.p_WC_W = bird + Eigen::Vector3d(0, 0, -15.0);
+  TargetLabel l = LabelTarget(K, down, b, s);
+  EXPECT_TRUE(l.in_front);
+  EXPECT_FALSE(l.labelled);
+  EXPECT_EQ(l.occluder, -4);
+  EXPECT_DOUBLE_EQ(l.unoccluded_fraction, 0.0);
+  b.t_s = 3.0;
+  l = LabelTarget(K, down, b, s);
+  EXPECT_TRUE(l.labelled);
+  EXPECT_DOUBLE_EQ(l.unoccluded_fraction, 1.0);
+}
+
 TEST(Labels, BalloonBehindTheCameraHasNoLabel) {
   const TargetLabel l = LabelTarget(K640(), LookingNorth(), Balloon({-20, 0, -10}, 0.3), Empty());
   EXPECT_FALSE(l.in_front);

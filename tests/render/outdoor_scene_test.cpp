@@ -418,6 +418,63 @@ TEST_P(OutdoorBackend, TetherIsDrawnUnderTheBalloonToTheGround) {
   }
 }
 
+// Birds are drawn where a ray meets their ellipsoids (cast here, from BirdMarkers' shapes), at the
+// frame's time: seen from above, the wing disc is drawn where the cast meets it, to within the
+// facets' rim; a second later the bird has flown out of view and nothing of it is drawn.
+TEST_P(OutdoorBackend, BirdsAreDrawnWhereTheirEllipsoidsAreAtTheFramesTime) {
+  const CameraConfig cam = SmallCamera();
+  const Intrinsics K = IntrinsicsOf(cam);
+  SceneConfig scene;
+  scene.distractors.clear();
+  scene.sky.ambient = 1.0;
+  scene.ground.pattern = "plain";
+  scene.birds.count = 1;
+  scene.birds.rgb = {0.9, 0.1, 0.9};
+  SceneState s;
+  s.target_present = false;
+  const Eigen::Vector3d bird = BirdMarkers(scene, 0.0)[0].centre_W_m;
+  CameraPose down;  // looking straight down from 8 m above the bird: camera x east, y south
+  down.R_WC << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  down.p_WC_W = bird + Eigen::Vector3d(0, 0, -8.0);
+  auto r = CreateRenderer(RenderConfig{GetParam()}, cam, scene);
+  for (const double t : {0.0, 1.0}) {
+    s.t_s = t;
+    const cv::Mat img = r->Render(s, down);
+    const std::vector<SceneMarker> shapes = BirdMarkers(scene, t);
+    auto cast = [&](int u, int v) {
+      const Eigen::Vector3d d = (down.R_WC * Eigen::Vector3d((u - K.cx_px) / K.focal_px, (v - K.cy_px) / K.focal_px, 1)).normalized();
+      for (const SceneMarker& m : shapes) {
+        const Eigen::Vector3d o = (down.p_WC_W - m.centre_W_m).cwiseQuotient(m.half_size_m), e = d.cwiseQuotient(m.half_size_m);
+        const double b = o.dot(e), c = o.squaredNorm() - 1.0;
+        if (b * b - e.squaredNorm() * c >= 0.0 && b < 0.0) return true;
+      }
+      return false;
+    };
+    int bird_px = 0, agree = 0, rim = 0, total = 0;
+    for (int v = 0; v < K.height_px; ++v)
+      for (int u = 0; u < K.width_px; ++u) {
+        const cv::Vec3b px = img.at<cv::Vec3b>(v, u);
+        const bool drawn = std::abs(px[2] - 229.5) <= 3 && std::abs(px[1] - 25.5) <= 3 && std::abs(px[0] - 229.5) <= 3;
+        const bool hit = cast(u, v);
+        bird_px += hit;
+        ++total;
+        if (drawn == hit) {
+          ++agree;
+        } else if (cast(u + 1, v) != hit || cast(u - 1, v) != hit || cast(u, v + 1) != hit || cast(u, v - 1) != hit) {
+          ++rim;
+        }
+      }
+    SCOPED_TRACE("t " + std::to_string(t) + ": " + std::to_string(bird_px) + " bird pixels, " + std::to_string(rim) + " on the rim");
+    if (t == 0.0) {
+      EXPECT_GT(bird_px, 100);  // the wings: 0.45 m at 8 m, 9 px in radius
+    } else {
+      EXPECT_EQ(bird_px, 0);  // seed 1's bird has flown out of this 16 m x 9 m view (the cast says)
+    }
+    EXPECT_EQ(agree + rim, total);
+    EXPECT_LE(rim, bird_px / 5 + 2);
+  }
+}
+
 // Sun shadows on a plain field: a ground pixel is darkened to the sky light's share exactly where
 // the ray from its ground point towards the sun meets a distractor (the labels' ray cast), and
 // is untouched elsewhere. Judged: the ground pixels whose verdict is the same 2 map texels

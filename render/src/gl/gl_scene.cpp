@@ -3,6 +3,7 @@
 // ground bands, distractors and markers, the balloon, the MSAA resolve if any, the read-back.
 #include "gl_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -365,6 +366,11 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
   for (std::size_t i = 0; i < objects_.size(); ++i)
     object_visible[i] = bounds.Add(objects_[i].bound_centre_W, objects_[i].bound_radius_m);
   for (const SceneMarker& m : state.markers) bounds.Add(m.centre_W_m, m.half_size_m.norm());
+  std::vector<SceneMarker> birds = BirdMarkers(scene_, state.t_s);
+  // Only those whose sphere is in view: the rest are not drawn.
+  birds.erase(std::remove_if(birds.begin(), birds.end(),
+                             [&](const SceneMarker& m) { return !bounds.Add(m.centre_W_m, m.half_size_m.norm()); }),
+              birds.end());
   TetherSpan tether;
   const bool has_tether = TetherOf(scene_, state, &tether);
   if (has_tether) {
@@ -533,7 +539,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
     gl_->Clear(GL_DEPTH_BUFFER_BIT);
     gl_->Enable(GL_DEPTH_TEST);
     gl_->DepthFunc(GL_LESS);
-    if (!objects_.empty() || !state.markers.empty() || has_tether) {
+    if (!objects_.empty() || !state.markers.empty() || has_tether || !birds.empty()) {
       gl_->UseProgram(prog_.mesh);
       gl_->UniformMatrix4fv(loc(prog_.mesh, "u_vp"), 1, GL_FALSE, VP.data());
       const Eigen::Vector3f sun = gl::ToF(sun_W);
@@ -550,6 +556,7 @@ void GlSceneDrawer::Draw(const SceneState& state, const CameraPose& pose, cv::Ma
         if (object_visible[i]) DrawMeshObject(objects_[i], pose, l_scale, l_offset, l_rgb);
       for (const SceneMarker& m : state.markers)
         DrawMeshObject(MarkerObject(m), pose, l_scale, l_offset, l_rgb);
+      for (const SceneMarker& m : birds) DrawMeshObject(MarkerObject(m), pose, l_scale, l_offset, l_rgb);
       if (has_tether) {
         // The unit cylinder standing on the ground under the balloon, up to its lowest point.
         gl::MeshObject o;

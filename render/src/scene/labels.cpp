@@ -97,6 +97,15 @@ double RayCone(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double cx, do
   return std::min(side, RayHorizontalDisc(o, d, cx, cy, z_base, R));
 }
 
+// Axis-aligned ellipsoid of semi-axes h about c: the unit sphere in coordinates scaled by 1/h
+// (the ray's parameter is unchanged by the scaling).
+double RayEllipsoid(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c,
+                    const Eigen::Vector3d& h) {
+  const Eigen::Vector3d os = (o - c).cwiseQuotient(h), ds = d.cwiseQuotient(h);
+  return SmallestPositiveRoot(ds.squaredNorm(), 2.0 * os.dot(ds), os.squaredNorm() - 1.0,
+                              [](double) { return true; });
+}
+
 // Finite cylinder of radius r about the segment a-b (its side only: a wire's pieces meet end to
 // end); kInf if missed.
 double RaySegmentCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
@@ -190,10 +199,16 @@ TargetLabel LabelTarget(const Intrinsics& K, const CameraPose& pose, const Scene
   const double du = w / nu, dv = h / nv;
   const Eigen::Vector3d o = pose.p_WC_W;
   int total = 0, inside = 0, visible = 0;
-  // Hidden by: distractor i, then the ground, then the tether.
-  std::vector<int> hidden_by(scene.distractors.size() + 2, 0);
+  // Hidden by: distractor i, then the ground, the tether, a bird.
+  std::vector<int> hidden_by(scene.distractors.size() + 3, 0);
   TetherSpan tether;
   const bool has_tether = TetherOf(scene, state, &tether);
+  const std::vector<SceneMarker> birds = BirdMarkers(scene, state.t_s);
+  auto hidden_by_bird = [&](const Eigen::Vector3d& dir, double s_balloon) {
+    for (const SceneMarker& m : birds)
+      if (RayEllipsoid(o, dir, m.centre_W_m, m.half_size_m) < s_balloon) return true;
+    return false;
+  };
   Eigen::Vector4d vis_box(kInf, kInf, -kInf, -kInf);
   for (int j = 0; j < nv; ++j) {
     for (int i = 0; i < nu; ++i) {
@@ -216,6 +231,10 @@ TargetLabel LabelTarget(const Intrinsics& K, const CameraPose& pose, const Scene
         ++hidden_by[scene.distractors.size() + 1];
         continue;
       }
+      if (!birds.empty() && hidden_by_bird(dir, s_balloon)) {
+        ++hidden_by[scene.distractors.size() + 2];
+        continue;
+      }
       ++visible;
       vis_box.head<2>() = vis_box.head<2>().cwiseMin(px);
       vis_box.tail<2>() = vis_box.tail<2>().cwiseMax(px);
@@ -228,7 +247,8 @@ TargetLabel LabelTarget(const Intrinsics& K, const CameraPose& pose, const Scene
   const auto most = std::max_element(hidden_by.begin(), hidden_by.end());
   if (*most > 0) {
     const std::size_t k = static_cast<std::size_t>(most - hidden_by.begin());
-    out.occluder = k == scene.distractors.size() ? -2 : k == scene.distractors.size() + 1 ? -3 : static_cast<int>(k);
+    const std::size_t n = scene.distractors.size();
+    out.occluder = k == n ? -2 : k == n + 1 ? -3 : k == n + 2 ? -4 : static_cast<int>(k);
   }
   if (visible == 0 || out.visible_fraction < config.min_visible_fraction) return out;
   out.labelled = true;

@@ -1,9 +1,11 @@
 #include "isim/render/scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "isim/base/errors.hpp"
+#include "isim/base/random.hpp"
 
 namespace isim::render {
 
@@ -53,6 +55,31 @@ bool TetherOf(const SceneConfig& scene, const SceneState& state, TetherSpan* spa
   return true;
 }
 
+std::vector<SceneMarker> BirdMarkers(const SceneConfig& scene, double t_s) {
+  const BirdsConfig& b = scene.birds;
+  std::vector<SceneMarker> out;
+  out.reserve(2 * static_cast<std::size_t>(b.count));
+  for (int i = 0; i < b.count; ++i) {
+    // Bird i's own stream: its circle does not depend on the count.
+    SplitMix64 rng(DeriveSeed(static_cast<std::uint64_t>(b.seed), 0x62697264ULL + static_cast<std::uint64_t>(i)));
+    const double cn = UniformReal(&rng, b.north_m[0], b.north_m[1]);
+    const double ce = UniformReal(&rng, b.east_m[0], b.east_m[1]);
+    const double h = UniformReal(&rng, b.height_m[0], b.height_m[1]);
+    const double r = UniformReal(&rng, 5.0, 30.0), v = UniformReal(&rng, 8.0, 15.0);
+    const double phase = UniformReal(&rng, 0.0, 2.0 * M_PI), way = Uniform01(&rng) < 0.5 ? -1.0 : 1.0;
+    const double a = phase + way * v / r * t_s;
+    const Eigen::Vector3d c(cn + r * std::cos(a), ce + r * std::sin(a), scene.ground.ground_down_m - h);
+    SceneMarker body, wings;
+    body.centre_W_m = wings.centre_W_m = c;
+    body.half_size_m = Eigen::Vector3d(0.12, 0.12, 0.07);
+    wings.half_size_m = Eigen::Vector3d(0.5 * b.span_m, 0.5 * b.span_m, 0.02);
+    body.rgb = wings.rgb = b.rgb;
+    out.push_back(body);
+    out.push_back(wings);
+  }
+  return out;
+}
+
 SceneConfig DrawnScene(const SceneConfig& scene) {
   SceneConfig s = scene;
   if (s.quality == "medium") {
@@ -82,6 +109,13 @@ void ValidateSceneConfig(const SceneConfig& s) {
   const int m = s.msaa_samples;
   if (m != 1 && m != 2 && m != 4 && m != 8)
     throw FieldError("scene.msaa_samples", "expected 1, 2, 4 or 8, got " + std::to_string(m));
+  auto check_range = [](const std::vector<double>& r, const std::string& key) {
+    if (r.size() != 2) throw FieldError(key, "expected [lo, hi], got " + std::to_string(r.size()) + " values");
+    if (!(r[0] <= r[1])) throw FieldError(key, "lo must not exceed hi");
+  };
+  check_range(s.birds.north_m, "scene.birds.north_m");
+  check_range(s.birds.east_m, "scene.birds.east_m");
+  check_range(s.birds.height_m, "scene.birds.height_m");
   for (std::size_t i = 0; i < s.distractors.size(); ++i) {
     const DistractorConfig& d = s.distractors[i];
     const std::string key = "scene.distractors[" + std::to_string(i) + "]";

@@ -22,6 +22,7 @@ SceneState SceneStateOf(const WorldSample& sample) {
   state.target_present = sample.target_present;
   state.p_WT_W = sample.p_WT_W;
   state.target_radius_m = sample.target_radius_m;
+  state.t_s = sample.t_s;
   return state;
 }
 

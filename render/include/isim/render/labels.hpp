@@ -37,7 +37,7 @@ struct TargetLabel {
   double in_image_fraction = 0.0;     // of the balloon's image inside the frame
   double unoccluded_fraction = 0.0;   // of that in-image part not hidden
   double visible_fraction = 0.0;      // in the frame and not hidden (the product)
-  int occluder = -1;                  // distractor hiding most samples; -2 the ground; -3 the tether; -1 none
+  int occluder = -1;                  // distractor hiding most samples; -2 the ground; -3 the tether; -4 a bird; -1 none
 };
 
 // Maps between the image the renderer draws (ideal pinhole pixels) and the camera's output

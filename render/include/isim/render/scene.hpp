@@ -189,12 +189,41 @@ struct ShadowConfig {
   }
 };
 
+// Birds (none by default): `count` dark birds gliding at constant speed on horizontal circles,
+// deterministic from `seed` and the frame's time (SceneState::t_s). Bird i circles a centre drawn
+// uniformly over north_m x east_m, height_m above the ground, on a radius of 5-30 m at 8-15 m/s,
+// either way round. Each is a body (an ellipsoid of semi-axes 0.12, 0.12, 0.07 m) with its wings
+// spread: a flat round ellipsoid of radius span_m / 2 and half-thickness 2 cm (round, so that it
+// needs no heading). They hide the balloon in the labels (occluder -4); they cast no shadow and
+// are not obstacles.
+struct BirdsConfig {
+  int count = 0;
+  int seed = 1;
+  std::vector<double> north_m = {20.0, 200.0};  // range of the circles' centres, NED north, m
+  std::vector<double> east_m = {-60.0, 60.0};   // ... east, m
+  std::vector<double> height_m = {8.0, 40.0};   // ... height above the ground, m
+  double span_m = 0.9;                          // wing span, m
+  Eigen::Vector3d rgb = Eigen::Vector3d(0.10, 0.09, 0.08);
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("count", &count, Bounds::Closed(0.0, 1000.0));
+    a->Visit("seed", &seed, Bounds::Closed(0.0, 2147483647.0));
+    a->Visit("north_m", &north_m, Bounds::Position());
+    a->Visit("east_m", &east_m, Bounds::Position());
+    a->Visit("height_m", &height_m, Bounds::Closed(0.5, 1000.0));
+    a->Visit("span_m", &span_m, Bounds::Closed(0.1, 5.0));
+    a->Visit("rgb", &rgb, Bounds::Closed(0.0, 1.0));
+  }
+};
+
 struct SceneConfig {
   GroundConfig ground;
   SkyConfig sky;
   ShadowConfig shadows;
   BalloonLook balloon;
   std::vector<DistractorConfig> distractors = DefaultDistractors();
+  BirdsConfig birds;
   // Samples per pixel of the off-screen framebuffer: 1 (no anti-aliasing), 2, 4 or 8; resolved
   // before the read-back. With more than one the balloon is ray-cast per sample, so its edge
   // pixels take the covered fraction of its colour.
@@ -213,6 +242,7 @@ struct SceneConfig {
     a->Visit("shadows", &shadows);
     a->Visit("balloon", &balloon);
     a->Visit("distractors", &distractors);
+    a->Visit("birds", &birds);
   }
 };
 
@@ -239,7 +269,12 @@ struct SceneState {
   Eigen::Vector3d p_WT_W = Eigen::Vector3d::Zero();  // balloon centre, NED, m
   double target_radius_m = 0.15;                     // m
   std::vector<SceneMarker> markers;                  // extra bodies (none for the onboard camera)
+  double t_s = 0.0;                                  // the frame's time (the birds' positions), s
 };
+
+// The birds of `scene` at time t_s, as ellipsoids: for bird i, entries 2i (body) and 2i + 1
+// (wings), both centred on the bird.
+std::vector<SceneMarker> BirdMarkers(const SceneConfig& scene, double t_s);
 
 // The tether's extent for a frame, when drawn (enabled, a balloon, its bottom above the ground):
 // a vertical string of radius_m at (north, east) from down top_m to down bottom_m.
