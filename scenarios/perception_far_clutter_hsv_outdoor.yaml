@@ -4,7 +4,7 @@
 # east-south-east. Not one of the benchmark's arms (their scene is the default field, for speed:
 # this one costs about 15x the CPU per frame); it shows the new world in the loop.
 name: perception_far_clutter_hsv_outdoor
-description: the perception benchmark flight and clutter over the outdoor scene (terrain, daylight sky, clouds, sun shadows, MSAA, a power line, the balloon's tether), HSV colour detector
+description: the perception benchmark flight and clutter over the outdoor scene (terrain, daylight sky, clouds, sun shadows, MSAA, a power line, birds, the balloon's tether), HSV colour detector
 vehicle: vehicles/paper_quad.yaml
 duration_s: 16
 initial: {position_ned_m: [0, 0, -10]}
@@ -21,6 +21,7 @@ scene:
   msaa_samples: 4
   shadows: {enabled: true}
   balloon: {tether: {enabled: true}}
+  birds: {count: 12, north_m: [20, 160], east_m: [-40, 40], height_m: [14, 35]}
   ground: {pattern: terrain}
   sky: {model: daylight, turbidity: 3, cloud_cover: 0.3, sun_elevation_deg: 25, sun_azimuth_deg: 120, haze_per_m: 0.002}
   distractors:

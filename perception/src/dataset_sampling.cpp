@@ -343,6 +343,19 @@ DatasetFrameSpec SampleDatasetFrame(const scenarios::Scenario& base,
   if (cfg.shadow_fraction > 0.0 && Uniform01(&rng) < cfg.shadow_fraction) f.scene.shadows.enabled = true;
   if (cfg.wire_fraction > 0.0 && Uniform01(&rng) < cfg.wire_fraction)
     AppendPowerLine(&rng, p_C, p_T, ground, &f.scene.distractors);
+  if (cfg.birds[1] > 0) {
+    // Circling over the box around the camera and the balloon (grown by 30 m), 2-30 m above the
+    // camera's height, at a random time of their flight.
+    render::BirdsConfig& b = f.scene.birds;
+    b.count = static_cast<int>(UniformIndex(&rng, static_cast<std::uint64_t>(cfg.birds[1] - cfg.birds[0] + 1))) + cfg.birds[0];
+    b.seed = static_cast<int>(UniformIndex(&rng, 1000000)) + 1;
+    const Eigen::Vector3d lo = p_C.cwiseMin(p_T), hi = p_C.cwiseMax(p_T);
+    b.north_m = {lo.x() - 30.0, hi.x() + 30.0};
+    b.east_m = {lo.y() - 30.0, hi.y() + 30.0};
+    const double h_cam = ground - p_C.z();
+    b.height_m = {std::max(1.0, h_cam - 10.0), h_cam + 30.0};
+    f.world.t_s = UniformReal(&rng, 0.0, 100.0);
+  }
   if (cfg.tether_fraction > 0.0 && Uniform01(&rng) < cfg.tether_fraction) {
     f.scene.balloon.tether.enabled = true;
     f.scene.balloon.tether.radius_m = UniformReal(&rng, 0.002, 0.008);

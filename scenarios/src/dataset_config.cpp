@@ -30,6 +30,7 @@ void ValidateDatasetConfig(const DatasetConfig& d) {
   CheckRange(d.turbidity, "turbidity");
   CheckRange(d.cloud_cover, "cloud_cover");
   CheckRange(d.haze_per_m, "haze_per_m");
+  CheckRange(d.birds, "birds");
   const int m = d.msaa_samples;
   if (m != 1 && m != 2 && m != 4 && m != 8)
     throw FieldError("dataset.msaa_samples", "expected 1, 2, 4 or 8, got " + std::to_string(m));

@@ -63,6 +63,7 @@ void CheckLabelsAgainstDrawnPixels(bool outdoor) {
   file.scenario.dataset.occluder_probability = 0.5;  // more occluded balloons to check
   if (outdoor) file.scenario.dataset.box_fraction = 0.5;  // houses, vehicles, signs in front too
   if (outdoor) file.scenario.dataset.wire_fraction = 0.5;  // and power lines across the sight
+  if (outdoor) file.scenario.dataset.birds = {0, 6};       // and birds over the approach
   render::RenderConfig rc;
   rc.backend = backends.front();
   const render::Intrinsics K = render::IntrinsicsOf(file.scenario.camera);
@@ -121,7 +122,8 @@ TEST(Dataset, LabelsMatchTheBalloonTheRendererDrawsAndOccludedBalloonsAreNotLabe
 }
 
 // The same over terrain, daylight sky, clouds, haze, sun shadows and 4x MSAA, half the
-// distractors boxes, half the frames with a power line: the shadows and the haze change no label.
+// distractors boxes, half the frames with a power line, birds: the shadows and the haze change no
+// label.
 TEST(Dataset, LabelsMatchTheDrawnBalloonOnTheOutdoorScene) { CheckLabelsAgainstDrawnPixels(true); }
 
 // Relative luminance of an 8-bit sRGB grey level.
@@ -250,10 +252,10 @@ TEST(Dataset, NewWorldKeysChangeOnlyWhatTheyName) {
   EXPECT_GE(red_boxes, 40);
 }
 
-// dataset.wire_fraction and tether_fraction draw last: the frame keeps its pose, balloon and
-// distractors, and gains two poles with 1-3 wires between them, strung across the line of sight
-// (the line's ground track crosses the camera-to-balloon track), or the balloon's tether.
-TEST(Dataset, PowerLinesCrossTheSightAndTethersAreDrawnLast) {
+// dataset.wire_fraction, tether_fraction and birds draw last: the frame keeps its pose, balloon
+// and distractors, and gains two poles with 1-3 wires between them, strung across the line of sight
+// (the line's ground track crosses the camera-to-balloon track), the balloon's tether, or birds.
+TEST(Dataset, PowerLinesTethersAndBirdsAreDrawnLast) {
   scenarios::ScenarioFile file = scenarios::LoadScenarioFile(kScenario);
   scenarios::Scenario lines = file.scenario;
   lines.dataset.wire_fraction = 1.0;
@@ -293,6 +295,25 @@ TEST(Dataset, PowerLinesCrossTheSightAndTethersAreDrawnLast) {
     }
     tethered += b.scene.balloon.tether.enabled;
   }
+  // Birds: the count in range, circling over the camera-to-balloon box, at a frame time drawn for
+  // them (the frame keeps its draw otherwise).
+  scenarios::Scenario flock = file.scenario;
+  flock.dataset.birds = {2, 5};
+  int in_view_box = 0;
+  for (int i = 0; i < 40; ++i) {
+    const DatasetFrameSpec a = SampleDatasetFrame(file.scenario, file.campaign, 3, i, 40);
+    const DatasetFrameSpec b = SampleDatasetFrame(flock, file.campaign, 3, i, 40);
+    EXPECT_EQ(a.scene.birds.count, 0);
+    EXPECT_EQ(a.world.t_s, 0.0);
+    EXPECT_EQ(b.world.p_WB_W, a.world.p_WB_W);
+    EXPECT_GE(b.scene.birds.count, 2);
+    EXPECT_LE(b.scene.birds.count, 5);
+    EXPECT_NO_THROW(render::ValidateSceneConfig(b.scene));
+    const Eigen::Vector3d mid = 0.5 * (b.world.p_WB_W + b.world.p_WT_W);
+    in_view_box += mid.x() > b.scene.birds.north_m[0] && mid.x() < b.scene.birds.north_m[1] &&
+                   mid.y() > b.scene.birds.east_m[0] && mid.y() < b.scene.birds.east_m[1];
+  }
+  EXPECT_EQ(in_view_box, 40);
   EXPECT_GE(wires, 60);  // 1-3 a frame, 2 on average
   EXPECT_LE(wires, 100);
   EXPECT_GE(tethered, 10);
@@ -396,6 +417,7 @@ TEST(Dataset, BadInputExitsTwoAndWritesNothing) {
            {"  shadow_fraction: 2", ":22:20: key 'dataset.shadow_fraction': value 2 is out of range [0, 1]"},
            {"  wire_fraction: -0.1", ":22:18: key 'dataset.wire_fraction': value -0.1 is out of range [0, 1]"},
            {"  tether_fraction: 3", ":22:20: key 'dataset.tether_fraction': value 3 is out of range [0, 1]"},
+           {"  birds: [4, 2]", ":22:10: key 'dataset.birds': lo must not exceed hi"},
            {"  turbidity: [6, 2]", ": key 'dataset.turbidity': lo must not exceed hi"},
            {"  cloud_cover: [0, 2]", ":22:20: key 'dataset.cloud_cover[1]': value 2 is out of range [0, 1]"},
            {"  msaa_samples: 3", ": key 'dataset.msaa_samples': expected 1, 2, 4 or 8, got 3"}}) {

@@ -38,6 +38,7 @@
 //     wire_fraction: 0             # frames with a power line in view: two poles either side of
 //                                  #   the line of sight, 1-3 sagging wires between them
 //     tether_fraction: 0           # frames whose balloon has its tether (scene.balloon.tether)
+//     birds: [0, 0]                # birds per frame (count range), circling over the approach
 //     contact_sheet_frames: 24     # frames on DIR/contact_sheet.png
 #pragma once
 
@@ -80,6 +81,7 @@ struct DatasetConfig {
   double shadow_fraction = 0.0;
   double wire_fraction = 0.0;
   double tether_fraction = 0.0;
+  std::vector<int> birds = {0, 0};                     // count
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -114,6 +116,7 @@ struct DatasetConfig {
     a->Visit("shadow_fraction", &shadow_fraction, Bounds::Closed(0.0, 1.0));
     a->Visit("wire_fraction", &wire_fraction, Bounds::Closed(0.0, 1.0));
     a->Visit("tether_fraction", &tether_fraction, Bounds::Closed(0.0, 1.0));
+    a->Visit("birds", &birds, Bounds::Closed(0, 200));
   }
 };
 
