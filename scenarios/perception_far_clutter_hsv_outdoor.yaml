@@ -1,7 +1,7 @@
 # The perception benchmark's flight and clutter (perception_far_clutter_hsv.yaml: the same
 # vehicle, policy, balloon, distractors and campaign) over the outdoor scene of docs/rendering.md:
 # terrain, the daylight sky with clouds, sun shadows, haze and 4x MSAA, the sun 25 deg up in the
-# east-south-east. Not one of the benchmark's arms (their scene is the default field, for speed:
+# east-south-east, a power line across the approach, birds and the balloon's tether. Not one of the benchmark's arms (their scene is the default field, for speed:
 # this one costs about 15x the CPU per frame); it shows the new world in the loop.
 name: perception_far_clutter_hsv_outdoor
 description: the perception benchmark flight and clutter over the outdoor scene (terrain, daylight sky, clouds, sun shadows, MSAA, a power line, birds, the balloon's tether), HSV colour detector
