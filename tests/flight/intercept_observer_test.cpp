@@ -109,17 +109,28 @@ TEST(InterceptObserver, GrazingPassJustOutsideIsNoHit) {
   EXPECT_NEAR(o.miss_distance_m(), 0.46, 1e-9);
 }
 
+// The paper scenario's free flight (no obstacles in the way): where it first reaches 20 m north,
+// and its highest point (most negative down) between 15 and 25 m north.
+struct FreeFlight {
+  Eigen::Vector3d at20 = Eigen::Vector3d::Zero();
+  double highest_down_m = 0.0;
+};
+FreeFlight FlyFree(const Scenario& s) {
+  TrajectoryRecorder free;
+  FlyScenario(s, &free, nullptr, 1);
+  FreeFlight out;
+  for (const auto& smp : free.samples) {
+    const Eigen::Vector3d& p = smp.state.p_W_m;
+    if (p.x() >= 20.0 && out.at20.x() == 0.0) out.at20 = p;
+    if (p.x() >= 15.0 && p.x() <= 25.0) out.highest_down_m = std::min(out.highest_down_m, p.z());
+  }
+  return out;
+}
+
 // A pole where the free flight passes 20 m along the approach ends the run there.
 TEST(InterceptFlight, PoleOnTheWayIsACollision) {
   Scenario s = LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml");
-  TrajectoryRecorder free;
-  FlyScenario(s, &free, nullptr, 1);
-  Eigen::Vector3d at20 = Eigen::Vector3d::Zero();
-  for (const auto& smp : free.samples)
-    if (smp.state.p_W_m.x() >= 20.0) {
-      at20 = smp.state.p_W_m;
-      break;
-    }
+  const Eigen::Vector3d at20 = FlyFree(s).at20;
   ASSERT_GE(at20.x(), 20.0);
   render::DistractorConfig pole;
   pole.kind = "pole";
@@ -141,14 +152,9 @@ TEST(InterceptFlight, PoleOnTheWayIsACollision) {
 // flight by more than the vehicle's radius, is not.
 TEST(InterceptFlight, WireAcrossTheWayIsACollision) {
   Scenario s = LoadScenario(std::string(ISIM_SOURCE_DIR) + "/scenarios/paper_balloon_15ms.yaml");
-  TrajectoryRecorder free;
-  FlyScenario(s, &free, nullptr, 1);
-  Eigen::Vector3d at20 = Eigen::Vector3d::Zero();
-  double highest = 0.0;  // the free flight's highest point (most negative down) after 20 m
-  for (const auto& smp : free.samples) {
-    if (smp.state.p_W_m.x() >= 20.0 && at20.x() == 0.0) at20 = smp.state.p_W_m;
-    if (smp.state.p_W_m.x() >= 15.0 && smp.state.p_W_m.x() <= 25.0) highest = std::min(highest, smp.state.p_W_m.z());
-  }
+  const FreeFlight free = FlyFree(s);
+  const Eigen::Vector3d at20 = free.at20;
+  const double highest = free.highest_down_m;
   ASSERT_GE(at20.x(), 20.0);
   render::DistractorConfig wire;
   wire.kind = "wire";
