@@ -233,38 +233,6 @@ TEST(OnnxDetector, DetectAllListsTheSurvivorsBestFirst) {
   EXPECT_EQ(det.DetectAll(frame, 1)[0].bbox_px, all[0].bbox_px);
 }
 
-// detector.min_red_fraction: a box is kept only when enough of its pixels pass the colour
-// thresholds. The constant model's two boxes over a grey frame: painted red, the first one alone
-// is kept (DetectAll and Detect); painted yellow, neither; red over a third of the first box
-// (the threshold 0.3 met, 0.4 not); off (0), both whatever the colour.
-TEST(OnnxDetector, MinRedFractionKeepsOnlyBoxesOfTheBalloonsColour) {
-  DetectorConfig c = OnnxConfig(kBoxes, 320, 192, "boxes");
-  cv::Mat grey(192, 320, CV_8UC3, cv::Scalar(60, 90, 120));
-  cv::Mat red = grey.clone(), yellow = grey.clone(), third = grey.clone();
-  const cv::Rect first(10, 20, 40, 40);  // box (9.5, 19.5)-(49.5, 59.5): pixels 10..49, 20..59
-  red(first).setTo(cv::Scalar(20, 20, 220));
-  yellow(first).setTo(cv::Scalar(20, 210, 230));
-  third(cv::Rect(10, 20, 40, 14)).setTo(cv::Scalar(20, 20, 220));  // 14 of 40 rows: 0.35
-  EXPECT_NEAR(RedFraction(red, {9.5, 19.5, 49.5, 59.5}, c), 1.0, 1e-12);
-  EXPECT_NEAR(RedFraction(third, {9.5, 19.5, 49.5, 59.5}, c), 0.35, 1e-12);
-  EXPECT_NEAR(RedFraction(yellow, {9.5, 19.5, 49.5, 59.5}, c), 0.0, 1e-12);
-  // A box smaller than a pixel is judged on the 3x3 around its centre.
-  EXPECT_NEAR(RedFraction(red, {20.2, 30.2, 20.4, 30.4}, c), 1.0, 1e-12);
-  c.min_red_fraction = 0.3;
-  OnnxDetector det(kBoxes, c);
-  std::vector<Detection> kept = det.DetectAll(red, 5);
-  ASSERT_EQ(kept.size(), 1u);
-  ExpectBox(kept[0].bbox_px, 9.5, 19.5, 49.5, 59.5);
-  EXPECT_TRUE(det.Detect(red).detected);
-  EXPECT_TRUE(det.DetectAll(yellow, 5).empty());
-  EXPECT_FALSE(det.Detect(yellow).detected);
-  EXPECT_EQ(det.DetectAll(third, 5).size(), 1u);
-  c.min_red_fraction = 0.4;
-  EXPECT_TRUE(OnnxDetector(kBoxes, c).DetectAll(third, 5).empty());
-  c.min_red_fraction = 0.0;
-  EXPECT_EQ(OnnxDetector(kBoxes, c).DetectAll(yellow, 5).size(), 2u);
-}
-
 TEST(OnnxDetector, DetectAllInWindowAndTilesMapEveryBoxToTheFrame) {
   OnnxDetector det(kBoxes, OnnxConfig(kBoxes, 320, 192, "boxes"));
   const cv::Mat frame(384, 640, CV_8UC3, cv::Scalar(60, 90, 120));

@@ -9,7 +9,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "isim/base/errors.hpp"
-#include "isim/render/hsv_detector.hpp"
 
 namespace isim::render {
 
@@ -271,43 +270,16 @@ std::vector<ScoredBox> OnnxDetector::Survivors(const cv::Mat& image, LetterboxGe
   return DecodeOf(Forward(&net_, blob_, path_), config_, path_);
 }
 
-double RedFraction(const cv::Mat& image, const Eigen::Vector4d& box_px, const DetectorConfig& config) {
-  // The pixels whose centres the box covers, at least the 3x3 around its centre.
-  const double cu = 0.5 * (box_px(0) + box_px(2)), cv_ = 0.5 * (box_px(1) + box_px(3));
-  const double hw = std::max(1.5, 0.5 * (box_px(2) - box_px(0))), hh = std::max(1.5, 0.5 * (box_px(3) - box_px(1)));
-  const int u0 = std::max(0, static_cast<int>(std::ceil(cu - hw))), v0 = std::max(0, static_cast<int>(std::ceil(cv_ - hh)));
-  const int u1 = std::min(image.cols - 1, static_cast<int>(std::floor(cu + hw))),
-            v1 = std::min(image.rows - 1, static_cast<int>(std::floor(cv_ + hh)));
-  if (u1 < u0 || v1 < v0) return 0.0;
-  const cv::Mat roi = image(cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1)).clone();
-  const cv::Mat mask = RedMask(roi, config);
-  return static_cast<double>(cv::countNonZero(mask)) / static_cast<double>(mask.total());
-}
-
-std::vector<Detection> OnnxDetector::Checked(const cv::Mat& image, std::vector<Detection> found, int max_count) const {
-  if (config_.min_red_fraction > 0.0)
-    found.erase(std::remove_if(found.begin(), found.end(),
-                               [&](const Detection& d) {
-                                 return RedFraction(image, d.bbox_px, config_) < config_.min_red_fraction;
-                               }),
-                found.end());
-  if (static_cast<int>(found.size()) > max_count) found.resize(static_cast<std::size_t>(max_count));
-  return found;
-}
-
 Detection OnnxDetector::Detect(const cv::Mat& image) {
   LetterboxGeometry g;
   const std::vector<ScoredBox> survivors = Survivors(image, &g);
-  if (config_.min_red_fraction <= 0.0) return BestDetection(survivors, g);
-  const std::vector<Detection> kept = Checked(image, FrameDetections(survivors, g, kAll), 1);
-  return kept.empty() ? Detection{} : kept.front();
+  return BestDetection(survivors, g);
 }
 
 std::vector<Detection> OnnxDetector::DetectAll(const cv::Mat& image, int max_count) {
   LetterboxGeometry g;
   const std::vector<ScoredBox> survivors = Survivors(image, &g);
-  if (config_.min_red_fraction <= 0.0) return FrameDetections(survivors, g, max_count);
-  return Checked(image, FrameDetections(survivors, g, kAll), max_count);
+  return FrameDetections(survivors, g, max_count);
 }
 
 }  // namespace isim::render

@@ -46,10 +46,6 @@ struct DetectorConfig {
   double min_area_px2 = 3.0;    // smaller blobs are noise
   double min_axis_ratio = 0.35; // minor/major axis of the blob's moment ellipse
   double min_fill = 0.55;       // blob area / area of its moment ellipse
-  // onnx: keep a box only when at least this fraction of its pixels pass the colour thresholds
-  // above (hue, sat_min, val_min); 0: off. A learned box on a yellow or blue balloon, a
-  // distractor the network's few pixels cannot tell from the red one, is then dropped.
-  double min_red_fraction = 0.0;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -68,7 +64,6 @@ struct DetectorConfig {
     a->Visit("min_area_px2", &min_area_px2, Bounds::NonNegative());
     a->Visit("min_axis_ratio", &min_axis_ratio, Bounds::Closed(0.0, 1.0));
     a->Visit("min_fill", &min_fill, Bounds::Closed(0.0, 1.0));
-    a->Visit("min_red_fraction", &min_red_fraction, Bounds::Closed(0.0, 1.0));
   }
 };
 

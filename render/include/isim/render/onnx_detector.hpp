@@ -109,10 +109,6 @@ std::vector<Detection> FrameDetections(const std::vector<ScoredBox>& survivors,
 void CheckOnnxModel(const std::string& model_path, int input_w_px, int input_h_px,
                     const std::string& layout);
 
-// The fraction of the pixels a frame box covers (at least the 3x3 around its centre) that pass
-// config's colour thresholds (RedMask: hue_min/max_deg, sat_min, val_min).
-double RedFraction(const cv::Mat& bgr_or_bgra, const Eigen::Vector4d& box_px, const DetectorConfig& config);
-
 class OnnxDetector : public TargetDetector {
  public:
   // model_path: the resolved file (DetectorModelPath). Throws InputError "<model_path>: ..."
@@ -122,15 +118,10 @@ class OnnxDetector : public TargetDetector {
   // rejects the input or its output does not fit the layout.
   Detection Detect(const cv::Mat& bgr_or_bgra) override;
   // The same pass; the NMS survivors with area in the frame, best first, at most max_count.
-  // With config.min_red_fraction > 0 (both calls), a box is kept only if RedFraction of it
-  // reaches that.
   std::vector<Detection> DetectAll(const cv::Mat& bgr_or_bgra, int max_count) override;
 
  private:
   std::vector<ScoredBox> Survivors(const cv::Mat& bgr_or_bgra, LetterboxGeometry* g);
-  // `found` without the boxes that fail config.min_red_fraction (when on), at most max_count.
-  std::vector<Detection> Checked(const cv::Mat& bgr_or_bgra, std::vector<Detection> found, int max_count) const;
-  static constexpr int kAll = 1 << 30;
 
   std::string path_;
   DetectorConfig config_;
