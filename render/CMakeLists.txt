@@ -21,6 +21,7 @@ add_library(isim_render
   src/scene/labels.cpp
   src/scene/world_sample.cpp
   src/renderer.cpp
+  src/detect/colour_check.cpp
   src/detect/detection.cpp
   src/detect/hsv_detector.cpp
   src/detect/target_detector.cpp

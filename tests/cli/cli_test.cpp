@@ -7,6 +7,8 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -363,11 +365,37 @@ TEST(Cli, PolicyOptionFliesTheGivenPolicyFile) {
 
 namespace {
 
-// Each sensor.tracker key with a bad value stops fly before the first run (whether the tracker is
-// enabled or not): exit 2, the scenario's file:line (the key's line) and the key named, nothing
-// written.
+// Each bad `line` under sensor.<section> stops fly before the first run: exit 2, the scenario's
+// file:line (the key's line) and sensor.<section>.<key> named, nothing written.
+void ExpectBadSensorKeys(const std::string& section,
+                         const std::vector<std::pair<const char*, const char*>>& cases) {
+  const std::string dir = FreshDir(section + "_keys");
+  fs::create_directories(dir);
+  const std::string scenario = dir + "/scenario.yaml";
+  for (const auto& [line, key] : cases) {
+    std::ofstream(scenario) << "name: " << section << "_keys\n"
+                            << "vehicle: vehicles/paper_quad.yaml\n"
+                            << "duration_s: 0.3\n"
+                            << "initial: {position_ned_m: [0, 0, -10]}\n"
+                            << "target: {present: true, position_ned_m: [30, 0, -10], radius_m: 0.3}\n"
+                            << "sensor:\n"
+                            << "  " << section << ":\n"
+                            << "    " << line << "\n"
+                            << "commands:\n"
+                            << "  - {t_s: 0, velocity_ned_mps: [1, 0, 0]}\n";
+    const std::string out = FreshDir(section + "_out_" + key);
+    const Outcome r = RunCli("fly " + scenario + " --out " + out);
+    EXPECT_EQ(r.code, 2) << line << ": " << r.output;
+    EXPECT_NE(r.output.find(scenario + ":8:"), std::string::npos) << line << ": " << r.output;
+    EXPECT_NE(r.output.find("key 'sensor." + section + "." + key + "'"), std::string::npos)
+        << line << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << line << ": output written despite bad input";
+  }
+}
+
+// The tracker's keys (whether the tracker is enabled or not).
 TEST(Cli, BadTrackerKeysExitTwoNamingFileLineAndKey) {
-  const std::pair<const char*, const char*> cases[] = {
+  ExpectBadSensorKeys("tracker", {
       {"enabled: maybe", "enabled"},
       {"gate_chi2: -1", "gate_chi2"},
       {"process_noise_px_s2: -5", "process_noise_px_s2"},
@@ -382,29 +410,20 @@ TEST(Cli, BadTrackerKeysExitTwoNamingFileLineAndKey) {
       {"search: {crop_scale: 0}", "search.crop_scale"},
       {"search: {acquire: everywhere}", "search.acquire"},
       {"search: {tile_overlap: 0.95}", "search.tile_overlap"},
-  };
-  const std::string dir = FreshDir("tracker_keys");
-  fs::create_directories(dir);
-  const std::string scenario = dir + "/scenario.yaml";
-  for (const auto& [line, key] : cases) {
-    std::ofstream(scenario) << "name: tracker_keys\n"
-                            << "vehicle: vehicles/paper_quad.yaml\n"
-                            << "duration_s: 0.3\n"
-                            << "initial: {position_ned_m: [0, 0, -10]}\n"
-                            << "target: {present: true, position_ned_m: [30, 0, -10], radius_m: 0.3}\n"
-                            << "sensor:\n"
-                            << "  tracker:\n"
-                            << "    " << line << "\n"
-                            << "commands:\n"
-                            << "  - {t_s: 0, velocity_ned_mps: [1, 0, 0]}\n";
-    const std::string out = FreshDir(std::string("tracker_out_") + key);
-    const Outcome r = RunCli("fly " + scenario + " --out " + out);
-    EXPECT_EQ(r.code, 2) << line << ": " << r.output;
-    EXPECT_NE(r.output.find(scenario + ":8:"), std::string::npos) << line << ": " << r.output;
-    EXPECT_NE(r.output.find(std::string("key 'sensor.tracker.") + key + "'"), std::string::npos)
-        << line << ": " << r.output;
-    EXPECT_FALSE(fs::exists(out)) << line << ": output written despite bad input";
-  }
+      {"stabilise: maybe", "stabilise"},
+  });
+}
+
+// The detector's colour check (the HSV detector's section: no model needed).
+TEST(Cli, BadColourCheckKeysExitTwoNamingFileLineAndKey) {
+  ExpectBadSensorKeys("detector", {
+      {"colour_check: {enabled: perhaps}", "colour_check.enabled"},
+      {"colour_check: {max_hue_deg: 200}", "colour_check.max_hue_deg"},
+      {"colour_check: {max_hue_deg: .nan}", "colour_check.max_hue_deg"},
+      {"colour_check: {ring_px: 0}", "colour_check.ring_px"},
+      {"colour_check: {ring: 3}", "colour_check.ring"},
+      {"color_check: {enabled: true}", "color_check"},
+  });
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ add_executable(test_render
   sensor_test.cpp
   image_tracker_test.cpp
   detect_regions_test.cpp
+  colour_check_test.cpp
   camera_effects_test.cpp)
 target_link_libraries(test_render PRIVATE isim_render isim_render_onnx GTest::gtest_main)
 # The tiny ONNX models (tests/render/make_tiny_onnx.py writes them).

@@ -4,6 +4,7 @@
 
 #include "isim/base/data_dir.hpp"
 #include "isim/base/module_loader.hpp"
+#include "isim/render/colour_check.hpp"
 #include "isim/render/hsv_detector.hpp"
 #include "onnx_module.hpp"
 
@@ -45,9 +46,14 @@ std::string DetectorModelPath(const DetectorConfig& config, const std::string& s
 std::unique_ptr<TargetDetector> CreateDetector(const DetectorConfig& config,
                                                const std::string& scenario_dir) {
   ValidateDetectorConfig(config);
-  if (config.type == "onnx")
-    return Onnx().MakeDetector(DetectorModelPath(config, scenario_dir), config);
-  return std::make_unique<HsvDetector>(config);
+  std::unique_ptr<TargetDetector> detector;
+  if (config.type == "onnx") {
+    detector = Onnx().MakeDetector(DetectorModelPath(config, scenario_dir), config);
+  } else {
+    detector = std::make_unique<HsvDetector>(config);
+  }
+  if (config.colour_check.enabled) return WithColourCheck(std::move(detector), config.colour_check);
+  return detector;
 }
 
 }  // namespace isim::render

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "isim/render/camera.hpp"
+#include "isim/render/colour_check.hpp"
 #include "isim/base/serialize.hpp"
 
 namespace isim::render {
@@ -46,6 +47,9 @@ struct DetectorConfig {
   double min_area_px2 = 3.0;    // smaller blobs are noise
   double min_axis_ratio = 0.35; // minor/major axis of the blob's moment ellipse
   double min_fill = 0.55;       // blob area / area of its moment ellipse
+  // Either type: keep only the boxes whose contrast to their surroundings is red
+  // (colour_check.hpp); off by default.
+  ColourCheckConfig colour_check;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -64,6 +68,7 @@ struct DetectorConfig {
     a->Visit("min_area_px2", &min_area_px2, Bounds::NonNegative());
     a->Visit("min_axis_ratio", &min_axis_ratio, Bounds::Closed(0.0, 1.0));
     a->Visit("min_fill", &min_fill, Bounds::Closed(0.0, 1.0));
+    a->Visit("colour_check", &colour_check);
   }
 };
 
