@@ -21,7 +21,9 @@ struct DetectionOptions {
 isim::cli::Registrar reg{
     "detection",
     "Detection quality of a scenario's sensor.detector (hsv or onnx) on a dataset folder: precision, recall, "
-    "AP@0.5 and centre error by distance band, cost per frame",
+    "AP@0.5 and centre error by distance band, cost per frame. Each frame is searched as the scenario's sensor "
+    "searches one without a track (the whole frame, or with sensor.tracker on the windows of its search.acquire: "
+    "native-resolution tiles, and the whole frame too for tiles_and_full), its colour check applied",
     [](CLI::App* app) {
       auto o = std::make_shared<DetectionOptions>();
       app->add_option("dataset", o->eval.dataset_dir, "Folder written by `interceptsim dataset`")->required();

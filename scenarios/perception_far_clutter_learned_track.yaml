@@ -2,9 +2,10 @@
 # balloon 80-150 m out, past clutter and red distractors, into or across the sun, with camera
 # effects on. The same flight, scene and campaign in every perception_far_clutter_*.yaml; only
 # the sensor differs (here: the rendered camera, the learned detector trained on the new world
-# (render/models/balloon_detector_world.onnx) and the image-space tracker).
+# (render/models/balloon_detector_world.onnx) with the colour check on its boxes, and the
+# image-space tracker, stabilised by the attitude).
 name: perception_far_clutter_learned_track
-description: the perception benchmark (far balloon, clutter, red distractors, sun ahead), learned detector with the image-space tracker
+description: the perception benchmark (far balloon, clutter, red distractors, sun ahead), learned detector with the colour check and the image-space tracker
 vehicle: vehicles/paper_quad.yaml
 duration_s: 16
 initial: {position_ned_m: [0, 0, -10]}
@@ -17,14 +18,16 @@ sensor:
     motion_blur: {exposure_s: 0.004, subframes: 4}
     distortion: {k1: -0.05, k2: 0.01}
     noise: {enabled: true}
-  detector: {type: onnx, model: render/models/balloon_detector_world.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
+  detector:
+    {type: onnx, model: render/models/balloon_detector_world.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5,
+     colour_check: {enabled: true}}   # a box counts only if its contrast to its surroundings is red
   tracker:
     enabled: true
     confirm_hits: 2
     confirm_window: 3
     max_coast_frames: 5
     candidates: 5   # the gate chooses the balloon among the detector's survivors in the window
-    search: {crop: true, crop_scale: 1.0, acquire: tiles}
+    search: {crop: true, crop_scale: 1.0, acquire: tiles_and_full}
 scene:
   sky: {sun_elevation_deg: 20, sun_azimuth_deg: 0, haze_per_m: 0.004}
   distractors:

@@ -1,11 +1,11 @@
 # perception_far_clutter_hsv_outdoor.yaml with the sensor of perception_far_clutter_learned_track.yaml:
-# the learned detector trained on the new world (render/models/balloon_detector_world.onnx) and
-# the image-space tracker, flying the benchmark's approach over the outdoor scene (terrain, the
-# daylight sky with clouds, sun shadows, haze, 4x MSAA, a power line, birds, the balloon's
-# tether). Not one of the benchmark's arms (about 15x the CPU per frame of their scene); README
+# the learned detector trained on the new world (render/models/balloon_detector_world.onnx), its
+# colour check and the image-space tracker, flying the benchmark's approach over the outdoor
+# scene (terrain, the daylight sky with clouds, sun shadows, haze, 4x MSAA, a power line, birds,
+# the balloon's tether). Not one of the benchmark's arms (about 15x the CPU per frame of their scene); README
 # shows frames of its run video.
 name: perception_far_clutter_learned_track_outdoor
-description: the perception benchmark flight and clutter over the outdoor scene (terrain, daylight sky, clouds, sun shadows, MSAA, a power line, birds, the balloon's tether), learned detector with the image-space tracker
+description: the perception benchmark flight and clutter over the outdoor scene (terrain, daylight sky, clouds, sun shadows, MSAA, a power line, birds, the balloon's tether), learned detector with the colour check and the image-space tracker
 vehicle: vehicles/paper_quad.yaml
 duration_s: 16
 initial: {position_ned_m: [0, 0, -10]}
@@ -18,14 +18,16 @@ sensor:
     motion_blur: {exposure_s: 0.004, subframes: 4}
     distortion: {k1: -0.05, k2: 0.01}
     noise: {enabled: true}
-  detector: {type: onnx, model: render/models/balloon_detector_world.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5}
+  detector:
+    {type: onnx, model: render/models/balloon_detector_world.onnx, layout: yolov5, input_size: [512, 288], conf: 0.5,
+     colour_check: {enabled: true}}   # a box counts only if its contrast to its surroundings is red
   tracker:
     enabled: true
     confirm_hits: 2
     confirm_window: 3
     max_coast_frames: 5
     candidates: 5   # the gate chooses the balloon among the detector's survivors in the window
-    search: {crop: true, crop_scale: 1.0, acquire: tiles}
+    search: {crop: true, crop_scale: 1.0, acquire: tiles_and_full}
 scene:
   msaa_samples: 4
   shadows: {enabled: true}

@@ -14,6 +14,8 @@
 
 #include "isim/base/errors.hpp"
 #include "isim/perception/frame_counts.hpp"
+#include "isim/render/detect_regions.hpp"
+#include "isim/render/sensor.hpp"
 #include "isim/render/target_detector.hpp"
 #include "isim/scenarios/scenario_file.hpp"
 
@@ -154,6 +156,11 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
 
   DetectionQuality q;
   q.detector = s.sensor.detector.type == "onnx" ? "onnx:" + s.sensor.detector.model : s.sensor.detector.type;
+  // As the sensor searches a frame without a track (sensor.tracker.search.acquire).
+  const std::string& acquire = s.sensor.tracker.search.acquire;
+  const bool tiled = s.sensor.tracker.enabled && acquire != "full";
+  if (tiled) q.detector += acquire == "tiles" ? " on tiles" : " on tiles and the whole frame";
+  if (s.sensor.detector.colour_check.enabled) q.detector += ", colour check";
   std::vector<Scored> scored;
   double seconds = 0.0;
   for (const LabelledFrame& f : frames) {
@@ -162,7 +169,12 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
     const cv::Mat image = isim::render::ReadColourImageFile(path);
     if (image.empty()) throw InputError(path + ": cannot read the image");
     const auto t0 = std::chrono::steady_clock::now();
-    const render::Detection d = detector->Detect(image);
+    const render::Detection d =
+        tiled ? render::DetectTiled(detector.get(), image,
+                                    render::AcquisitionWindows(s.sensor.tracker, s.sensor.detector,
+                                                               image.cols, image.rows),
+                                    s.sensor.detector.nms_iou)
+              : detector->Detect(image);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Scored sc{f.distance_m, f.labelled, d.detected, false, d.confidence, 0.0};
     if (d.detected && f.labelled) {

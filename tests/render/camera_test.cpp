@@ -84,6 +84,31 @@ TEST(CameraModel, MountOffsetMovesCameraCentreInBodyFrame) {
   EXPECT_NEAR((pose.p_WC_W - Eigen::Vector3d(1.0, 2.1, -2.95)).norm(), 0.0, 1e-12);
 }
 
+// RotatedPixel against two projections: a world point seen by a camera and by the same camera
+// turned about its centre (yaw, pitch and roll of up to 0.5 rad) is where RotatedPixel puts
+// the first pixel; a direction turned behind the second camera is refused.
+TEST(CameraModel, RotatedPixelIsWhereTheTurnedCameraSeesTheSamePoint) {
+  const Intrinsics K = IntrinsicsOf(CameraConfig{});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> a(-0.5, 0.5), off(-15.0, 15.0);
+  CameraPose one, two;
+  one.R_WC = RotationFromRpy(0.1, -0.3, 0.7);
+  one.p_WC_W = two.p_WC_W = {3.0, -2.0, -10.0};
+  for (int k = 0; k < 50; ++k) {
+    two.R_WC = one.R_WC * RotationFromRpy(a(rng), a(rng), a(rng));
+    const Eigen::Vector3d p_W = one.p_WC_W + one.R_WC * Eigen::Vector3d(off(rng), off(rng), 60.0);
+    const PointProjection p1 = ProjectPoint(K, one, p_W), p2 = ProjectPoint(K, two, p_W);
+    ASSERT_TRUE(p1.in_front && p2.in_front);
+    Eigen::Vector2d got;
+    ASSERT_TRUE(RotatedPixel(K, two.R_WC.transpose() * one.R_WC, p1.pixel_px, &got));
+    EXPECT_LT((got - p2.pixel_px).norm(), 1e-8) << k;
+  }
+  Eigen::Vector2d untouched(-1.0, -1.0);
+  const Eigen::Matrix3d half_turn = RotationFromRpy(0.0, M_PI, 0.0);  // optical axis reversed
+  EXPECT_FALSE(RotatedPixel(K, half_turn, {K.cx_px, K.cy_px}, &untouched));
+  EXPECT_EQ(untouched, Eigen::Vector2d(-1.0, -1.0));
+}
+
 TEST(CameraModel, MountRollRotatesImage) {
   // Mount rolled 90° about body x: camera x = body down, camera y = body left, so a point to
   // the body's right appears above the image centre.

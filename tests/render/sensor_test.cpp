@@ -1,10 +1,14 @@
 // The camera sensor in the loop (oracle source; the rendered source is in render_gl_test).
 #include <cmath>
 #include <random>
+#include <vector>
+
+#include <opencv2/core.hpp>
 
 #include <gtest/gtest.h>
 
 #include "isim/render/sensor.hpp"
+#include "isim/render/detect_regions.hpp"
 #include "isim/base/errors.hpp"
 
 namespace isim::render {
@@ -305,6 +309,75 @@ TEST(CameraSensor, TrackerCoastsThroughOracleDropouts) {
   }
   EXPECT_GT(coasted_with_velocity, 5);
   EXPECT_GE(coasted, coasted_with_velocity);
+}
+
+// tracker.stabilise: a far target (1 km, so its direction is fixed) seen while the vehicle
+// pitches and yaws back and forth (0.15 rad, 1.2 s period). Through dropouts the stabilised
+// track's coasted prediction stays on the target's true image position: the filter sees a
+// target that does not move. On raw strapdown pixels the image sweeps at up to ~500 px/s
+// and the prediction goes tens of pixels off.
+TEST(CameraSensor, StabilisedTrackerCoastsThroughTheVehiclesRotation) {
+  const CameraConfig cam;
+  const Intrinsics K = IntrinsicsOf(cam);
+  auto worst_coast_error = [&](bool stabilise) {
+    SensorConfig cfg;
+    cfg.oracle.dropout_probability = 0.3;
+    cfg.oracle.min_diameter_px = 0.0;  // reported however small
+    cfg.tracker.enabled = true;
+    cfg.tracker.confirm_hits = 1;
+    cfg.tracker.confirm_window = 1;
+    cfg.tracker.max_coast_frames = 50;
+    cfg.tracker.stabilise = stabilise;
+    CameraSensor sensor(cam, cfg, SceneConfig{});
+    std::mt19937_64 rng(4);
+    double worst = 0.0;
+    int coasted = 0;
+    for (int k = 0; k < 60; ++k) {
+      WorldSample s;
+      s.t_s = 0.1 * k;
+      const double w = 0.15 * std::sin(2.0 * M_PI * s.t_s / 1.2);
+      s.p_WB_W = {0, 0, -10};
+      s.q_WB = Eigen::Quaterniond(RotationFromRpy(0.0, -0.1 + w, 0.5 * w));
+      s.p_WT_W = {1000.0, 30.0, -10.0};
+      sensor.Capture(s, &rng);
+      const SensorOutput out = sensor.Latest(s.t_s);
+      if (!out.coasted) continue;
+      ++coasted;
+      const Eigen::Vector2d truth =
+          ProjectPoint(K, StrapdownPose(cam, s.q_WB, s.p_WB_W), s.p_WT_W).pixel_px;
+      worst = std::max(worst, (out.strapdown.centre_px - truth).norm());
+    }
+    EXPECT_GT(coasted, 5);
+    return worst;
+  };
+  const double stabilised = worst_coast_error(true), raw = worst_coast_error(false);
+  EXPECT_LT(stabilised, 0.05);  // measured: 0.000 px (the vehicle does not move: pure rotation)
+  EXPECT_GT(raw, 20.0);  // measured: 243 px
+}
+
+// The windows searched without a track: none for "full", the tile grid for "tiles", the grid and
+// then the whole frame for "tiles_and_full"; the grid covers the frame (every pixel in a tile).
+TEST(CameraSensor, AcquisitionWindowsAreTheTilesAndTheWholeFrameAsConfigured) {
+  TrackerConfig tracker;
+  DetectorConfig detector;
+  detector.input_size = {512, 288};
+  tracker.search.acquire = "full";
+  EXPECT_TRUE(AcquisitionWindows(tracker, detector, 1280, 720).empty());
+  tracker.search.acquire = "tiles";
+  const std::vector<cv::Rect> tiles = AcquisitionWindows(tracker, detector, 1280, 720);
+  EXPECT_EQ(tiles, TileGrid(1280, 720, 512, 288, tracker.search.tile_overlap));
+  cv::Mat covered(720, 1280, CV_8U, cv::Scalar(0));
+  for (const cv::Rect& t : tiles) {
+    EXPECT_EQ(t.size(), cv::Size(512, 288));
+    covered(t).setTo(1);
+  }
+  EXPECT_EQ(cv::countNonZero(covered), 1280 * 720);
+  tracker.search.acquire = "tiles_and_full";
+  std::vector<cv::Rect> both = AcquisitionWindows(tracker, detector, 1280, 720);
+  ASSERT_EQ(both.size(), tiles.size() + 1);
+  EXPECT_EQ(both.back(), cv::Rect(0, 0, 1280, 720));
+  both.pop_back();
+  EXPECT_EQ(both, tiles);
 }
 
 TEST(CameraSensor, BadTrackerConfigNamesTheKey) {

@@ -103,6 +103,14 @@ Eigen::Vector2d NormalisedToPixel(const Intrinsics& K, const Eigen::Vector2d& p)
   return {K.cx_px + K.focal_px * p.x(), K.cy_px + K.focal_px * p.y()};
 }
 
+bool RotatedPixel(const Intrinsics& K, const Eigen::Matrix3d& R_21, const Eigen::Vector2d& px,
+                  Eigen::Vector2d* out) {
+  const Eigen::Vector3d ray = R_21 * PixelToNormalised(K, px).homogeneous();
+  if (!(ray.z() > std::sin(5.0 * M_PI / 180.0) * ray.norm())) return false;
+  *out = NormalisedToPixel(K, ray.head<2>() / ray.z());
+  return true;
+}
+
 bool InsideImage(const Intrinsics& K, const Eigen::Vector2d& px) {
   return px.x() >= -0.5 && px.x() < K.width_px - 0.5 && px.y() >= -0.5 &&
          px.y() < K.height_px - 0.5;

@@ -21,8 +21,9 @@ void ValidateTrackerConfig(const TrackerConfig& c) {
     throw FieldError("tracker.process_noise_px_s2", "must be >= 0");
   if (!(c.initial_speed_px_s >= 0.0)) throw FieldError("tracker.initial_speed_px_s", "must be >= 0");
   if (!(c.search.crop_scale > 0.0)) throw FieldError("tracker.search.crop_scale", "must be > 0");
-  if (c.search.acquire != "full" && c.search.acquire != "tiles")
-    throw FieldError("tracker.search.acquire", "expected 'full' or 'tiles', got '" + c.search.acquire + "'");
+  if (c.search.acquire != "full" && c.search.acquire != "tiles" && c.search.acquire != "tiles_and_full")
+    throw FieldError("tracker.search.acquire",
+                     "expected 'full', 'tiles' or 'tiles_and_full', got '" + c.search.acquire + "'");
   if (!(c.search.tile_overlap >= 0.0 && c.search.tile_overlap <= 0.75))
     throw FieldError("tracker.search.tile_overlap", "must be in [0, 0.75]");
 }

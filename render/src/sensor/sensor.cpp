@@ -10,6 +10,23 @@
 
 namespace isim::render {
 
+namespace {
+
+// d seen by the camera turned by R_21 (RotatedPixel): its centre turned, its box moved with it;
+// not detected when the centre leaves the front of the turned camera.
+Detection TurnedDetection(const Intrinsics& K, const Eigen::Matrix3d& R_21, const Detection& d) {
+  if (!d.detected) return d;
+  Eigen::Vector2d c;
+  if (!RotatedPixel(K, R_21, d.centre_px, &c)) return Detection{};
+  Detection out = d;
+  const Eigen::Vector2d shift = c - d.centre_px;
+  out.centre_px = c;
+  out.bbox_px += Eigen::Vector4d(shift.x(), shift.y(), shift.x(), shift.y());
+  return out;
+}
+
+}  // namespace
+
 CameraSensor::CameraSensor(const CameraConfig& camera, const SensorConfig& sensor,
                            const SceneConfig& scene)
     : CameraSensor(camera, sensor, scene,
@@ -104,7 +121,7 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
     } else {
       renderer_->RenderBgra(state, pose, &frame_);
     }
-    candidates = DetectRendered();
+    candidates = DetectRendered(pose.R_WC);
     // A calibrated camera measures in the pinhole model.
     const DistortionConfig& distortion = config_.effects.distortion;
     if (effects_ && distortion.enabled() && distortion.undistort_detections)
@@ -112,9 +129,15 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
     if (config_.keep_frames) cv::cvtColor(frame_, last_frame_, cv::COLOR_BGRA2BGR);
   }
   if (tracker_) {
+    // tracker.stabilise: the detections in the track's camera orientation, the output back.
+    const bool stabilise = config_.tracker.stabilise;
+    if (stabilise && !tracker_->HasTrack()) R_WC_track_ = pose.R_WC;
+    const Eigen::Matrix3d R_track_now = R_WC_track_.transpose() * pose.R_WC;
+    if (stabilise)
+      for (Detection& d : candidates) d = TurnedDetection(K_, R_track_now, d);
     const TrackerFrame f = tracker_->Step(1.0 / camera_.rate_hz, candidates);
-    out.strapdown = f.detection;
-    out.coasted = f.coasted;
+    out.strapdown = stabilise ? TurnedDetection(K_, R_track_now.transpose(), f.detection) : f.detection;
+    out.coasted = f.coasted && out.strapdown.detected;
   } else {
     out.strapdown = candidates.front();
   }
@@ -138,21 +161,30 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
 // (detected or not: one entry). With one, up to tracker.candidates detections (none when nothing
 // is found) in a window around the track's prediction for this frame, or in tiles when there is
 // no track, or in the whole frame (as configured).
-std::vector<Detection> CameraSensor::DetectRendered() {
+std::vector<Detection> CameraSensor::DetectRendered(const Eigen::Matrix3d& R_WC) {
   if (!tracker_) return {detector_->Detect(frame_)};
   const TrackerSearchConfig& s = config_.tracker.search;
   const int n = config_.tracker.candidates;
   const int in_w = config_.detector.input_size.at(0), in_h = config_.detector.input_size.at(1);
-  if (tracker_->HasTrack() && s.crop) {
+  // Where the track is predicted in this frame (turned from the track's orientation into this
+  // frame's with tracker.stabilise); a prediction that has left the front of the camera is
+  // searched for as if there were no track.
+  Eigen::Vector2d predicted = Eigen::Vector2d::Zero();
+  bool tracked = tracker_->HasTrack();
+  if (tracked) {
+    predicted = tracker_->PredictedCentre(1.0 / camera_.rate_hz);
+    if (config_.tracker.stabilise)
+      tracked = RotatedPixel(K_, R_WC.transpose() * R_WC_track_, predicted, &predicted);
+  }
+  if (tracked && s.crop) {
     const int w = std::max(1, static_cast<int>(std::lround(in_w * s.crop_scale)));
     const int h = std::max(1, static_cast<int>(std::lround(in_h * s.crop_scale)));
-    const cv::Rect window = WindowAround(tracker_->PredictedCentre(1.0 / camera_.rate_hz), w, h,
-                                         frame_.cols, frame_.rows);
+    const cv::Rect window = WindowAround(predicted, w, h, frame_.cols, frame_.rows);
     return DetectAllInWindow(detector_.get(), frame_, window, n);
   }
-  if (!tracker_->HasTrack() && s.acquire == "tiles")
+  if (!tracked && s.acquire != "full")
     return DetectAllTiled(detector_.get(), frame_,
-                          TileGrid(frame_.cols, frame_.rows, in_w, in_h, s.tile_overlap),
+                          AcquisitionWindows(config_.tracker, config_.detector, frame_.cols, frame_.rows),
                           config_.detector.nms_iou, n);
   return detector_->DetectAll(frame_, n);
 }
@@ -176,6 +208,15 @@ SensorOutput CameraSensor::Latest(double t_s) {
     Finish(&current_);
   }
   return current_;
+}
+
+std::vector<cv::Rect> AcquisitionWindows(const TrackerConfig& tracker, const DetectorConfig& detector,
+                                         int frame_w, int frame_h) {
+  if (tracker.search.acquire == "full") return {};
+  std::vector<cv::Rect> windows = TileGrid(frame_w, frame_h, detector.input_size.at(0),
+                                           detector.input_size.at(1), tracker.search.tile_overlap);
+  if (tracker.search.acquire == "tiles_and_full") windows.emplace_back(0, 0, frame_w, frame_h);
+  return windows;
 }
 
 cv::Mat RenderSnapshot(const CameraConfig& camera, const SensorConfig& sensor,

@@ -1,7 +1,11 @@
 // Detection quality of a scenario's detector (sensor.detector: hsv or onnx) on a dataset written
 // by `interceptsim dataset` (dataset.hpp): `interceptsim detection DATASET SCENARIO.yaml`.
 //
-// Each frame gives the detector's best detection (what the loop's policy would see). It is a true
+// Each frame gives the detector's best detection (what the loop's policy would see), searched for
+// as the scenario's sensor searches a frame without a track: the whole frame, or with
+// sensor.tracker on the windows of its search.acquire ("tiles": native-resolution tiles,
+// "tiles_and_full": those and the whole frame) merged by NMS (AcquisitionWindows, sensor.hpp);
+// with sensor.detector.colour_check on, its boxes checked. It is a true
 // positive when its box overlaps the labelled box with IoU >= 0.5; any other detection is a
 // false positive (on a frame with a labelled balloon it is also a miss). A frame belongs to the
 // distance band of its balloon (camera to balloon centre, frames.csv's distance_m); frames with

@@ -113,6 +113,12 @@ PointProjection ProjectPoint(const Intrinsics& K, const CameraPose& pose,
 Eigen::Vector2d PixelToNormalised(const Intrinsics& K, const Eigen::Vector2d& pixel_px);
 Eigen::Vector2d NormalisedToPixel(const Intrinsics& K, const Eigen::Vector2d& p_bar);
 bool InsideImage(const Intrinsics& K, const Eigen::Vector2d& pixel_px);
+// Where a direction seen at pixel_px by a camera is seen by the same camera turned about its
+// centre: R_21 rotates vectors of the first orientation's frame into the second's. False (and
+// *out untouched) when the direction is not at least 5 degrees in front of the second camera's
+// image plane.
+bool RotatedPixel(const Intrinsics& K, const Eigen::Matrix3d& R_21, const Eigen::Vector2d& pixel_px,
+                  Eigen::Vector2d* out_px);
 
 // Exact image of a sphere: the tangent cone from the camera centre cut by the image plane, an
 // ellipse when the whole sphere is in front of the camera. Its centre is NOT the projection of

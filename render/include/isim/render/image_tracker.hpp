@@ -1,4 +1,5 @@
-// A single-target tracker on the detection centre in the STRAPDOWN image (sensor.tracker):
+// A single-target tracker on the detection centre in the STRAPDOWN image (sensor.tracker; with
+// tracker.stabilise the sensor hands it the image of a camera that does not turn, see below):
 // a constant-velocity Kalman filter on (u, v, du/dt, dv/dt), pixels and pixels/s, with a
 // chi-square gate on the innovation, N-of-M track start, loss after K misses and coasting
 // (the predicted position reported while the track lives and a frame has no associated
@@ -39,7 +40,9 @@ struct TrackerSearchConfig {
   double crop_scale = 1.0;        // window / detector.input_size, > 0
   // Without a track: "full" (the whole frame, shrunk into the input as without a tracker) or
   // "tiles" (windows of detector.input_size at native resolution covering the frame, adjacent
-  // ones overlapping by at least tile_overlap of their size, results merged by NMS).
+  // ones overlapping by at least tile_overlap of their size, results merged by NMS) or
+  // "tiles_and_full" (those tiles and the whole frame shrunk into the input, merged by NMS: the
+  // tiles find the far balloons, the whole frame the near ones that span several tiles).
   std::string acquire = "full";
   double tile_overlap = 0.25;     // 0..0.75
 
@@ -47,7 +50,7 @@ struct TrackerSearchConfig {
   void Serialize(Archive* a) {
     a->Visit("crop", &crop);
     a->Visit("crop_scale", &crop_scale, Bounds::Closed(0.05, 16.0));
-    a->VisitChoice("acquire", &acquire, {"full", "tiles"});
+    a->VisitChoice("acquire", &acquire, {"full", "tiles", "tiles_and_full"});
     a->Visit("tile_overlap", &tile_overlap, Bounds::Closed(0.0, 0.75));
   }
 };
@@ -66,6 +69,12 @@ struct TrackerConfig {
   // Detections per frame the tracker chooses from (best first; the learned detector lists its
   // NMS survivors, the colour detector has one): 1 = the frame's best only.
   int candidates = 1;
+  // The sensor (sensor.hpp) turns each frame's detections into the camera orientation at the
+  // track's start, by the rotation since (from the attitude the frame was taken at, as a gyro
+  // gives it), and the tracker's output back: the filter then sees the target's own motion,
+  // not the vehicle's rotation, and a coasted prediction holds the target's direction while
+  // the vehicle pitches or yaws. false: the filter runs on raw strapdown pixels.
+  bool stabilise = true;
   TrackerSearchConfig search;
 
   template <class Archive>
@@ -79,6 +88,7 @@ struct TrackerConfig {
     a->Visit("confirm_window", &confirm_window, Bounds::Closed(1, 100));
     a->Visit("max_coast_frames", &max_coast_frames, Bounds::Closed(0, 1000));
     a->Visit("candidates", &candidates, Bounds::Closed(1, 100));
+    a->Visit("stabilise", &stabilise);
     a->Visit("search", &search);
   }
 };

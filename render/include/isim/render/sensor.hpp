@@ -24,6 +24,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -42,6 +43,13 @@
 #include "isim/base/serialize.hpp"
 
 namespace isim::render {
+
+// The windows a sensor with `tracker` on searches a frame_w x frame_h frame in when it has no
+// track (tracker.search.acquire): none for "full" (the whole frame, as without a tracker), the
+// tiles of the detector's input size for "tiles", and those and the whole frame for
+// "tiles_and_full".
+std::vector<cv::Rect> AcquisitionWindows(const TrackerConfig& tracker, const DetectorConfig& detector,
+                                         int frame_w, int frame_h);
 
 struct SensorConfig {
   std::string source = "oracle";       // "oracle" (no GL) or "render" (renderer + detector)
@@ -126,7 +134,7 @@ class CameraSensor {
 
  private:
   Eigen::Quaterniond AttitudeAt(double t_s) const;
-  std::vector<Detection> DetectRendered();
+  std::vector<Detection> DetectRendered(const Eigen::Matrix3d& R_WC);
   void Finish(SensorOutput* out) const;
 
   CameraConfig camera_;
@@ -137,6 +145,8 @@ class CameraSensor {
   std::unique_ptr<TargetDetector> detector_;
   std::unique_ptr<EffectsCamera> effects_;  // null when every effect is off (the clean path)
   std::unique_ptr<ImageTracker> tracker_;   // null when sensor.tracker is off
+  // tracker.stabilise: the camera orientation the track lives in (the one at its start).
+  Eigen::Matrix3d R_WC_track_ = Eigen::Matrix3d::Identity();
   cv::Mat frame_;  // BGRA, as the renderer reads it back
   cv::Mat last_frame_;
   std::deque<std::pair<double, Eigen::Quaterniond>> attitudes_;
