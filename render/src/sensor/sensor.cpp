@@ -159,8 +159,8 @@ void CameraSensor::Capture(const WorldSample& sample, std::mt19937_64* rng) {
 
 // The detector on the rendered frame_: without a tracker, the whole frame's best detection
 // (detected or not: one entry). With one, up to tracker.candidates detections (none when nothing
-// is found) in a window around the track's prediction for this frame, or in tiles when there is
-// no track, or in the whole frame (as configured).
+// is found) in a window around the track's prediction for this frame, or in the acquisition
+// windows (AcquisitionWindows) when there is no track, or in the whole frame (as configured).
 std::vector<Detection> CameraSensor::DetectRendered(const Eigen::Matrix3d& R_WC) {
   if (!tracker_) return {detector_->Detect(frame_)};
   const TrackerSearchConfig& s = config_.tracker.search;
