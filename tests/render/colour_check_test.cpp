@@ -107,6 +107,8 @@ TEST(ColourCheck, NoHueWithoutChromaOrPixels) {
   EXPECT_FALSE(ContrastHueDeg(img, {500, 500, 510, 510}, 3).has_value());  // off the image
   EXPECT_FALSE(ContrastHueDeg(img, {-0.5, -0.5, 99.5, 79.5}, 3).has_value());  // no ring
   EXPECT_FALSE(ContrastHueDeg(img, {NAN, 0, 1, 1}, 3).has_value());
+  EXPECT_FALSE(ContrastHueDeg(img, {1e300, 1e300, 2e300, 2e300}, 3).has_value());
+  EXPECT_FALSE(ContrastHueDeg(img, {-2e300, -2e300, -1e300, -1e300}, 3).has_value());
   // BGRA is read as BGR.
   cv::Mat bgra;
   cv::cvtColor(Patch(kRed, 1.0), bgra, cv::COLOR_BGR2BGRA);

@@ -13,10 +13,11 @@ namespace isim::render {
 namespace {
 
 // Pixel index range [lo, hi] along one axis whose centres the box edge pair covers, at least
-// the 3 around its centre.
+// the 3 around its centre (edges far outside any image are held at +-1e6 px before the cast).
 std::array<int, 2> Covered(double lo_px, double hi_px) {
   const double c = 0.5 * (lo_px + hi_px), half = std::max(1.5, 0.5 * (hi_px - lo_px));
-  return {static_cast<int>(std::ceil(c - half)), static_cast<int>(std::floor(c + half))};
+  auto index = [](double x) { return static_cast<int>(std::clamp(x, -1e6, 1e6)); };
+  return {index(std::ceil(c - half)), index(std::floor(c + half))};
 }
 
 }  // namespace
