@@ -323,15 +323,19 @@ TEST(KillAtRandom, ThenResumedIsByteIdenticalToAnUninterruptedCampaign) {
     ASSERT_EQ(Describe(status), "exit 0") << Slurp(log);
   }
   const std::string dir = Fresh("random");
-  // Each kill a random time after the outputs are in place, within a third of the uninterrupted
-  // campaign's runs: no attempt can finish before the third kill.
-  std::uniform_real_distribution<double> delay_s(0.0, runs_s / 3);
+  // Each kill a random time after the outputs are in place, within a quarter of the time the
+  // uninterrupted campaign took for the runs still to fly: no attempt can finish before the
+  // third kill even if the machine runs up to 4x faster than it did for the reference (these
+  // machines drift that much; a bound of a third of the whole campaign once let the third
+  // attempt finish first).
+  std::uniform_real_distribution<double> fraction(0.0, 0.25);
   int kills = 0;
   for (int attempt = 0; attempt < 5; ++attempt) {
     const FileVersion before = VersionOf(dir + "/runs.csv");
+    const int left = runs - (before.ino != 0 ? RowsIn(dir) : 0);
     const pid_t pid = StartBatch(Args(kPaper, runs, jobs, dir, {"--resume"}), "", log);
     ASSERT_GT(pid, 0);
-    const double d = delay_s(rng);
+    const double d = fraction(rng) * runs_s * left / runs;
     if (!WaitForRunsCsv(dir, before, pid)) break;
     std::this_thread::sleep_for(std::chrono::duration<double>(d));
     ::kill(pid, SIGKILL);
