@@ -1,4 +1,5 @@
 // interceptsim detection DATASET SCENARIO.yaml [--split val] [--bands 2,10,30,60] [--out FILE.json]
+//   [--frames-csv FILE.csv]
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -15,7 +16,7 @@ namespace {
 
 struct DetectionOptions {
   isim::perception::DetectionEvalOptions eval;
-  std::string out;
+  std::string out, frames_csv;
 };
 
 isim::cli::Registrar reg{
@@ -35,6 +36,9 @@ isim::cli::Registrar reg{
           ->check(CLI::IsMember({"val", "train", "all"}));
       app->add_option("--bands", o->eval.bands_m, "Distance band edges, m, increasing")->delimiter(',')->capture_default_str();
       app->add_option("--out", o->out, "Also write the figures to this JSON file");
+      app->add_option("--frames-csv", o->frames_csv,
+                      "Also write each frame's outcome to this CSV file (file, distance_m, view: scored, empty, "
+                      "cut_by_border or hidden, detected, true_positive, confidence, iou, centre_error_px)");
       return [o]() -> int {
         const isim::perception::DetectionQuality q = isim::perception::EvaluateDetector(o->eval);
         std::printf("%s on %d frames of %s (%s), %.2f ms per frame\n", q.detector.c_str(), q.frames,
@@ -51,6 +55,7 @@ isim::cli::Registrar reg{
         std::printf("%s; false detections on the frames with no balloon visible: %d\n",
                     isim::perception::DescribeFrames(o->eval.split, q.counts).c_str(), q.empty_false_positives);
         if (!o->out.empty()) isim::WriteFileAtomic(o->out, isim::perception::ToJson(q).dump(2) + "\n");
+        if (!o->frames_csv.empty()) isim::WriteFileAtomic(o->frames_csv, isim::perception::PerFrameCsv(q));
         return 0;
       };
     }};

@@ -177,12 +177,26 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
               : detector->Detect(image);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Scored sc{f.distance_m, f.labelled, d.detected, false, d.confidence, 0.0};
+    FrameResult fr;
+    fr.file = f.file;
+    fr.distance_m = f.distance_m;
+    fr.detected = d.detected;
+    fr.confidence = d.detected ? d.confidence : 0.0;
+    fr.centre_error_px = std::numeric_limits<double>::quiet_NaN();
     if (d.detected && f.labelled) {
-      sc.tp = Iou(d.bbox_px, f.box) >= 0.5;
+      fr.iou = Iou(d.bbox_px, f.box);
+      sc.tp = fr.iou >= 0.5;
       sc.centre_error_px = (d.centre_px - 0.5 * (f.box.head<2>() + f.box.tail<2>())).norm();
+      fr.centre_error_px = sc.centre_error_px;
     }
     const BalloonView view =
         ClassifyBalloonView(f.labelled, f.visible_fraction, f.in_image_fraction, f.unoccluded_fraction);
+    fr.view = view == BalloonView::kNone           ? "empty"
+              : view == BalloonView::kCutByBorder ? "cut_by_border"
+              : view == BalloonView::kHidden      ? "hidden"
+                                                  : "scored";
+    fr.true_positive = sc.tp && fr.view == "scored";
+    q.per_frame.push_back(fr);
     q.counts.Add(view);
     // Left out: a detection there is neither a miss nor a false one.
     if (view == BalloonView::kCutByBorder || view == BalloonView::kHidden) continue;
@@ -195,6 +209,19 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
   for (std::size_t i = 1; i < o.bands_m.size(); ++i) q.bands.push_back(Summarise(scored, o.bands_m[i - 1], o.bands_m[i]));
   q.bands.push_back(Summarise(scored, 0.0, std::numeric_limits<double>::infinity()));
   return q;
+}
+
+std::string PerFrameCsv(const DetectionQuality& q) {
+  std::ostringstream out;
+  out << "file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px\n";
+  out.precision(9);
+  for (const FrameResult& f : q.per_frame) {
+    out << f.file << ',' << f.distance_m << ',' << f.view << ',' << int(f.detected) << ',' << int(f.true_positive)
+        << ',' << f.confidence << ',' << f.iou << ',';
+    if (std::isfinite(f.centre_error_px)) out << f.centre_error_px;
+    out << '\n';
+  }
+  return out.str();
 }
 
 nlohmann::json ToJson(const DetectionQuality& q) {

@@ -154,8 +154,9 @@ TEST(DetectionEval, LeftOutAndEmptyFramesAreTheDatasetsOwnAndWhatTheLabelsSay) {
         std::to_string(e.hidden) + " hidden), " + std::to_string(e.none) + " with no balloon visible";
     SCOPED_TRACE(words);
     EXPECT_NE(dataset_out.find("  " + words + "\n"), std::string::npos) << dataset_out;
-    const std::string json = work + "/" + split + ".json";
-    r = RunCommand(ISIM_CLI, "detection " + dir + " " + scenario + " --split " + split + " --out " + json);
+    const std::string json = work + "/" + split + ".json", per_frame = work + "/" + split + "_frames.csv";
+    r = RunCommand(ISIM_CLI, "detection " + dir + " " + scenario + " --split " + split + " --out " + json +
+                                 " --frames-csv " + per_frame);
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("\n" + words + "; false detections on the frames with no balloon visible: "),
               std::string::npos)
@@ -167,6 +168,36 @@ TEST(DetectionEval, LeftOutAndEmptyFramesAreTheDatasetsOwnAndWhatTheLabelsSay) {
     EXPECT_EQ(j["ignored_cut_by_border"].get<int>(), e.cut);
     EXPECT_EQ(j["ignored_hidden"].get<int>(), e.hidden);
     EXPECT_EQ(j["empty_frames"].get<int>(), e.none);
+    // --frames-csv: one row per frame of the split, its view what the folder says, and the
+    // figures above recounted from the rows.
+    std::ifstream rows(per_frame);
+    ASSERT_TRUE(std::getline(rows, line));
+    EXPECT_EQ(line, "file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px");
+    std::map<std::string, int> views;
+    int n = 0, tp = 0, empty_detections = 0;
+    while (std::getline(rows, line)) {
+      std::vector<std::string> c;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+      ASSERT_GE(c.size(), 7u) << line;
+      ++n;
+      ++views[c[2]];
+      tp += c[4] == "1";
+      if (c[2] == "empty") empty_detections += c[3] == "1";
+      if (c[4] == "1") {
+        EXPECT_GE(std::stod(c[6]), 0.5) << line;  // a true positive overlaps by IoU >= 0.5
+      }
+      if (c[3] == "0") {
+        EXPECT_EQ(c[4], "0") << line;
+      }
+    }
+    EXPECT_EQ(n, e.frames);
+    EXPECT_EQ(views["scored"], e.labelled);
+    EXPECT_EQ(views["cut_by_border"], e.cut);
+    EXPECT_EQ(views["hidden"], e.hidden);
+    EXPECT_EQ(views["empty"], e.none);
+    EXPECT_EQ(tp, j["bands"].back()["true_positives"].get<int>());
+    EXPECT_EQ(empty_detections, j["empty_false_positives"].get<int>());
   }
 }
 

@@ -67,8 +67,8 @@ Figures Campaign(const std::string& scenario, int runs, const std::function<void
   ::testing::Test::RecordProperty("success_rate", std::to_string(f.rate()));
   ::testing::Test::RecordProperty("median_miss_m", std::to_string(f.median_miss_m));
   ::testing::Test::RecordProperty("slowest_hit_mps", std::to_string(f.slowest_hit_mps));
-  std::printf("%s x %d: %d/%d hits, median miss %.4f m, slowest hit %.2f m/s\n", scenario.c_str(), runs,
-              f.hits, f.runs, f.median_miss_m, f.slowest_hit_mps);
+  std::printf("%s, %d %s flown: %d/%d hits, median miss %.4f m, slowest hit %.2f m/s\n", scenario.c_str(),
+              f.runs, only.empty() ? "runs" : "chosen runs", f.hits, f.runs, f.median_miss_m, f.slowest_hit_mps);
   return f;
 }
 

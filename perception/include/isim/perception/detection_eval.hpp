@@ -44,9 +44,21 @@ struct BandQuality {
   double centre_error_px = 0.0;              // mean over the TPs (NaN when none)
 };
 
+// One frame's outcome, in frames.csv's order (DetectionQuality::per_frame).
+struct FrameResult {
+  std::string file;                          // the image, relative to the dataset folder
+  double distance_m = 0.0;                   // frames.csv's distance_m
+  std::string view;                          // scored | empty (no balloon visible) | cut_by_border | hidden
+  bool detected = false, true_positive = false;
+  double confidence = 0.0;                   // the best detection's (0 when none)
+  double iou = 0.0;                          // of the best detection's box with the label (0 when either is missing)
+  double centre_error_px = 0.0;              // |detection centre - label centre| (NaN when either is missing)
+};
+
 struct DetectionQuality {
   std::string detector;                      // "hsv" or "onnx:<model>"
   int frames = 0;
+  std::vector<FrameResult> per_frame;        // every frame of the split
   std::vector<BandQuality> bands;            // the bands, then one over all labelled frames
   FrameCounts counts;                        // the split's frames by what they show of the balloon
   int empty_false_positives = 0;             // detections on the frames with no balloon visible
@@ -60,6 +72,9 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& options);
 // The figures as JSON; the frame counts as empty_frames (no balloon visible), ignored_frames
 // (left out) and its parts ignored_cut_by_border and ignored_hidden.
 nlohmann::json ToJson(const DetectionQuality& q);
+
+// per_frame as CSV: file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px.
+std::string PerFrameCsv(const DetectionQuality& q);
 
 // Area under the precision-recall curve of detections (confidence, is_true_positive) against
 // `positives` labelled objects, all-point interpolation; 0 when positives == 0.
