@@ -182,7 +182,12 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
     fr.distance_m = f.distance_m;
     fr.detected = d.detected;
     fr.confidence = d.detected ? d.confidence : 0.0;
-    fr.centre_error_px = std::numeric_limits<double>::quiet_NaN();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    fr.centre_error_px = nan;
+    for (int i = 0; i < 4; ++i) {
+      fr.box_px[i] = d.detected ? d.bbox_px(i) : nan;
+      fr.label_px[i] = f.labelled ? f.box(i) : nan;
+    }
     if (d.detected && f.labelled) {
       fr.iou = Iou(d.bbox_px, f.box);
       sc.tp = fr.iou >= 0.5;
@@ -213,12 +218,18 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& o) {
 
 std::string PerFrameCsv(const DetectionQuality& q) {
   std::ostringstream out;
-  out << "file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px\n";
+  out << "file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px,box_u_min,box_v_min,box_u_max,"
+         "box_v_max,label_u_min,label_v_min,label_u_max,label_v_max\n";
   out.precision(9);
   for (const FrameResult& f : q.per_frame) {
     out << f.file << ',' << f.distance_m << ',' << f.view << ',' << int(f.detected) << ',' << int(f.true_positive)
         << ',' << f.confidence << ',' << f.iou << ',';
-    if (std::isfinite(f.centre_error_px)) out << f.centre_error_px;
+    const auto cell = [&out](double v) {
+      if (std::isfinite(v)) out << v;
+    };
+    cell(f.centre_error_px);
+    for (double v : f.box_px) out << ',', cell(v);
+    for (double v : f.label_px) out << ',', cell(v);
     out << '\n';
   }
   return out.str();

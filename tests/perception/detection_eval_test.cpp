@@ -172,7 +172,9 @@ TEST(DetectionEval, LeftOutAndEmptyFramesAreTheDatasetsOwnAndWhatTheLabelsSay) {
     // figures above recounted from the rows.
     std::ifstream rows(per_frame);
     ASSERT_TRUE(std::getline(rows, line));
-    EXPECT_EQ(line, "file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px");
+    EXPECT_EQ(line,
+              "file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px,box_u_min,box_v_min,"
+              "box_u_max,box_v_max,label_u_min,label_v_min,label_u_max,label_v_max");
     std::map<std::string, int> views;
     int n = 0, tp = 0, empty_detections = 0;
     while (std::getline(rows, line)) {
@@ -186,6 +188,13 @@ TEST(DetectionEval, LeftOutAndEmptyFramesAreTheDatasetsOwnAndWhatTheLabelsSay) {
       if (c[2] == "empty") empty_detections += c[3] == "1";
       if (c[4] == "1") {
         EXPECT_GE(std::stod(c[6]), 0.5) << line;  // a true positive overlaps by IoU >= 0.5
+        // ... and the IoU is that of the two boxes written beside it.
+        ASSERT_EQ(c.size(), 16u) << line;
+        const double w = std::min(std::stod(c[10]), std::stod(c[14])) - std::max(std::stod(c[8]), std::stod(c[12]));
+        const double h = std::min(std::stod(c[11]), std::stod(c[15])) - std::max(std::stod(c[9]), std::stod(c[13]));
+        const double a = (std::stod(c[10]) - std::stod(c[8])) * (std::stod(c[11]) - std::stod(c[9]));
+        const double b = (std::stod(c[14]) - std::stod(c[12])) * (std::stod(c[15]) - std::stod(c[13]));
+        EXPECT_NEAR(std::stod(c[6]), w * h / (a + b - w * h), 1e-6) << line;
       }
       if (c[3] == "0") {
         EXPECT_EQ(c[4], "0") << line;

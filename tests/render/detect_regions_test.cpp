@@ -82,5 +82,60 @@ TEST(DetectRegions, SuppressionKeepsTheBestOfOverlappingBoxes) {
   EXPECT_DOUBLE_EQ(kept[1].confidence, 0.7);
 }
 
+Detection Box(double u0, double v0, double u1, double v1, double conf) {
+  Detection d;
+  d.detected = true;
+  d.bbox_px = {u0, v0, u1, v1};
+  d.centre_px = {0.5 * (u0 + u1), 0.5 * (v0 + v1)};
+  d.confidence = conf;
+  return d;
+}
+
+TEST(DetectRegions, WindowCutsABoxAtItsInnerEdgesOnly) {
+  const cv::Size frame(1280, 720);
+  const cv::Rect tile(384, 216, 512, 288);  // edges at 383.5, 215.5, 895.5, 503.5
+  EXPECT_FALSE(CutByWindow({400, 300, 410, 310}, tile, frame));
+  EXPECT_TRUE(CutByWindow({383.5, 300, 393, 310}, tile, frame));
+  EXPECT_TRUE(CutByWindow({880, 300, 895.0, 310}, tile, frame));
+  EXPECT_TRUE(CutByWindow({400, 495, 410, 503.5}, tile, frame));
+  // An edge on the frame's edge cuts nothing the frame does not: the corner tile, the whole frame.
+  EXPECT_FALSE(CutByWindow({-0.5, -0.5, 10, 10}, cv::Rect(0, 0, 512, 288), frame));
+  EXPECT_TRUE(CutByWindow({500, 10, 511.5, 20}, cv::Rect(0, 0, 512, 288), frame));
+  EXPECT_FALSE(CutByWindow({-0.5, 700, 20, 719.5}, cv::Rect(0, 0, 1280, 720), frame));
+}
+
+// A far balloon: the shrunk whole frame's box is 2 px off and more confident, IoU 0.28 with the
+// tile's: one detection, the tile's. A near balloon that a tile cuts: the whole frame's box. Two
+// objects apart stay two, in confidence order.
+TEST(DetectRegions, MergeTakesTheFinestWindowThatDoesNotCutTheBox) {
+  const cv::Size frame(1280, 720);
+  const cv::Rect tile(384, 216, 512, 288), whole(0, 0, 1280, 720);
+  const Detection far_tile = Box(508.4, 299.7, 513.4, 304.2, 0.90), far_whole = Box(509.7, 300.6, 515.1, 306.0, 0.99);
+  std::vector<Detection> m = MergeWindowDetections({{far_whole, whole}, {far_tile, tile}}, frame, 0.45);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].bbox_px, far_tile.bbox_px);
+  EXPECT_DOUBLE_EQ(m[0].confidence, 0.90);
+  // The tile sees the left part of a balloon that crosses its right edge (895.5); the whole frame all of it.
+  const Detection near_tile = Box(860, 300, 895.4, 360, 0.99), near_whole = Box(860, 300, 921, 361, 0.95);
+  m = MergeWindowDetections({{near_tile, tile}, {near_whole, whole}}, frame, 0.45);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].bbox_px, near_whole.bbox_px);
+  // Both whole in two windows of one size: the more confident.
+  const cv::Rect other(0, 216, 512, 288);
+  m = MergeWindowDetections({{Box(450, 300, 456, 306, 0.7), other}, {Box(450.5, 300, 456.5, 306, 0.8), tile}}, frame, 0.45);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_DOUBLE_EQ(m[0].confidence, 0.8);
+  // A small balloon before a large red roof, both whole in one tile: two objects, though the
+  // roof's box holds the balloon's centre.
+  m = MergeWindowDetections({{Box(400, 300, 460, 340, 0.9), tile}, {Box(428, 318, 434, 324, 0.8), tile}}, frame, 0.45);
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_DOUBLE_EQ(m[1].confidence, 0.8);
+  // Apart: both, the groups in the order of their best confidence; undetected entries ignored.
+  m = MergeWindowDetections({{far_tile, tile}, {Box(100, 100, 110, 110, 0.95), whole}, {Detection{}, tile}}, frame, 0.45);
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_DOUBLE_EQ(m[0].confidence, 0.95);
+  EXPECT_EQ(m[1].bbox_px, far_tile.bbox_px);
+}
+
 }  // namespace
 }  // namespace isim::render

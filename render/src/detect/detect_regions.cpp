@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "isim/base/errors.hpp"
 
@@ -97,21 +98,71 @@ std::vector<Detection> SuppressDetections(std::vector<Detection> ds, double nms_
   return kept;
 }
 
+bool CutByWindow(const Eigen::Vector4d& box, const cv::Rect& window, const cv::Size& frame) {
+  // Pixel i spans [i - 0.5, i + 0.5): the window's edges, continuous. An edge on the frame's
+  // edge cuts nothing the whole frame would not cut too.
+  constexpr double kMarginPx = 1.0;
+  const double left = window.x - 0.5, top = window.y - 0.5;
+  const double right = window.x + window.width - 0.5, bottom = window.y + window.height - 0.5;
+  return (window.x > 0 && box(0) < left + kMarginPx) || (window.y > 0 && box(1) < top + kMarginPx) ||
+         (window.x + window.width < frame.width && box(2) > right - kMarginPx) ||
+         (window.y + window.height < frame.height && box(3) > bottom - kMarginPx);
+}
+
+std::vector<Detection> MergeWindowDetections(std::vector<WindowDetection> found, const cv::Size& frame,
+                                             double nms_iou) {
+  found.erase(std::remove_if(found.begin(), found.end(), [](const WindowDetection& w) { return !w.d.detected; }),
+              found.end());
+  std::stable_sort(found.begin(), found.end(),
+                   [](const WindowDetection& a, const WindowDetection& b) { return a.d.confidence > b.d.confidence; });
+  // Greedy NMS groups the boxes: each is the group of the first kept box it overlaps, by IoU or,
+  // of a size within 4x, by holding its centre (a few-pixel balloon's boxes from two scales can
+  // be 2 px apart: IoU 0.3 and the same balloon; a balloon before a red roof is not the roof).
+  auto area = [](const Eigen::Vector4d& b) { return std::max(0.0, b(2) - b(0)) * std::max(0.0, b(3) - b(1)); };
+  auto holds = [&](const Eigen::Vector4d& box, const Eigen::Vector2d& c, const Eigen::Vector4d& other) {
+    const double a = area(box), b = area(other);
+    return c.x() >= box(0) && c.x() <= box(2) && c.y() >= box(1) && c.y() <= box(3) && 4.0 * std::min(a, b) >= std::max(a, b);
+  };
+  std::vector<std::vector<const WindowDetection*>> groups;
+  for (const WindowDetection& w : found) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& members) {
+      const Detection& lead = members.front()->d;
+      return Iou(lead.bbox_px, w.d.bbox_px) > nms_iou || holds(lead.bbox_px, w.d.centre_px, w.d.bbox_px) ||
+             holds(w.d.bbox_px, lead.centre_px, lead.bbox_px);
+    });
+    if (g == groups.end()) groups.push_back({&w});
+    else g->push_back(&w);
+  }
+  // Each group's detection: one its window does not cut, then the finest (smallest) window, then
+  // the most confident.
+  std::vector<Detection> merged;
+  for (const auto& members : groups) {
+    const WindowDetection* best = members.front();
+    auto key = [&](const WindowDetection* w) {
+      return std::make_tuple(CutByWindow(w->d.bbox_px, w->window, frame), w->window.area());
+    };
+    for (const WindowDetection* w : members)
+      if (key(w) < key(best)) best = w;
+    merged.push_back(best->d);
+  }
+  return merged;
+}
+
 Detection DetectTiled(TargetDetector* detector, const cv::Mat& frame,
                       const std::vector<cv::Rect>& tiles, double nms_iou) {
-  std::vector<Detection> found;
-  for (const cv::Rect& t : tiles) found.push_back(DetectInWindow(detector, frame, t));
-  const std::vector<Detection> kept = SuppressDetections(std::move(found), nms_iou);
+  std::vector<WindowDetection> found;
+  for (const cv::Rect& t : tiles) found.push_back({DetectInWindow(detector, frame, t), t});
+  const std::vector<Detection> kept = MergeWindowDetections(std::move(found), frame.size(), nms_iou);
   return kept.empty() ? Detection{} : kept.front();
 }
 
 std::vector<Detection> DetectAllTiled(TargetDetector* detector, const cv::Mat& frame,
                                       const std::vector<cv::Rect>& tiles, double nms_iou,
                                       int max_count) {
-  std::vector<Detection> found;
+  std::vector<WindowDetection> found;
   for (const cv::Rect& t : tiles)
-    for (const Detection& d : DetectAllInWindow(detector, frame, t, max_count)) found.push_back(d);
-  std::vector<Detection> kept = SuppressDetections(std::move(found), nms_iou);
+    for (const Detection& d : DetectAllInWindow(detector, frame, t, max_count)) found.push_back({d, t});
+  std::vector<Detection> kept = MergeWindowDetections(std::move(found), frame.size(), nms_iou);
   if (static_cast<int>(kept.size()) > max_count) kept.resize(max_count);
   return kept;
 }

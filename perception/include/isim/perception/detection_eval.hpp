@@ -21,6 +21,7 @@
 //   and the detector's cost per frame (ms, the mean wall time of Detect on one thread).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,8 @@ struct FrameResult {
   double confidence = 0.0;                   // the best detection's (0 when none)
   double iou = 0.0;                          // of the best detection's box with the label (0 when either is missing)
   double centre_error_px = 0.0;              // |detection centre - label centre| (NaN when either is missing)
+  // The best detection's box and the label's, [u_min, v_min, u_max, v_max] px (NaN when missing).
+  std::array<double, 4> box_px{}, label_px{};
 };
 
 struct DetectionQuality {
@@ -73,7 +76,8 @@ DetectionQuality EvaluateDetector(const DetectionEvalOptions& options);
 // (left out) and its parts ignored_cut_by_border and ignored_hidden.
 nlohmann::json ToJson(const DetectionQuality& q);
 
-// per_frame as CSV: file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px.
+// per_frame as CSV: file,distance_m,view,detected,true_positive,confidence,iou,centre_error_px,
+// then box_u_min..box_v_max and label_u_min..label_v_max (empty when missing).
 std::string PerFrameCsv(const DetectionQuality& q);
 
 // Area under the precision-recall curve of detections (confidence, is_true_positive) against

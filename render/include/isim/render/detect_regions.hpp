@@ -35,11 +35,30 @@ std::vector<Detection> DetectAllInWindow(TargetDetector* detector, const cv::Mat
 // nms_iou dropped): the survivors, best first. Undetected entries are ignored.
 std::vector<Detection> SuppressDetections(std::vector<Detection> detections, double nms_iou);
 
-// Each tile's best detection (DetectInWindow), merged by SuppressDetections: the best survivor.
+// A detection and the window of the frame it was found in.
+struct WindowDetection {
+  Detection d;
+  cv::Rect window;
+};
+
+// True when one of the box's edges lies within 1 px of an edge of `window` that is not on the
+// frame's edge: the window may have cut the object, and a larger window sees more of it.
+bool CutByWindow(const Eigen::Vector4d& box_px, const cv::Rect& window, const cv::Size& frame);
+
+// Detections from several windows, merged: greedy NMS (best confidence first) groups the boxes
+// that overlap by IoU above nms_iou or, of sizes within 4x, hold each other's centre, and each group, in that order, gives one detection: one that
+// its window does not cut (CutByWindow), from the smallest window among those, the most
+// confident among those. A window of the network's input size sees the frame at native
+// resolution, the whole frame shrunk (tiles_and_full): a far balloon's box is the tile's, and a
+// near one that the tiles cut is the whole frame's. Undetected entries are ignored.
+std::vector<Detection> MergeWindowDetections(std::vector<WindowDetection> found, const cv::Size& frame,
+                                             double nms_iou);
+
+// Each tile's best detection (DetectInWindow), merged by MergeWindowDetections: the first.
 Detection DetectTiled(TargetDetector* detector, const cv::Mat& frame,
                       const std::vector<cv::Rect>& tiles, double nms_iou);
-// Each tile's DetectAll (up to max_count), merged by SuppressDetections: the first max_count
-// survivors. With max_count = 1 the first is DetectTiled's.
+// Each tile's DetectAll (up to max_count), merged by MergeWindowDetections: the first max_count.
+// With max_count = 1 the first is DetectTiled's.
 std::vector<Detection> DetectAllTiled(TargetDetector* detector, const cv::Mat& frame,
                                       const std::vector<cv::Rect>& tiles, double nms_iou,
                                       int max_count);
