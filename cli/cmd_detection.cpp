@@ -38,7 +38,9 @@ isim::cli::Registrar reg{
       app->add_option("--out", o->out, "Also write the figures to this JSON file");
       app->add_option("--frames-csv", o->frames_csv,
                       "Also write each frame's outcome to this CSV file (file, distance_m, view: scored, empty, "
-                      "cut_by_border or hidden, detected, true_positive, confidence, iou, centre_error_px)");
+                      "cut_by_border or hidden, detected, true_positive, confidence, iou, centre_error_px, then "
+                      "the best detection's box box_u_min..box_v_max and the label's label_u_min..label_v_max, "
+                      "px; a cell is empty where there is no detection or label)");
       return [o]() -> int {
         const isim::perception::DetectionQuality q = isim::perception::EvaluateDetector(o->eval);
         std::printf("%s on %d frames of %s (%s), %.2f ms per frame\n", q.detector.c_str(), q.frames,

@@ -228,8 +228,11 @@ std::string PerFrameCsv(const DetectionQuality& q) {
       if (std::isfinite(v)) out << v;
     };
     cell(f.centre_error_px);
-    for (double v : f.box_px) out << ',', cell(v);
-    for (double v : f.label_px) out << ',', cell(v);
+    for (const auto* box : {&f.box_px, &f.label_px})
+      for (double v : *box) {
+        out << ',';
+        cell(v);
+      }
     out << '\n';
   }
   return out.str();
