@@ -76,7 +76,9 @@ TEST(DetectRegions, SuppressionKeepsTheBestOfOverlappingBoxes) {
     d.confidence = conf;
     return d;
   };
-  const std::vector<Detection> kept = SuppressDetections({box(0, 0.5), box(1, 0.9), box(50, 0.7), Detection{}}, 0.45);
+  const cv::Rect frame(0, 0, 1280, 720);  // one window for all: plain NMS
+  const std::vector<Detection> kept = MergeWindowDetections(
+      {{box(0, 0.5), frame}, {box(1, 0.9), frame}, {box(50, 0.7), frame}, {Detection{}, frame}}, frame.size(), 0.45);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_DOUBLE_EQ(kept[0].confidence, 0.9);
   EXPECT_DOUBLE_EQ(kept[1].confidence, 0.7);

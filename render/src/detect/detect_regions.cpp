@@ -83,21 +83,6 @@ std::vector<Detection> DetectAllInWindow(TargetDetector* detector, const cv::Mat
   return ds;
 }
 
-std::vector<Detection> SuppressDetections(std::vector<Detection> ds, double nms_iou) {
-  ds.erase(std::remove_if(ds.begin(), ds.end(), [](const Detection& d) { return !d.detected; }),
-           ds.end());
-  std::stable_sort(ds.begin(), ds.end(),
-                   [](const Detection& a, const Detection& b) { return a.confidence > b.confidence; });
-  std::vector<Detection> kept;
-  for (const Detection& d : ds) {
-    const bool overlaps = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
-      return Iou(k.bbox_px, d.bbox_px) > nms_iou;
-    });
-    if (!overlaps) kept.push_back(d);
-  }
-  return kept;
-}
-
 bool CutByWindow(const Eigen::Vector4d& box, const cv::Rect& window, const cv::Size& frame) {
   // Pixel i spans [i - 0.5, i + 0.5): the window's edges, continuous. An edge on the frame's
   // edge cuts nothing the whole frame would not cut too.

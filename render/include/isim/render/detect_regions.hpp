@@ -31,10 +31,6 @@ Detection DetectInWindow(TargetDetector* detector, const cv::Mat& frame, const c
 std::vector<Detection> DetectAllInWindow(TargetDetector* detector, const cv::Mat& frame,
                                          const cv::Rect& window, int max_count);
 
-// Greedy NMS over detections (best confidence first, a box overlapping a kept one by IoU above
-// nms_iou dropped): the survivors, best first. Undetected entries are ignored.
-std::vector<Detection> SuppressDetections(std::vector<Detection> detections, double nms_iou);
-
 // A detection and the window of the frame it was found in.
 struct WindowDetection {
   Detection d;
