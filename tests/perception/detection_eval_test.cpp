@@ -26,6 +26,14 @@ namespace fs = std::filesystem;
 
 const std::string kScenario = std::string(ISIM_SOURCE_DIR) + "/scenarios/detector_dataset.yaml";
 
+// A CSV line's comma-separated cells (no quoting in the files read here).
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> c;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+  return c;
+}
+
 TEST(DetectionEval, AveragePrecisionIsTheAreaUnderTheInterpolatedCurve) {
   // Ranked: hit, false, hit against 3 objects. Precision 1, 1/2, 2/3 at recall 1/3, 1/3, 2/3;
   // the envelope lifts the second to 2/3: AP = 1/3 * 1 + 1/3 * 2/3.
@@ -118,9 +126,7 @@ TEST(DetectionEval, LeftOutAndEmptyFramesAreTheDatasetsOwnAndWhatTheLabelsSay) {
     for (std::string cell; std::getline(ss, cell, ',');) col[cell] = i++;
   }
   while (std::getline(csv, line)) {
-    std::vector<std::string> c;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    const std::vector<std::string> c = Cells(line);
     const std::string split = c[col["split"]];
     const std::string label = Slurp(dir + "/labels/" + split + "/" + fs::path(c[col["file"]]).stem().string() + ".txt");
     const double visible = std::stod(c[col["visible_fraction"]]), in_image = std::stod(c[col["in_image_fraction"]]),
@@ -178,9 +184,7 @@ TEST(DetectionEval, LeftOutAndEmptyFramesAreTheDatasetsOwnAndWhatTheLabelsSay) {
     std::map<std::string, int> views;
     int n = 0, tp = 0, empty_detections = 0;
     while (std::getline(rows, line)) {
-      std::vector<std::string> c;
-      std::stringstream ss(line);
-      for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+      const std::vector<std::string> c = Cells(line);
       ASSERT_GE(c.size(), 7u) << line;
       ++n;
       ++views[c[2]];

@@ -42,9 +42,9 @@ struct WindowDetection {
 bool CutByWindow(const Eigen::Vector4d& box_px, const cv::Rect& window, const cv::Size& frame);
 
 // Detections from several windows, merged: greedy NMS (best confidence first) groups the boxes
-// that overlap by IoU above nms_iou or, of sizes within 4x, hold each other's centre, and each group, in that order, gives one detection: one that
-// its window does not cut (CutByWindow), from the smallest window among those, the most
-// confident among those. A window of the network's input size sees the frame at native
+// that overlap by IoU above nms_iou or, of sizes within 4x, hold each other's centre, and each
+// group, in that order, gives one detection: one that its window does not cut (CutByWindow),
+// from the smallest window among those, the most confident among those. A window of the network's input size sees the frame at native
 // resolution, the whole frame shrunk (tiles_and_full): a far balloon's box is the tile's, and a
 // near one that the tiles cut is the whole frame's. Undetected entries are ignored.
 std::vector<Detection> MergeWindowDetections(std::vector<WindowDetection> found, const cv::Size& frame,
